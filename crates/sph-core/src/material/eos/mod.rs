@@ -1,0 +1,106 @@
+//! Equations of state (PHYSICS.md "Equations of state").
+//!
+//! Each EOS returns pressure and sound speed `c^2 = dp/drho|_e + (p/rho^2) dp/de|_rho`, with a
+//! positive floor on `c`. EOS are evaluated per body over contiguous slices, once per step, so they
+//! are dispatched through the [`EosModel`] enum rather than being type parameters of the pair loop.
+
+mod ideal_gas;
+mod mie_gruneisen;
+mod tillotson;
+
+pub use ideal_gas::IdealGas;
+pub use mie_gruneisen::MieGruneisen;
+pub use tillotson::Tillotson;
+
+use crate::math::Real;
+
+/// An equation of state `p(rho, e)` with its sound speed.
+///
+/// # Example
+/// ```
+/// use sph_core::material::eos::{Eos, IdealGas};
+/// let gas = IdealGas { gamma: 1.4, rho0: 1.0, min_pressure: None };
+/// let (p, c) = gas.eval(1.0, 2.5);
+/// assert!((p - 1.0).abs() < 1e-12);          // p = (gamma - 1) rho e
+/// assert!((c - 1.4_f64.sqrt()).abs() < 1e-12); // c^2 = gamma p / rho
+/// ```
+pub trait Eos {
+    /// Pressure (Pa) and sound speed (m/s) at density `rho` (kg/m^3) and specific internal
+    /// energy `e` (J/kg).
+    fn eval(&self, rho: Real, e: Real) -> (Real, Real);
+    /// Reference density (kg/m^3).
+    fn rho0(&self) -> Real;
+    /// Evaluate over slices: `p[k], c[k] = eval(rho[k], e[k])`.
+    fn eval_slice(&self, rho: &[Real], e: &[Real], p: &mut [Real], c: &mut [Real]) {
+        for k in 0..rho.len() {
+            let (pk, ck) = self.eval(rho[k], e[k]);
+            p[k] = pk;
+            c[k] = ck;
+        }
+    }
+}
+
+/// The equations of state a scenario can name.
+#[derive(Clone, Debug, PartialEq)]
+pub enum EosModel {
+    /// Mie-Grueneisen with a linear `Us-up` Hugoniot.
+    MieGruneisen(MieGruneisen),
+    /// Tillotson (1962), for hypervelocity impact.
+    Tillotson(Tillotson),
+    /// Ideal gas, for verification problems.
+    IdealGas(IdealGas),
+}
+
+impl EosModel {
+    /// A short name for plans and metadata.
+    pub fn name(&self) -> &'static str {
+        match self {
+            EosModel::MieGruneisen(_) => "mie_gruneisen",
+            EosModel::Tillotson(_) => "tillotson",
+            EosModel::IdealGas(_) => "ideal_gas",
+        }
+    }
+    /// A bulk sound speed scale (m/s), used for floors and defaults.
+    pub fn reference_sound_speed(&self) -> Real {
+        match self {
+            EosModel::MieGruneisen(m) => m.c0,
+            EosModel::Tillotson(t) => (t.big_a / t.rho0).sqrt(),
+            EosModel::IdealGas(_) => 0.0,
+        }
+    }
+}
+
+impl Eos for EosModel {
+    #[inline]
+    fn eval(&self, rho: Real, e: Real) -> (Real, Real) {
+        match self {
+            EosModel::MieGruneisen(m) => m.eval(rho, e),
+            EosModel::Tillotson(t) => t.eval(rho, e),
+            EosModel::IdealGas(g) => g.eval(rho, e),
+        }
+    }
+    fn rho0(&self) -> Real {
+        match self {
+            EosModel::MieGruneisen(m) => m.rho0,
+            EosModel::Tillotson(t) => t.rho0,
+            EosModel::IdealGas(g) => g.rho0,
+        }
+    }
+    fn eval_slice(&self, rho: &[Real], e: &[Real], p: &mut [Real], c: &mut [Real]) {
+        match self {
+            EosModel::MieGruneisen(m) => m.eval_slice(rho, e, p, c),
+            EosModel::Tillotson(t) => t.eval_slice(rho, e, p, c),
+            EosModel::IdealGas(g) => g.eval_slice(rho, e, p, c),
+        }
+    }
+}
+
+/// Apply an optional tensile cut-off `p >= min_pressure` (the paper's `J0`, read as a spall
+/// strength: PHYSICS.md "Equations of state").
+#[inline]
+pub(crate) fn cut_off(p: Real, min_pressure: Option<Real>) -> Real {
+    match min_pressure {
+        Some(pm) if p < pm => pm,
+        _ => p,
+    }
+}

@@ -1,0 +1,111 @@
+//! Run outputs: `summary.json`, `energy.csv` and the final particle state `particles.csv`
+//! (documented in `docs/output.md`). Every file is written to a temporary name and renamed when
+//! complete, so a run killed mid-write leaves only whole files.
+
+use crate::diagnostics::EnergyRecord;
+use crate::error::Error;
+use crate::solver::Solver;
+use serde_json::{json, Value};
+use std::path::Path;
+
+/// Write `bytes` to `path` atomically (temporary file in the same directory, then rename).
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
+    let io = |e: std::io::Error| Error::Io { path: path.display().to_string(), source: e };
+    let tmp = path.with_extension(format!(
+        "{}.partial",
+        path.extension().and_then(|e| e.to_str()).unwrap_or("")
+    ));
+    std::fs::write(&tmp, bytes).map_err(io)?;
+    std::fs::rename(&tmp, path).map_err(io)
+}
+
+/// The scenario measures as JSON (empty object when none apply).
+pub fn measures(s: &Solver) -> Value {
+    let mut m = serde_json::Map::new();
+    if let Some((lr, rr, ext)) = s.taylor_ratios() {
+        m.insert("length_ratio".into(), json!(lr));
+        m.insert("radius_ratio".into(), json!(rr));
+        m.insert("final_length_m".into(), json!(ext.length));
+        m.insert("footprint_radius_m".into(), json!(ext.footprint_radius));
+    }
+    Value::Object(m)
+}
+
+/// The run summary.
+pub fn summary(s: &Solver, wall_seconds: f64, threads: usize, status: &str, error: Option<&str>) -> Value {
+    let first = s.history.first().copied().unwrap_or_default();
+    let last = s.energy();
+    let p = &s.particles;
+    json!({
+        "scenario": s.scenario.name,
+        "status": status,
+        "error": error,
+        "code_version": crate::VERSION,
+        "units": "SI (m, kg, s, Pa, J/kg, K)",
+        "particles": s.n_particles(),
+        "repulsive_wall_particles": s.n_repulsive_particles(),
+        "ghost_particles_final": p.n_ghost(),
+        "steps": s.step,
+        "end_time": s.time,
+        "dt_initial": s.dt_initial,
+        "dt_final": s.dt,
+        "wall_seconds": wall_seconds,
+        "pair_interactions": s.pair_interactions,
+        "pair_interactions_per_second": if wall_seconds > 0.0 { s.pair_interactions as f64 / wall_seconds } else { 0.0 },
+        "neighbour_rebuilds": s.rebuilds,
+        "threads": threads,
+        "energy": {
+            "initial": first.total,
+            "final": last.total,
+            "relative_drift": s.energy_drift(),
+            "kinetic_final": last.kinetic,
+            "internal_final": last.internal,
+            "plastic_work_final": last.plastic_work,
+            "viscous_dissipation_final": last.viscous_dissipation,
+            "wall_work_final": last.wall_work,
+        },
+        "momentum_final": [s.momentum().x, s.momentum().y, s.momentum().z],
+        "measures": measures(s),
+    })
+}
+
+/// The energy history as CSV.
+pub fn energy_csv(history: &[EnergyRecord]) -> String {
+    let mut out = String::from(EnergyRecord::CSV_HEADER);
+    out.push('\n');
+    for r in history {
+        out.push_str(&r.csv_row());
+        out.push('\n');
+    }
+    out
+}
+
+/// Column header of `particles.csv`.
+pub const PARTICLES_HEADER: &str = "id,body,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,mass_kg,density_kg_m3,pressure_Pa,internal_energy_J_kg,smoothing_length_m,sound_speed_m_s,plastic_strain,von_mises_Pa";
+
+/// The real particles as CSV (one row each; strength columns are 0 in a scene without strength).
+pub fn particles_csv(s: &Solver) -> String {
+    let p = &s.particles;
+    let mut out = String::with_capacity(p.n_real * 200);
+    out.push_str(PARTICLES_HEADER);
+    out.push('\n');
+    for i in 0..p.n_real {
+        let eps = p.eps_p.as_ref().map_or(0.0, |e| e[i]);
+        let vm = p.sigma_eff.as_ref().map_or(0.0, |e| e[i]);
+        out.push_str(&format!(
+            "{i},{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e}\n",
+            p.body[i], p.x[i].x, p.x[i].y, p.x[i].z, p.v[i].x, p.v[i].y, p.v[i].z, p.m[i], p.rho[i], p.p[i], p.e[i], p.h[i], p.c[i], eps, vm
+        ));
+    }
+    out
+}
+
+/// Write `summary.json`, `energy.csv` and `particles.csv` into `dir`.
+pub fn write_run(dir: &Path, s: &Solver, summary: &Value) -> Result<(), Error> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::Io { path: dir.display().to_string(), source: e })?;
+    let text = serde_json::to_string_pretty(summary).expect("summary serialises");
+    write_atomic(&dir.join("summary.json"), text.as_bytes())?;
+    write_atomic(&dir.join("energy.csv"), energy_csv(&s.history).as_bytes())?;
+    write_atomic(&dir.join("particles.csv"), particles_csv(s).as_bytes())?;
+    Ok(())
+}

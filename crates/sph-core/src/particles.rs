@@ -1,0 +1,100 @@
+//! Particle state as structure-of-arrays columns.
+//!
+//! Bodies are contiguous ranges of the real particles. Mirror ghost particles, when a wall asks for
+//! them, are extra rows after the real ones (`n_real..len`), refreshed from their parents every
+//! evaluation and never integrated. Columns that a scene does not need are `None` and never
+//! allocated: no deviatoric stress, plastic strain or temperature without a strength model.
+
+use crate::math::{Real, Sym3, Vec3};
+use std::ops::Range;
+
+/// Which optional columns exist.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Fields {
+    /// Deviatoric stress `S`, effective plastic strain, von Mises stress.
+    pub strength: bool,
+    /// Temperature (a strength model that needs it).
+    pub temperature: bool,
+}
+
+/// The particle columns (SI units).
+#[derive(Clone, Debug, Default)]
+pub struct Particles {
+    /// Number of real (integrated) particles; rows beyond are ghosts.
+    pub n_real: usize,
+    /// Position (m).
+    pub x: Vec<Vec3>,
+    /// Velocity (m/s).
+    pub v: Vec<Vec3>,
+    /// Mass (kg).
+    pub m: Vec<Real>,
+    /// Density (kg/m^3).
+    pub rho: Vec<Real>,
+    /// Specific internal energy (J/kg).
+    pub e: Vec<Real>,
+    /// Smoothing length (m).
+    pub h: Vec<Real>,
+    /// Pressure (Pa).
+    pub p: Vec<Real>,
+    /// Sound speed used for viscosity and the time step (m/s).
+    pub c: Vec<Real>,
+    /// Deviatoric stress (Pa), strength scenes only.
+    pub s: Option<Vec<Sym3>>,
+    /// Effective plastic strain, strength scenes only (real rows only).
+    pub eps_p: Option<Vec<Real>>,
+    /// Von Mises stress after the return map (Pa), strength scenes only (real rows only).
+    pub sigma_eff: Option<Vec<Real>>,
+    /// Temperature (K), when a strength model needs it (real rows only).
+    pub temperature: Option<Vec<Real>>,
+    /// Body index of each real particle.
+    pub body: Vec<u32>,
+    /// For ghost row `n_real + k`: its parent (real row) and wall index.
+    pub ghost_of: Vec<(u32, u16)>,
+    /// Row range of each body.
+    pub body_ranges: Vec<Range<usize>>,
+}
+
+impl Particles {
+    /// Total rows, ghosts included.
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+    /// True when there is no particle.
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+    /// Number of ghost rows.
+    pub fn n_ghost(&self) -> usize {
+        self.len() - self.n_real
+    }
+
+    /// Resize the ghost rows to `ghosts` (parent, wall) pairs; the states are filled later.
+    pub fn set_ghosts(&mut self, ghosts: Vec<(u32, u16)>) {
+        let n = self.n_real + ghosts.len();
+        self.x.resize(n, Vec3::zeros());
+        self.v.resize(n, Vec3::zeros());
+        self.m.resize(n, 0.0);
+        self.rho.resize(n, 0.0);
+        self.e.resize(n, 0.0);
+        self.h.resize(n, 0.0);
+        self.p.resize(n, 0.0);
+        self.c.resize(n, 0.0);
+        if let Some(s) = &mut self.s {
+            s.resize(n, Sym3::ZERO);
+        }
+        self.ghost_of = ghosts;
+    }
+
+    /// Approximate heap bytes held by the columns.
+    pub fn heap_bytes(&self) -> usize {
+        let n = self.x.capacity();
+        let mut b = n * (2 * 24 + 6 * 8) + self.body.capacity() * 4 + self.ghost_of.capacity() * 8;
+        if let Some(s) = &self.s {
+            b += s.capacity() * 48;
+        }
+        for c in [&self.eps_p, &self.sigma_eff, &self.temperature].into_iter().flatten() {
+            b += c.capacity() * 8;
+        }
+        b
+    }
+}

@@ -1,0 +1,230 @@
+//! The plan: which stages a scene runs, in order, and which fields it allocates. The planner
+//! reads the resolved scenario and switches effects on only when the scene calls for them: a scene
+//! without strength runs no strength stage and allocates no deviatoric stress; a scene without a
+//! wall makes no ghost or repulsive particles; no artificial heat unless asked; a fixed `h` runs no
+//! `h` update. `sph plan FILE.toml` prints it.
+//!
+//! Stages are a closed set (an enum), so the step loop is a plain `match`; the pair loops inside
+//! the stages are monomorphised over the kernel and the fused terms (see `solver::pass`).
+
+use crate::kernel::KernelKind;
+use crate::particles::Fields;
+use crate::scenario::{DensityKind, Scenario, SmoothingScheme, TimeStep};
+use std::fmt;
+
+/// One stage of a time step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    /// Choose `dt`.
+    TimeStep,
+    /// First half kick of the evolved fields.
+    HalfKick,
+    /// Move the particles.
+    Drift,
+    /// Rebuild the neighbour lists when the skin is used up.
+    Neighbours,
+    /// Refresh the mirror ghost rows.
+    Ghosts,
+    /// Shepard-normalised summation density.
+    SummationDensity,
+    /// Monaghan-Lattanzio smoothing length.
+    SmoothingLengthMl,
+    /// Pressure and sound speed.
+    Eos,
+    /// The fused neighbour pass.
+    ForcePass,
+    /// Repulsive wall particles.
+    RepulsiveWall,
+    /// Deviatoric stress rate.
+    StressRate,
+    /// Benz smoothing-length rate.
+    SmoothingLengthBenz,
+    /// Second half kick.
+    FinalKick,
+    /// Radial return, plastic strain and plastic work.
+    RadialReturn,
+    /// Health check of the new state.
+    HealthCheck,
+    /// Energy accounts.
+    EnergyAccounts,
+}
+
+impl Stage {
+    /// Stage name as printed by `sph plan`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::TimeStep => "time_step",
+            Stage::HalfKick => "half_kick",
+            Stage::Drift => "drift",
+            Stage::Neighbours => "neighbours",
+            Stage::Ghosts => "ghosts",
+            Stage::SummationDensity => "summation_density",
+            Stage::SmoothingLengthMl => "smoothing_length",
+            Stage::Eos => "eos",
+            Stage::ForcePass => "force_pass",
+            Stage::RepulsiveWall => "repulsive_wall",
+            Stage::StressRate => "stress_rate",
+            Stage::SmoothingLengthBenz => "smoothing_length_rate",
+            Stage::FinalKick => "final_kick",
+            Stage::RadialReturn => "radial_return",
+            Stage::HealthCheck => "health_check",
+            Stage::EnergyAccounts => "energy_accounts",
+        }
+    }
+}
+
+/// The resolved plan of a scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    /// Stages of one step, in order.
+    pub stages: Vec<Stage>,
+    /// Optional fields allocated.
+    pub fields: Fields,
+    /// Kernel.
+    pub kernel: KernelKind,
+    /// Any material has a strength model.
+    pub strength: bool,
+    /// Artificial viscosity on.
+    pub viscosity: bool,
+    /// Artificial heat on.
+    pub heat: bool,
+    /// Mirror ghosts on.
+    pub ghosts: bool,
+    /// Repulsive wall particles on.
+    pub repulsive: bool,
+    /// Density approach.
+    pub density: DensityKind,
+    /// Smoothing scheme.
+    pub smoothing: SmoothingScheme,
+    /// Time step.
+    pub time_step: TimeStep,
+}
+
+impl Plan {
+    /// Compose the plan for a scenario.
+    pub fn new(sc: &Scenario) -> Plan {
+        let strength = sc.materials.iter().any(|m| m.strength.is_some());
+        let temperature = sc.materials.iter().any(|m| m.strength.as_ref().is_some_and(|s| {
+            use crate::material::StrengthModel;
+            s.needs_temperature()
+        }));
+        let ghosts = sc.walls.iter().any(|w| w.ghosts);
+        let repulsive = sc.walls.iter().any(|w| w.repulsive.is_some());
+        let mut stages = vec![Stage::TimeStep, Stage::HalfKick, Stage::Drift, Stage::Neighbours];
+        if ghosts {
+            stages.push(Stage::Ghosts);
+        }
+        if sc.density == DensityKind::Summation {
+            stages.push(Stage::SummationDensity);
+        }
+        if sc.smoothing.scheme == SmoothingScheme::MonaghanLattanzio {
+            stages.push(Stage::SmoothingLengthMl);
+        }
+        stages.push(Stage::Eos);
+        stages.push(Stage::ForcePass);
+        if repulsive {
+            stages.push(Stage::RepulsiveWall);
+        }
+        if strength {
+            stages.push(Stage::StressRate);
+        }
+        if sc.smoothing.scheme == SmoothingScheme::Benz {
+            stages.push(Stage::SmoothingLengthBenz);
+        }
+        stages.push(Stage::FinalKick);
+        if strength {
+            stages.push(Stage::RadialReturn);
+        }
+        stages.push(Stage::HealthCheck);
+        stages.push(Stage::EnergyAccounts);
+        Plan {
+            stages,
+            fields: Fields { strength, temperature },
+            kernel: sc.kernel,
+            strength,
+            viscosity: sc.viscosity.is_some(),
+            heat: sc.heat.is_some(),
+            ghosts,
+            repulsive,
+            density: sc.density,
+            smoothing: sc.smoothing.scheme,
+            time_step: sc.time_step,
+        }
+    }
+
+    /// Names of the allocated per-particle fields.
+    pub fn field_names(&self) -> Vec<&'static str> {
+        let mut f = vec!["position", "velocity", "mass", "density", "internal_energy", "smoothing_length", "pressure", "sound_speed", "body"];
+        if self.strength {
+            f.extend(["deviatoric_stress", "plastic_strain", "von_mises_stress", "velocity_gradient (transient)"]);
+        }
+        if self.fields.temperature {
+            f.push("temperature");
+        }
+        if self.ghosts {
+            f.push("ghost rows");
+        }
+        f
+    }
+
+    /// The terms fused into the neighbour pass, with their equation references.
+    pub fn pass_terms(&self) -> Vec<(&'static str, &'static str)> {
+        let mut t = vec![
+            ("continuity drho/dt", "paper Eq. 1a"),
+            ("momentum, pressure", "paper Eq. 2a"),
+            ("energy, pressure work", "paper Eq. 2b"),
+        ];
+        if self.strength {
+            t.push(("momentum, deviatoric stress", "paper Eq. 2a (Libersky et al. 1993)"));
+            t.push(("velocity gradient L", "PHYSICS.md, Libersky et al. 1993"));
+        }
+        if self.viscosity {
+            t.push(("Monaghan-Gingold viscosity Pi_ij", "Monaghan & Gingold 1983"));
+        }
+        if self.heat {
+            t.push(("artificial heat H_i", "Monaghan 1995; paper Eq. 2b"));
+        }
+        if self.ghosts {
+            t.push(("mirror ghost neighbours", "Libersky et al. 1993"));
+        }
+        t
+    }
+
+    fn stage_note(&self, s: Stage) -> String {
+        match s {
+            Stage::TimeStep => match self.time_step {
+                TimeStep::Constant(dt) => format!("constant dt = {dt:e} s"),
+                TimeStep::Cfl(c) => format!("CFL, dt = {c} min h/(c + |v|) (Libersky-Petschek){}", if self.strength { ", c longitudinal sqrt(c^2 + 4G/3rho)" } else { "" }),
+            },
+            Stage::HalfKick => "v, e, rho, h, S += dt/2 rates (leapfrog, kick-drift-kick)".into(),
+            Stage::Drift => "x += dt v^(n+1/2) (paper Eq. 1d)".into(),
+            Stage::Neighbours => "kiddo kd-tree, Verlet skin, sorted CSR rows".into(),
+            Stage::Ghosts => "mirror rows: x, v (free slip), m, rho, p, e, h, S_g = R S R (Libersky et al. 1993)".into(),
+            Stage::SummationDensity => "rho = sum m W / sum (m/rho) W, Shepard-normalised".into(),
+            Stage::SmoothingLengthMl => "h = kappa (m/rho)^(1/3) (Monaghan & Lattanzio 1985)".into(),
+            Stage::Eos => "p, c per body (Mie-Grueneisen / Tillotson / ideal gas)".into(),
+            Stage::ForcePass => format!("{} kernel; terms: {}", self.kernel.name(), self.pass_terms().iter().map(|(a, b)| format!("{a} [{b}]")).collect::<Vec<_>>().join("; ")),
+            Stage::RepulsiveWall => "D((r0/r)^n1 - (r0/r)^n2) x/r^2 (Monaghan 1994)".into(),
+            Stage::StressRate => "Jaumann: dS/dt = 2G edot' + S Omega^T + Omega S; de += S:edot/rho".into(),
+            Stage::SmoothingLengthBenz => "dh/dt = -(1/3)(h/rho) drho/dt (Benz 1990)".into(),
+            Stage::FinalKick => "v, e, rho, h, S += dt/2 rates at the new state".into(),
+            Stage::RadialReturn => "S <- S Y/sigma*, d eps_p = (sigma* - Y)/3G, dW_p (paper Eqs. 3-4; Wilkins 1984)".into(),
+            Stage::HealthCheck => "finite values, positive density and sound speed".into(),
+            Stage::EnergyAccounts => "kinetic, internal, plastic work, viscous dissipation, wall work".into(),
+        }
+    }
+}
+
+impl fmt::Display for Plan {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(f, "kernel: {}", self.kernel.name())?;
+        writeln!(f, "density: {:?}", self.density)?;
+        writeln!(f, "smoothing: {:?}", self.smoothing)?;
+        writeln!(f, "fields: {}", self.field_names().join(", "))?;
+        writeln!(f, "stages:")?;
+        for (k, s) in self.stages.iter().enumerate() {
+            writeln!(f, "  {:>2}. {:<22} {}", k + 1, s.name(), self.stage_note(*s))?;
+        }
+        Ok(())
+    }
+}

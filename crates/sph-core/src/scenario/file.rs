@@ -1,0 +1,452 @@
+//! The scenario file as written by the user: serde types for the TOML, strict
+//! (`deny_unknown_fields` everywhere; tagged tables are newtype variants around strict structs so
+//! that a misspelt key inside them is still an error). Every key, its unit and its default is
+//! documented in `docs/scenarios.md`. [`super::resolve`] turns this into a checked [`super::Scenario`].
+
+use crate::kernel::KernelKind;
+use crate::math::Real;
+use serde::Deserialize;
+
+/// The whole scenario file.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    /// Scenario name, used for the default output directory.
+    pub name: String,
+    /// Free text.
+    #[serde(default)]
+    pub description: Option<String>,
+    /// Simulated end time (s).
+    pub end_time: Real,
+    /// Numerical method.
+    #[serde(default)]
+    pub sph: SphFile,
+    /// Materials.
+    #[serde(default)]
+    pub material: Vec<MaterialFile>,
+    /// Bodies.
+    #[serde(default)]
+    pub body: Vec<BodyFile>,
+    /// Rigid walls.
+    #[serde(default)]
+    pub wall: Vec<WallFile>,
+    /// Output options.
+    #[serde(default)]
+    pub output: OutputFile,
+    /// Scenario measures to compute at the end.
+    #[serde(default)]
+    pub measures: MeasuresFile,
+}
+
+/// `[sph]`: the numerical method.
+#[derive(Clone, Debug, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct SphFile {
+    /// Kernel (default `cubic_spline`).
+    #[serde(default)]
+    pub kernel: KernelKind,
+    /// Density approach (default `continuity`).
+    #[serde(default)]
+    pub density: DensityKind,
+    /// Smoothing length scheme.
+    #[serde(default)]
+    pub smoothing: Option<SmoothingFile>,
+    /// Monaghan artificial viscosity (default alpha = beta = 1).
+    #[serde(default)]
+    pub viscosity: Option<ViscosityFile>,
+    /// Time step control (default CFL with courant 0.3).
+    #[serde(default)]
+    pub time_step: Option<TimeStepFile>,
+    /// Monaghan (1995) artificial heat; absent = not simulated.
+    #[serde(default)]
+    pub heat: Option<HeatFile>,
+    /// Verlet skin of the neighbour lists as a fraction of the support radius (default 0.15).
+    #[serde(default)]
+    pub neighbour_skin: Option<Real>,
+    /// Hard limit on the number of steps (default unlimited).
+    #[serde(default)]
+    pub max_steps: Option<u64>,
+    /// Largest particle count accepted before allocating (default 5e7).
+    #[serde(default)]
+    pub max_particles: Option<u64>,
+}
+
+/// Density approach (paper Eq. 1a or Shepard-normalised summation).
+#[derive(Clone, Copy, Debug, Deserialize, Default, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DensityKind {
+    /// `drho/dt = sum m_j v_ij . grad W` (paper Eq. 1a).
+    #[default]
+    Continuity,
+    /// `rho_i = sum m_j W_ij / sum (m_j/rho_j) W_ij`.
+    Summation,
+}
+
+/// `[sph.smoothing]`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SmoothingFile {
+    /// `constant`, `monaghan_lattanzio` or `benz`.
+    pub scheme: SmoothingScheme,
+    /// `h0 = factor * spacing`; for Monaghan-Lattanzio also `h = factor (m/rho)^(1/3)` (default 1.2).
+    #[serde(default)]
+    pub factor: Option<Real>,
+    /// Upper bound on `h` as a multiple of the initial `h` (default 4; Benz and Monaghan-Lattanzio).
+    #[serde(default)]
+    pub max_ratio: Option<Real>,
+}
+
+/// Smoothing length schemes.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SmoothingScheme {
+    /// Fixed `h`.
+    Constant,
+    /// `h = kappa (m/rho)^(1/3)` (Monaghan & Lattanzio 1985).
+    MonaghanLattanzio,
+    /// `dh/dt = -(1/3)(h/rho) drho/dt` (Benz 1990).
+    Benz,
+}
+
+/// `[sph.viscosity]`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ViscosityFile {
+    /// Linear (bulk) coefficient.
+    pub alpha: Real,
+    /// Quadratic (von Neumann-Richtmyer) coefficient.
+    pub beta: Real,
+}
+
+/// `[sph.time_step]`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(tag = "scheme", rename_all = "snake_case")]
+pub enum TimeStepFile {
+    /// Fixed step.
+    Constant(ConstantDtFile),
+    /// CFL-varied step (Libersky-Petschek).
+    Cfl(CflFile),
+}
+
+/// Fixed time step.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ConstantDtFile {
+    /// Step (s).
+    pub dt: Real,
+}
+
+/// CFL time step `dt = C min h/(c + |v|)`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CflFile {
+    /// Courant number in (0, 1) (default 0.3).
+    #[serde(default)]
+    pub courant: Option<Real>,
+}
+
+/// `[sph.heat]`: artificial heat coefficients.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HeatFile {
+    /// Linear coefficient (typical 0.1).
+    pub g1: Real,
+    /// Quadratic coefficient (typical 1.0).
+    pub g2: Real,
+}
+
+/// `[[material]]`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialFile {
+    /// Name, referenced by bodies.
+    pub name: String,
+    /// Equation of state.
+    pub eos: EosFile,
+    /// Strength model; absent for a fluid.
+    #[serde(default)]
+    pub strength: Option<StrengthFile>,
+}
+
+/// Equation of state tables, tagged by `type`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case")]
+pub enum EosFile {
+    /// Mie-Grueneisen.
+    MieGruneisen(MieGruneisenFile),
+    /// Tillotson.
+    Tillotson(TillotsonFile),
+    /// Ideal gas.
+    IdealGas(IdealGasFile),
+}
+
+/// Mie-Grueneisen constants.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MieGruneisenFile {
+    /// kg/m^3.
+    pub rho0: Real,
+    /// m/s.
+    pub c0: Real,
+    /// Hugoniot slope.
+    pub s: Real,
+    /// Grueneisen coefficient.
+    pub gamma0: Real,
+    /// Tensile cut-off (Pa, negative).
+    #[serde(default)]
+    pub min_pressure: Option<Real>,
+}
+
+/// Tillotson constants.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TillotsonFile {
+    /// kg/m^3.
+    pub rho0: Real,
+    /// Dimensionless.
+    pub a: Real,
+    /// Dimensionless.
+    pub b: Real,
+    /// Pa.
+    #[serde(rename = "A")]
+    pub big_a: Real,
+    /// Pa.
+    #[serde(rename = "B")]
+    pub big_b: Real,
+    /// Dimensionless.
+    pub alpha: Real,
+    /// Dimensionless.
+    pub beta: Real,
+    /// J/kg.
+    pub e0: Real,
+    /// J/kg.
+    pub e_iv: Real,
+    /// J/kg.
+    pub e_cv: Real,
+    /// Pa.
+    #[serde(default)]
+    pub min_pressure: Option<Real>,
+}
+
+/// Ideal gas constants.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IdealGasFile {
+    /// Ratio of specific heats.
+    pub gamma: Real,
+    /// Reference density for lattice masses (kg/m^3).
+    pub rho0: Real,
+    /// Pa.
+    #[serde(default)]
+    pub min_pressure: Option<Real>,
+}
+
+/// Strength tables, tagged by `type`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case")]
+pub enum StrengthFile {
+    /// Constant yield stress.
+    ElasticPerfectlyPlastic(EppFile),
+    /// Johnson-Cook.
+    JohnsonCook(JohnsonCookFile),
+}
+
+/// Elastic-perfectly-plastic constants.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EppFile {
+    /// Pa.
+    pub shear_modulus: Real,
+    /// Pa.
+    pub yield_stress: Real,
+}
+
+/// Johnson-Cook constants.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JohnsonCookFile {
+    /// Pa.
+    pub shear_modulus: Real,
+    /// Pa.
+    pub a: Real,
+    /// Pa.
+    pub b: Real,
+    /// Hardening exponent.
+    pub n: Real,
+    /// Strain-rate coefficient.
+    pub c: Real,
+    /// Thermal exponent.
+    pub m: Real,
+    /// K.
+    pub t_melt: Real,
+    /// K (default 293.15).
+    #[serde(default)]
+    pub t_room: Option<Real>,
+    /// K (default `t_room`).
+    #[serde(default)]
+    pub t_initial: Option<Real>,
+    /// J/(kg K).
+    pub cv: Real,
+    /// 1/s (default 1).
+    #[serde(default)]
+    pub rate_ref: Option<Real>,
+    /// 1/s (default 0.002... as the paper's Table 1).
+    #[serde(default)]
+    pub rate_min: Option<Real>,
+}
+
+/// `[[body]]`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodyFile {
+    /// Name.
+    pub name: String,
+    /// Material name.
+    pub material: String,
+    /// Geometry.
+    pub shape: ShapeFile,
+    /// Lattice spacing (m).
+    pub spacing: Real,
+    /// Initial velocity (m/s).
+    #[serde(default)]
+    pub velocity: Option<[Real; 3]>,
+    /// Initial specific internal energy (J/kg, default 0).
+    #[serde(default)]
+    pub internal_energy: Option<Real>,
+    /// Rotation of the lattice about the shape's reference point.
+    #[serde(default)]
+    pub rotation: Option<RotationFile>,
+}
+
+/// A rotation by `degrees` about `axis`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RotationFile {
+    /// Axis (need not be unit).
+    pub axis: [Real; 3],
+    /// Angle in degrees (right-handed).
+    pub degrees: Real,
+}
+
+/// Shapes, tagged by `type`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case")]
+pub enum ShapeFile {
+    /// A circular cylinder.
+    Cylinder(CylinderFile),
+    /// A sphere.
+    Sphere(SphereFile),
+    /// An axis-aligned box (before rotation).
+    Box(BoxFile),
+}
+
+/// Cylinder from `base` along `axis`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CylinderFile {
+    /// Centre of the base face (m).
+    pub base: [Real; 3],
+    /// Axis direction (need not be unit).
+    pub axis: [Real; 3],
+    /// m.
+    pub radius: Real,
+    /// m.
+    pub length: Real,
+}
+
+/// Sphere.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SphereFile {
+    /// m.
+    pub center: [Real; 3],
+    /// m.
+    pub radius: Real,
+}
+
+/// Box from `min` to `max`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoxFile {
+    /// m.
+    pub min: [Real; 3],
+    /// m.
+    pub max: [Real; 3],
+}
+
+/// `[[wall]]`: a rigid plane.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WallFile {
+    /// Only `rigid_plane`.
+    #[serde(rename = "type")]
+    pub kind: WallKind,
+    /// A point of the plane (m).
+    pub point: [Real; 3],
+    /// Normal pointing into the material side.
+    pub normal: [Real; 3],
+    /// Libersky mirror ghost particles (default true).
+    #[serde(default)]
+    pub ghosts: Option<bool>,
+    /// Monaghan repulsive virtual particles; absent = none.
+    #[serde(default)]
+    pub repulsive: Option<RepulsiveFile>,
+}
+
+/// Wall kinds.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum WallKind {
+    /// An infinite rigid plane.
+    RigidPlane,
+}
+
+/// Monaghan repulsive wall particles.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RepulsiveFile {
+    /// Cut-off distance (m).
+    pub r0: Real,
+    /// Repulsive exponent (default 12).
+    #[serde(default)]
+    pub n1: Option<Real>,
+    /// Attractive exponent (default 4).
+    #[serde(default)]
+    pub n2: Option<Real>,
+    /// `D` (m^2/s^2, default the largest initial speed squared).
+    #[serde(default)]
+    pub strength: Option<Real>,
+    /// Spacing of the wall particles on the plane (m, default `r0`).
+    #[serde(default)]
+    pub spacing: Option<Real>,
+    /// Half-width of the square patch of wall particles about `point` (m; default: covers the
+    /// bodies' projection with a margin of half its size).
+    #[serde(default)]
+    pub half_width: Option<Real>,
+}
+
+/// `[output]`.
+#[derive(Clone, Debug, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct OutputFile {
+    /// Interval of the energy history (s, default `end_time / 500`).
+    #[serde(default)]
+    pub energy_every: Option<Real>,
+}
+
+/// `[measures]`: which scenario measures to compute.
+#[derive(Clone, Debug, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct MeasuresFile {
+    /// Taylor-bar ratios of the named body against the named wall (index, default 0).
+    #[serde(default)]
+    pub taylor: Option<TaylorMeasureFile>,
+}
+
+/// Taylor-bar measure options.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TaylorMeasureFile {
+    /// Body to measure.
+    pub body: String,
+}

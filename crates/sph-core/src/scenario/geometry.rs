@@ -1,0 +1,163 @@
+//! Geometry generators: cylinder, sphere and box filled with a cubic lattice of spacing `dx`.
+//!
+//! The lattice is offset by half a spacing from the shape's reference point (points at
+//! `(i + 1/2) dx`), so a box whose sides are multiples of `dx` is filled exactly and a cylinder or
+//! sphere is symmetric about its axis or centre. Each particle stands for a cube of volume `dx^3`.
+//! An optional rotation turns the lattice about the shape's reference point (cylinder base centre,
+//! sphere centre, box centre).
+
+use crate::math::{Real, Vec3};
+use nalgebra::{Rotation3, Unit};
+
+/// A resolved shape in global coordinates (before the optional rotation).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Shape {
+    /// Cylinder from `base` along unit `axis`.
+    Cylinder {
+        /// Centre of the base face.
+        base: Vec3,
+        /// Unit axis.
+        axis: Vec3,
+        /// Radius (m).
+        radius: Real,
+        /// Length (m).
+        length: Real,
+    },
+    /// Sphere.
+    Sphere {
+        /// Centre.
+        center: Vec3,
+        /// Radius (m).
+        radius: Real,
+    },
+    /// Axis-aligned box.
+    Box {
+        /// Lower corner.
+        min: Vec3,
+        /// Upper corner.
+        max: Vec3,
+    },
+}
+
+impl Shape {
+    /// Geometric volume (m^3).
+    pub fn volume(&self) -> Real {
+        use std::f64::consts::PI;
+        match self {
+            Shape::Cylinder { radius, length, .. } => PI * radius * radius * length,
+            Shape::Sphere { radius, .. } => 4.0 / 3.0 * PI * radius.powi(3),
+            Shape::Box { min, max } => (max - min).iter().product(),
+        }
+    }
+
+    /// The point rotations turn about.
+    pub fn reference_point(&self) -> Vec3 {
+        match self {
+            Shape::Cylinder { base, .. } => *base,
+            Shape::Sphere { center, .. } => *center,
+            Shape::Box { min, max } => 0.5 * (min + max),
+        }
+    }
+
+    /// Lattice points filling the shape, rotated by `rotation` about the reference point.
+    pub fn lattice(&self, dx: Real, rotation: Option<&Rotation3<Real>>) -> Vec<Vec3> {
+        let pts = match self {
+            Shape::Cylinder { base, axis, radius, length } => {
+                let e3 = *axis;
+                let trial = if e3.x.abs() < 0.9 { Vec3::x() } else { Vec3::y() };
+                let e1 = (trial - e3 * trial.dot(&e3)).normalize();
+                let e2 = e3.cross(&e1);
+                let nr = (radius / dx).ceil() as i64 + 1;
+                let nz = ((length / dx).round() as i64).max(1);
+                let mut out = Vec::new();
+                for k in 0..nz {
+                    let c = (k as Real + 0.5) * dx;
+                    for i in -nr..nr {
+                        let a = (i as Real + 0.5) * dx;
+                        for j in -nr..nr {
+                            let b = (j as Real + 0.5) * dx;
+                            if a * a + b * b <= radius * radius {
+                                out.push(base + e1 * a + e2 * b + e3 * c);
+                            }
+                        }
+                    }
+                }
+                out
+            }
+            Shape::Sphere { center, radius } => {
+                let n = (radius / dx).ceil() as i64 + 1;
+                let mut out = Vec::new();
+                for i in -n..n {
+                    for j in -n..n {
+                        for k in -n..n {
+                            let p = Vec3::new(i as Real + 0.5, j as Real + 0.5, k as Real + 0.5) * dx;
+                            if p.norm_squared() <= radius * radius {
+                                out.push(center + p);
+                            }
+                        }
+                    }
+                }
+                out
+            }
+            Shape::Box { min, max } => {
+                let ext = max - min;
+                let n: Vec<i64> = ext.iter().map(|e| ((e / dx).round() as i64).max(1)).collect();
+                let mut out = Vec::with_capacity((n[0] * n[1] * n[2]) as usize);
+                for k in 0..n[2] {
+                    for j in 0..n[1] {
+                        for i in 0..n[0] {
+                            out.push(min + Vec3::new(i as Real + 0.5, j as Real + 0.5, k as Real + 0.5) * dx);
+                        }
+                    }
+                }
+                out
+            }
+        };
+        match rotation {
+            Some(r) => {
+                let o = self.reference_point();
+                pts.into_iter().map(|p| o + r * (p - o)).collect()
+            }
+            None => pts,
+        }
+    }
+}
+
+/// A rotation of `degrees` about `axis` (right-handed).
+pub fn rotation(axis: Vec3, degrees: Real) -> Rotation3<Real> {
+    Rotation3::from_axis_angle(&Unit::new_normalize(axis), degrees.to_radians())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn box_is_filled_exactly() {
+        let s = Shape::Box { min: Vec3::zeros(), max: Vec3::new(4.0, 2.0, 1.0) };
+        let p = s.lattice(0.5, None);
+        assert_eq!(p.len(), 8 * 4 * 2);
+        let vol = p.len() as Real * 0.125;
+        assert!((vol - s.volume()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn taylor_bar_has_about_4400_particles() {
+        let s = Shape::Cylinder { base: Vec3::zeros(), axis: Vec3::z(), radius: 3.8e-3, length: 25.46e-3 };
+        let n = s.lattice(0.64e-3, None).len();
+        let expected = s.volume() / 0.64e-3_f64.powi(3);
+        assert!((n as Real - expected).abs() / expected < 0.05, "{n} vs {expected}");
+    }
+
+    #[test]
+    fn rotation_keeps_distances_to_reference_point() {
+        let s = Shape::Cylinder { base: Vec3::new(1.0, 2.0, 3.0), axis: Vec3::z(), radius: 0.5, length: 2.0 };
+        let r = rotation(Vec3::new(1.0, 1.0, 0.0), 37.0);
+        let a = s.lattice(0.1, None);
+        let b = s.lattice(0.1, Some(&r));
+        for (p, q) in a.iter().zip(&b) {
+            let o = s.reference_point();
+            assert!(((p - o).norm() - (q - o).norm()).abs() < 1e-12);
+        }
+    }
+}

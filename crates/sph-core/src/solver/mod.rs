@@ -1,0 +1,653 @@
+//! The solver: state, the time step and the stages of the plan.
+//!
+//! **Integrator.** Kick-drift-kick leapfrog (velocity Verlet) with one evaluation of the rates per
+//! step, second order in time, the form of the paper's central-difference scheme:
+//! 1. `y^(n+1/2) = y^n + dt/2 f^n` for every evolved field `y` (velocity, energy, continuity
+//!    density, Benz `h`, deviatoric stress);
+//! 2. `x^(n+1) = x^n + dt v^(n+1/2)`;
+//! 3. the rates `f^(n+1)` are evaluated at `x^(n+1)` with the other fields predicted to
+//!    `y^(n+1/2) + dt/2 f^n`;
+//! 4. `y^(n+1) = y^(n+1/2) + dt/2 f^(n+1)`, then the radial return (paper Eqs. 3-4).
+//!
+//! Every particle writes only its own slot and every reduction runs in a fixed order, so the
+//! results are bit-identical whatever the number of threads.
+
+pub mod pass;
+
+use crate::boundary::{self, WallState};
+use crate::diagnostics::{relative_drift, taylor_extent, EnergyRecord, TaylorExtent};
+use crate::error::SimError;
+use crate::kernel::{CubicSpline, Kernel, KernelKind, WendlandC2};
+use crate::material::{Eos, StrengthModel, StrengthState};
+use crate::math::{jaumann_rate, Real, Sym3, Vec3};
+use crate::neighbors::{self, NeighbourList};
+use crate::particles::Particles;
+use crate::plan::Plan;
+use crate::scenario::{DensityKind, Scenario, SmoothingScheme, TimeStep};
+use pass::{force_pass, summation_density, PassInput, PassOut};
+use rayon::prelude::*;
+
+/// Cumulative accounts carried from step to step (J).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Accounts {
+    /// Plastic work (paper Eq. 4).
+    pub plastic_work: Real,
+    /// Viscous dissipation.
+    pub viscous_dissipation: Real,
+    /// Work done on the wall.
+    pub wall_work: Real,
+}
+
+/// A running simulation.
+pub struct Solver {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// Its plan.
+    pub plan: Plan,
+    /// Particle state.
+    pub particles: Particles,
+    walls: Vec<WallState>,
+    nl: NeighbourList,
+    x_build: Vec<Vec3>,
+    h_build: Vec<Real>,
+    skin: Real,
+    h0: Vec<Real>,
+    /// Per-body shear modulus (0 for a fluid) and material index.
+    body_shear: Vec<Real>,
+    // Rates of the real particles at the current state.
+    a: Vec<Vec3>,
+    drho: Vec<Real>,
+    de: Vec<Real>,
+    dh: Vec<Real>,
+    ds: Vec<Sym3>,
+    edot_eff: Vec<Real>,
+    divv: Vec<Real>,
+    pass_out: Vec<PassOut>,
+    viscous_power: Real,
+    wall_power: Real,
+    /// Simulated time (s).
+    pub time: Real,
+    /// Steps taken.
+    pub step: u64,
+    /// The last time step (s).
+    pub dt: Real,
+    /// The first time step (s).
+    pub dt_initial: Real,
+    /// Cumulative accounts.
+    pub accounts: Accounts,
+    /// Energy history.
+    pub history: Vec<EnergyRecord>,
+    next_record: Real,
+    /// Neighbour pairs evaluated in all passes.
+    pub pair_interactions: u64,
+    /// Neighbour-list rebuilds.
+    pub rebuilds: u64,
+    initial_taylor: Option<TaylorExtent>,
+}
+
+impl Solver {
+    /// Build the particles, walls and neighbour lists, and evaluate the initial rates.
+    pub fn new(scenario: Scenario) -> Solver {
+        let plan = Plan::new(&scenario);
+        let mut p = Particles { s: None, ..Default::default() };
+        let mut h0 = Vec::new();
+        for (b, body) in scenario.bodies.iter().enumerate() {
+            let rho0 = scenario.materials[body.material].rho0();
+            let pts = body.shape.lattice(body.spacing, body.rotation.as_ref());
+            let start = p.x.len();
+            let hb = scenario.smoothing.factor * body.spacing;
+            for x in pts {
+                p.x.push(x);
+                p.v.push(body.velocity);
+                p.m.push(rho0 * body.spacing.powi(3));
+                p.rho.push(rho0);
+                p.e.push(body.internal_energy);
+                p.h.push(hb);
+                p.body.push(b as u32);
+                h0.push(hb);
+            }
+            p.body_ranges.push(start..p.x.len());
+        }
+        let n = p.x.len();
+        p.n_real = n;
+        p.p = vec![0.0; n];
+        p.c = vec![0.0; n];
+        if plan.strength {
+            p.s = Some(vec![Sym3::ZERO; n]);
+            p.eps_p = Some(vec![0.0; n]);
+            p.sigma_eff = Some(vec![0.0; n]);
+        }
+        if plan.fields.temperature {
+            p.temperature = Some(vec![0.0; n]);
+        }
+        let walls: Vec<WallState> = scenario.walls.iter().map(|w| WallState::new(w.clone(), &p.x)).collect();
+        let body_shear = scenario
+            .bodies
+            .iter()
+            .map(|b| scenario.materials[b.material].strength.as_ref().map_or(0.0, |s| s.shear_modulus()))
+            .collect();
+        let support = scenario.kernel.support();
+        let h_min = h0.iter().cloned().fold(Real::INFINITY, Real::min);
+        let skin = scenario.skin_fraction * support * h_min;
+        let initial_taylor = scenario.measures.taylor_body.map(|b| {
+            let r = p.body_ranges[b].clone();
+            let w = &scenario.walls[0];
+            taylor_extent(&p.x[r.clone()], &p.m[r], &w.point, &w.normal, scenario.bodies[b].spacing)
+        });
+        let mut s = Solver {
+            plan,
+            particles: p,
+            walls,
+            nl: NeighbourList::default(),
+            x_build: Vec::new(),
+            h_build: Vec::new(),
+            skin,
+            h0,
+            body_shear,
+            a: vec![Vec3::zeros(); n],
+            drho: vec![0.0; n],
+            de: vec![0.0; n],
+            dh: vec![0.0; n],
+            ds: Vec::new(),
+            edot_eff: vec![0.0; n],
+            divv: vec![0.0; n],
+            pass_out: Vec::new(),
+            viscous_power: 0.0,
+            wall_power: 0.0,
+            time: 0.0,
+            step: 0,
+            dt: 0.0,
+            dt_initial: 0.0,
+            accounts: Accounts::default(),
+            history: Vec::new(),
+            next_record: 0.0,
+            pair_interactions: 0,
+            rebuilds: 0,
+            initial_taylor,
+            scenario,
+        };
+        if s.plan.strength {
+            s.ds = vec![Sym3::ZERO; n];
+        }
+        s.rebuild_neighbours();
+        s.evaluate();
+        s.record_energy();
+        s
+    }
+
+    /// Number of real particles.
+    pub fn n_particles(&self) -> usize {
+        self.particles.n_real
+    }
+
+    /// Repulsive wall particles, all walls together.
+    pub fn n_repulsive_particles(&self) -> usize {
+        self.walls.iter().map(|w| w.repulsive_points.len()).sum()
+    }
+
+    /// Current energy record.
+    pub fn energy(&self) -> EnergyRecord {
+        let p = &self.particles;
+        let n = p.n_real;
+        let kinetic: Real = (0..n).map(|i| 0.5 * p.m[i] * p.v[i].norm_squared()).sum();
+        let internal: Real = (0..n).map(|i| p.m[i] * p.e[i]).sum();
+        let a = &self.accounts;
+        EnergyRecord {
+            time: self.time,
+            step: self.step,
+            kinetic,
+            internal,
+            plastic_work: a.plastic_work,
+            viscous_dissipation: a.viscous_dissipation,
+            wall_work: a.wall_work,
+            total: kinetic + internal + a.wall_work,
+        }
+    }
+
+    /// Relative drift of the conserved total since the start.
+    pub fn energy_drift(&self) -> Real {
+        let first = self.history.first().map_or(0.0, |r| r.total);
+        relative_drift(first, self.energy().total)
+    }
+
+    /// Linear momentum of the real particles (kg m/s).
+    pub fn momentum(&self) -> Vec3 {
+        let p = &self.particles;
+        (0..p.n_real).fold(Vec3::zeros(), |acc, i| acc + p.v[i] * p.m[i])
+    }
+
+    /// Taylor-bar measures: `(L1/L0, R1/R0, extent)`, when the scenario asks for them.
+    pub fn taylor_ratios(&self) -> Option<(Real, Real, TaylorExtent)> {
+        let b = self.scenario.measures.taylor_body?;
+        let init = self.initial_taylor?;
+        let r = self.particles.body_ranges[b].clone();
+        let w = &self.scenario.walls[0];
+        let now = taylor_extent(&self.particles.x[r.clone()], &self.particles.m[r], &w.point, &w.normal, self.scenario.bodies[b].spacing);
+        Some((now.length / init.length, now.footprint_radius / init.footprint_radius, now))
+    }
+
+    fn record_energy(&mut self) {
+        let rec = self.energy();
+        self.history.push(rec);
+        self.next_record = self.time + self.scenario.energy_every;
+    }
+
+    /// Time step for the current state.
+    fn choose_dt(&self) -> Real {
+        match self.scenario.time_step {
+            TimeStep::Constant(dt) => dt,
+            TimeStep::Cfl(courant) => {
+                let p = &self.particles;
+                let mut dt = Real::INFINITY;
+                for (b, range) in p.body_ranges.iter().enumerate() {
+                    let g = self.body_shear[b];
+                    for i in range.clone() {
+                        let c = (p.c[i] * p.c[i] + 4.0 * g / (3.0 * p.rho[i])).sqrt();
+                        dt = dt.min(p.h[i] / (c + p.v[i].norm()));
+                    }
+                }
+                courant * dt
+            }
+        }
+    }
+
+    /// Advance one step. On error the state is that of the failed step.
+    pub fn step(&mut self) -> Result<(), SimError> {
+        let mut dt = self.choose_dt();
+        if self.step == 0 {
+            self.dt_initial = dt;
+        }
+        let remaining = self.scenario.end_time - self.time;
+        if remaining > 0.0 && dt > remaining {
+            dt = remaining;
+        }
+        self.dt = dt;
+        let half = 0.5 * dt;
+        let n = self.particles.n_real;
+        let cont = self.scenario.density == DensityKind::Continuity;
+        let benz = self.scenario.smoothing.scheme == SmoothingScheme::Benz;
+        let ml = self.scenario.smoothing.scheme == SmoothingScheme::MonaghanLattanzio;
+        let strength = self.plan.strength;
+        let old_power = (self.viscous_power, self.wall_power);
+
+        // Half kick, drift, predict.
+        let p = &mut self.particles;
+        let mut v_half = Vec::with_capacity(n);
+        let mut e_half = Vec::with_capacity(n);
+        let mut rho_half = Vec::with_capacity(n);
+        let mut h_half = Vec::with_capacity(n);
+        for i in 0..n {
+            let vh = p.v[i] + self.a[i] * half;
+            v_half.push(vh);
+            p.x[i] += vh * dt;
+            p.v[i] = vh + self.a[i] * half;
+            let eh = p.e[i] + self.de[i] * half;
+            e_half.push(eh);
+            p.e[i] = eh + self.de[i] * half;
+            let rh = if cont { p.rho[i] + self.drho[i] * half } else { p.rho[i] };
+            rho_half.push(rh);
+            if cont {
+                p.rho[i] = rh + self.drho[i] * half;
+            }
+            let hh = if benz { p.h[i] + self.dh[i] * half } else { p.h[i] };
+            h_half.push(hh);
+            if benz {
+                p.h[i] = hh + self.dh[i] * half;
+            }
+        }
+        let s_half: Vec<Sym3> = if strength {
+            let s = p.s.as_mut().expect("strength scene allocates S");
+            (0..n)
+                .map(|i| {
+                    let sh = s[i] + self.ds[i] * half;
+                    s[i] = sh + self.ds[i] * half;
+                    sh
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        if ml && cont {
+            self.update_h_ml();
+        }
+        self.clamp_h();
+
+        // Rates at the new positions.
+        self.evaluate();
+
+        // Final kick.
+        let p = &mut self.particles;
+        for i in 0..n {
+            p.v[i] = v_half[i] + self.a[i] * half;
+            p.e[i] = e_half[i] + self.de[i] * half;
+            if cont {
+                p.rho[i] = rho_half[i] + self.drho[i] * half;
+            }
+            if benz {
+                p.h[i] = h_half[i] + self.dh[i] * half;
+            }
+        }
+        if ml && cont {
+            self.update_h_ml();
+        }
+        self.clamp_h();
+        if strength {
+            let s = self.particles.s.as_mut().expect("strength scene allocates S");
+            for i in 0..n {
+                s[i] = s_half[i] + self.ds[i] * half;
+            }
+            self.radial_return(Some(&rho_half));
+        }
+
+        self.time += dt;
+        self.step += 1;
+        self.accounts.viscous_dissipation += half * (old_power.0 + self.viscous_power);
+        self.accounts.wall_work -= half * (old_power.1 + self.wall_power);
+        self.health_check()?;
+        if self.time + 1e-12 * dt >= self.next_record || self.time >= self.scenario.end_time {
+            self.record_energy();
+        }
+        Ok(())
+    }
+
+    /// Run until `end_time` (or `max_steps`), calling `progress` after every step; `progress`
+    /// returns `false` to stop early.
+    pub fn run(&mut self, mut progress: impl FnMut(&Solver) -> bool) -> Result<(), SimError> {
+        while !self.finished() {
+            self.step()?;
+            if !progress(self) {
+                break;
+            }
+        }
+        Ok(())
+    }
+
+    /// True once the end time or the step limit is reached.
+    pub fn finished(&self) -> bool {
+        self.time >= self.scenario.end_time * (1.0 - 1e-12) || self.scenario.max_steps.is_some_and(|m| self.step >= m)
+    }
+
+    fn update_h_ml(&mut self) {
+        let kappa = self.scenario.smoothing.factor;
+        let p = &mut self.particles;
+        for i in 0..p.n_real {
+            p.h[i] = kappa * (p.m[i] / p.rho[i]).cbrt();
+        }
+    }
+
+    fn clamp_h(&mut self) {
+        if self.scenario.smoothing.scheme == SmoothingScheme::Constant {
+            return;
+        }
+        let r = self.scenario.smoothing.max_ratio;
+        let p = &mut self.particles;
+        for i in 0..p.n_real {
+            p.h[i] = p.h[i].clamp(self.h0[i] / r, self.h0[i] * r);
+        }
+    }
+
+    /// Radial return; with the half-step densities it also commits the plastic strain and the
+    /// plastic work of paper Eqs. 3-4, without them it only projects a predicted deviator.
+    fn radial_return(&mut self, rho_half: Option<&[Real]>) {
+        let p = &mut self.particles;
+        let (Some(s), Some(eps), Some(seff)) = (p.s.as_mut(), p.eps_p.as_mut(), p.sigma_eff.as_mut()) else {
+            return;
+        };
+        let mut work = 0.0;
+        for (b, range) in p.body_ranges.iter().enumerate() {
+            let Some(model) = &self.scenario.materials[self.scenario.bodies[b].material].strength else { continue };
+            for i in range.clone() {
+                let temperature = model.temperature(p.e[i]).unwrap_or(0.0);
+                if let Some(t) = p.temperature.as_mut() {
+                    t[i] = temperature;
+                }
+                let state = StrengthState { plastic_strain: eps[i], strain_rate: self.edot_eff[i], temperature };
+                let (d_eps, _trial) = model.return_map(&mut s[i], &state);
+                if let Some(rho_half) = rho_half {
+                    let new = s[i].von_mises();
+                    work += 0.5 * (new + seff[i]) * d_eps * p.m[i] / rho_half[i];
+                    eps[i] += d_eps;
+                    seff[i] = new;
+                }
+            }
+        }
+        self.accounts.plastic_work += work;
+    }
+
+    fn reach(&self, i: usize) -> Real {
+        self.scenario.kernel.support() * self.particles.h[i] + self.skin
+    }
+
+    fn rebuild_neighbours(&mut self) {
+        let ghosts = if self.plan.ghosts {
+            boundary::select_ghosts(&self.walls, &self.particles, |i| self.reach(i))
+        } else {
+            Vec::new()
+        };
+        self.particles.set_ghosts(ghosts);
+        boundary::refresh_ghosts(&self.walls, &mut self.particles);
+        let p = &self.particles;
+        self.nl = neighbors::build(&p.x, &p.h, p.n_real, self.scenario.kernel.support(), self.skin);
+        self.x_build = p.x[..p.n_real].to_vec();
+        self.h_build = p.h[..p.n_real].to_vec();
+        self.rebuilds += 1;
+    }
+
+    fn neighbours_stale(&self) -> bool {
+        let p = &self.particles;
+        let mut dmax2: Real = 0.0;
+        let mut dhmax: Real = 0.0;
+        for i in 0..p.n_real {
+            dmax2 = dmax2.max((p.x[i] - self.x_build[i]).norm_squared());
+            dhmax = dhmax.max(p.h[i] - self.h_build[i]);
+        }
+        !(2.0 * dmax2.sqrt() + self.scenario.kernel.support() * dhmax <= self.skin)
+    }
+
+    /// Evaluate every rate at the current (predicted) state.
+    fn evaluate(&mut self) {
+        if self.neighbours_stale() {
+            self.rebuild_neighbours();
+        }
+        let ghosts = self.plan.ghosts;
+        if ghosts {
+            boundary::refresh_ghosts(&self.walls, &mut self.particles);
+        }
+        if self.scenario.density == DensityKind::Summation {
+            let p = &self.particles;
+            let rho = match self.scenario.kernel {
+                KernelKind::CubicSpline => summation_density::<CubicSpline>(&p.x, &p.m, &p.rho, &p.h, p.n_real, &self.nl),
+                KernelKind::WendlandC2 => summation_density::<WendlandC2>(&p.x, &p.m, &p.rho, &p.h, p.n_real, &self.nl),
+            };
+            self.particles.rho[..rho.len()].copy_from_slice(&rho);
+            if self.scenario.smoothing.scheme == SmoothingScheme::MonaghanLattanzio {
+                self.update_h_ml();
+                self.clamp_h();
+            }
+        }
+        self.eos();
+        if self.plan.strength {
+            // Keep the predicted deviator on the yield surface (no plastic strain is committed).
+            self.radial_return(None);
+        }
+        if ghosts {
+            boundary::refresh_ghosts(&self.walls, &mut self.particles);
+        }
+        self.force_pass();
+        self.finish_rates();
+    }
+
+    fn eos(&mut self) {
+        let p = &mut self.particles;
+        for (b, range) in p.body_ranges.iter().enumerate() {
+            let mat = &self.scenario.materials[self.scenario.bodies[b].material];
+            let r = range.clone();
+            mat.eos.eval_slice(&p.rho[r.clone()], &p.e[r.clone()], &mut p.p[r.clone()], &mut p.c[r]);
+        }
+    }
+
+    fn force_pass(&mut self) {
+        let p = &self.particles;
+        let n_all = p.len();
+        let p_rho2: Vec<Real> = (0..n_all).map(|i| p.p[i] / (p.rho[i] * p.rho[i])).collect();
+        let (sigma_rho2, s_all): (Vec<Sym3>, &[Sym3]) = match &p.s {
+            Some(s) => (
+                (0..n_all).map(|i| (s[i] - Sym3::isotropic(p.p[i])) * (1.0 / (p.rho[i] * p.rho[i]))).collect(),
+                s.as_slice(),
+            ),
+            None => (Vec::new(), &[]),
+        };
+        let q: Vec<Real> = match &self.scenario.heat {
+            Some(heat) => (0..n_all)
+                .map(|k| {
+                    let i = if k < p.n_real { k } else { p.ghost_of[k - p.n_real].0 as usize };
+                    let d = self.divv[i];
+                    if d < 0.0 {
+                        heat.g1 * p.h[i] * p.c[i] * d.abs() + heat.g2 * p.h[i] * p.h[i] * d * d
+                    } else {
+                        0.0
+                    }
+                })
+                .collect(),
+            None => Vec::new(),
+        };
+        let visc = self.scenario.viscosity.unwrap_or(crate::scenario::Viscosity { alpha: 0.0, beta: 0.0 });
+        let inp = PassInput {
+            x: &p.x,
+            v: &p.v,
+            m: &p.m,
+            rho: &p.rho,
+            h: &p.h,
+            c: &p.c,
+            p_rho2: &p_rho2,
+            sigma_rho2: &sigma_rho2,
+            s: s_all,
+            e: &p.e,
+            q: &q,
+            n_real: p.n_real,
+            alpha: visc.alpha,
+            beta: visc.beta,
+        };
+        let flags = (self.plan.strength, self.plan.viscosity, self.plan.heat);
+        match self.scenario.kernel {
+            KernelKind::CubicSpline => run_pass::<CubicSpline>(flags, &inp, &self.nl, &mut self.pass_out),
+            KernelKind::WendlandC2 => run_pass::<WendlandC2>(flags, &inp, &self.nl, &mut self.pass_out),
+        }
+    }
+
+    fn finish_rates(&mut self) {
+        let n = self.particles.n_real;
+        let (rep_a, _u) = if self.plan.repulsive {
+            boundary::repulsive_pass(&self.walls, &self.particles.x[..n])
+        } else {
+            (Vec::new(), 0.0)
+        };
+        let p = &self.particles;
+        let mut pairs: u64 = 0;
+        let mut visc_power = 0.0;
+        let mut wall_power = 0.0;
+        for i in 0..n {
+            let o = &self.pass_out[i];
+            pairs += o.pairs as u64;
+            let mut a = o.a;
+            if !rep_a.is_empty() {
+                a += rep_a[i];
+                wall_power += p.m[i] * p.v[i].dot(&rep_a[i]);
+            }
+            self.a[i] = a;
+            self.drho[i] = o.drho;
+            self.divv[i] = -o.drho / p.rho[i];
+            self.de[i] = o.de + o.heat;
+            visc_power += p.m[i] * o.de_visc;
+            wall_power += p.m[i] * o.wall_power;
+        }
+        if let Some(s) = &p.s {
+            let out = &self.pass_out;
+            let res: Vec<(Sym3, Real, Real)> = (0..n)
+                .into_par_iter()
+                .map(|i| {
+                    let g = self.body_shear[p.body[i] as usize];
+                    if g == 0.0 {
+                        return (Sym3::ZERO, 0.0, 0.0);
+                    }
+                    let l = &out[i].l;
+                    let edot = Sym3::sym_part(l);
+                    let dev = edot.deviator();
+                    (jaumann_rate(&s[i], l, g), (2.0 / 3.0 * dev.ddot(&dev)).sqrt(), s[i].ddot(&edot) / p.rho[i])
+                })
+                .collect();
+            for (i, (ds, rate, power)) in res.into_iter().enumerate() {
+                self.ds[i] = ds;
+                self.edot_eff[i] = rate;
+                self.de[i] += power;
+            }
+        }
+        if self.scenario.smoothing.scheme == SmoothingScheme::Benz {
+            for i in 0..n {
+                self.dh[i] = -p.h[i] / (3.0 * p.rho[i]) * self.drho[i];
+            }
+        }
+        self.pair_interactions += pairs;
+        self.viscous_power = visc_power;
+        self.wall_power = wall_power;
+    }
+
+    fn health_check(&self) -> Result<(), SimError> {
+        let p = &self.particles;
+        let fail = |i: usize, quantity: &str, value: Real, reason: &str| SimError {
+            step: self.step,
+            time: self.time,
+            particle: i,
+            body: self.scenario.bodies[p.body[i] as usize].name.clone(),
+            quantity: quantity.to_string(),
+            value,
+            reason: reason.to_string(),
+        };
+        for i in 0..p.n_real {
+            let x = &p.x[i];
+            if !(x.x.is_finite() && x.y.is_finite() && x.z.is_finite()) {
+                return Err(fail(i, "position", x.norm(), "not finite"));
+            }
+            if !p.v[i].norm().is_finite() {
+                return Err(fail(i, "velocity", p.v[i].norm(), "not finite"));
+            }
+            if !(p.rho[i].is_finite() && p.rho[i] > 0.0) {
+                return Err(fail(i, "density", p.rho[i], "must be finite and positive"));
+            }
+            if !p.e[i].is_finite() {
+                return Err(fail(i, "internal_energy", p.e[i], "not finite"));
+            }
+            if !(p.p[i].is_finite() && p.c[i].is_finite() && p.c[i] > 0.0) {
+                return Err(fail(i, "pressure/sound_speed", p.p[i], "not finite or non-positive sound speed"));
+            }
+            if !(p.h[i].is_finite() && p.h[i] > 0.0) {
+                return Err(fail(i, "smoothing_length", p.h[i], "must be finite and positive"));
+            }
+        }
+        if let Some(s) = &p.s {
+            for (i, si) in s[..p.n_real].iter().enumerate() {
+                if !si.is_finite() {
+                    return Err(fail(i, "deviatoric_stress", si.von_mises(), "not finite"));
+                }
+            }
+        }
+        if self.dt_initial > 0.0 && self.dt < 1e-6 * self.dt_initial && self.time < self.scenario.end_time * (1.0 - 1e-9) {
+            // Find the particle that sets the step.
+            return Err(fail(0, "time_step", self.dt, "collapsed below 1e-6 of the initial step"));
+        }
+        Ok(())
+    }
+}
+
+fn run_pass<K: Kernel>(flags: (bool, bool, bool), inp: &PassInput<'_>, nl: &NeighbourList, out: &mut Vec<PassOut>) {
+    match flags {
+        (true, true, true) => force_pass::<K, true, true, true>(inp, nl, out),
+        (true, true, false) => force_pass::<K, true, true, false>(inp, nl, out),
+        (true, false, true) => force_pass::<K, true, false, true>(inp, nl, out),
+        (true, false, false) => force_pass::<K, true, false, false>(inp, nl, out),
+        (false, true, true) => force_pass::<K, false, true, true>(inp, nl, out),
+        (false, true, false) => force_pass::<K, false, true, false>(inp, nl, out),
+        (false, false, true) => force_pass::<K, false, false, true>(inp, nl, out),
+        (false, false, false) => force_pass::<K, false, false, false>(inp, nl, out),
+    }
+}

@@ -1,0 +1,182 @@
+//! The fused neighbour pass: one loop over each real particle's neighbours evaluates, from the
+//! per-pair geometry computed once (`x_ij`, `r`, `h_ij`, `grad_i W_ij`), every term the plan
+//! enables. The loop is generic over the kernel and over which terms are fused (const generics),
+//! so the compiler emits one specialised loop per combination and there is no virtual call or
+//! run-time branch on the configuration per pair.
+//!
+//! Terms (paper Eqs. 1-2, Libersky et al. 1993; PHYSICS.md):
+//! - continuity: `drho_i/dt = sum_j m_j v_ij . grad_i W_ij` (Eq. 1a), also giving
+//!   `div v_i = -(1/rho_i) drho_i/dt` for the artificial heat and the Benz `h`;
+//! - momentum: `dv_i/dt = sum_j m_j (sigma_i/rho_i^2 + sigma_j/rho_j^2 - Pi_ij I) grad_i W_ij`
+//!   with `sigma = -p I + S` (Eq. 2a);
+//! - energy: `de_i/dt = 1/2 sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) v_ij . grad_i W_ij`
+//!   (Eq. 2b; the deviatoric power `(1/rho_i) S_i : edot_i` is added from `L_i` after the pass);
+//! - velocity gradient (strength only): `L_i = sum_j (m_j/rho_j) (v_j - v_i) (x) grad_i W_ij`;
+//! - Monaghan-Gingold viscosity (Monaghan & Gingold 1983), approaching pairs only:
+//!   `phi = h_ij v_ij . x_ij / (r^2 + 0.01 h_ij^2)`, `Pi = (-alpha c_ij phi + beta phi^2)/rho_ij`;
+//! - artificial heat (Monaghan 1995 as in Liu & Liu 2003):
+//!   `H_i = sum_j 2 m_j q_ij (e_i - e_j) x_ij . grad_i W_ij / (rho_ij (r^2 + 0.01 h_ij^2))`.
+
+use crate::kernel::Kernel;
+use crate::math::{Mat3, Real, Sym3, Vec3};
+use crate::neighbors::NeighbourList;
+use rayon::prelude::*;
+
+/// Read-only per-point inputs of the pass (ghost rows included).
+pub struct PassInput<'a> {
+    /// Positions.
+    pub x: &'a [Vec3],
+    /// Velocities.
+    pub v: &'a [Vec3],
+    /// Masses.
+    pub m: &'a [Real],
+    /// Densities.
+    pub rho: &'a [Real],
+    /// Smoothing lengths.
+    pub h: &'a [Real],
+    /// Sound speeds.
+    pub c: &'a [Real],
+    /// `p/rho^2`.
+    pub p_rho2: &'a [Real],
+    /// `(S - p I)/rho^2` (strength only, else empty).
+    pub sigma_rho2: &'a [Sym3],
+    /// Deviatoric stress (strength only, else empty).
+    pub s: &'a [Sym3],
+    /// Specific internal energy (heat only, else empty).
+    pub e: &'a [Real],
+    /// Artificial heat coefficient `q_i` (heat only, else empty).
+    pub q: &'a [Real],
+    /// Number of real rows; `j >= n_real` is a ghost.
+    pub n_real: usize,
+    /// Viscosity coefficients `(alpha, beta)`.
+    pub alpha: Real,
+    /// Quadratic viscosity coefficient.
+    pub beta: Real,
+}
+
+/// Per-particle results of the pass.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PassOut {
+    /// Acceleration (m/s^2).
+    pub a: Vec3,
+    /// Continuity rate (kg/m^3/s).
+    pub drho: Real,
+    /// Pressure + viscosity part of `de/dt` (W/kg).
+    pub de: Real,
+    /// Viscous heating part of `de/dt` (W/kg).
+    pub de_visc: Real,
+    /// Artificial heat `H_i` (W/kg).
+    pub heat: Real,
+    /// Velocity gradient (strength only).
+    pub l: Mat3,
+    /// The ghost neighbours' share of the power per unit mass `v_i . a_i + de_i/dt` (W/kg).
+    pub wall_power: Real,
+    /// Neighbour pairs inside the support.
+    pub pairs: u32,
+}
+
+/// Evaluate the pass for every real particle. `STRENGTH`, `VISC`, `HEAT` select the fused terms.
+pub fn force_pass<K: Kernel, const STRENGTH: bool, const VISC: bool, const HEAT: bool>(
+    inp: &PassInput<'_>,
+    nl: &NeighbourList,
+    out: &mut Vec<PassOut>,
+) {
+    (0..inp.n_real)
+        .into_par_iter()
+        .map(|i| pair_sum::<K, STRENGTH, VISC, HEAT>(inp, nl, i))
+        .collect_into_vec(out);
+}
+
+#[inline(always)]
+fn pair_sum<K: Kernel, const STRENGTH: bool, const VISC: bool, const HEAT: bool>(
+    inp: &PassInput<'_>,
+    nl: &NeighbourList,
+    i: usize,
+) -> PassOut {
+    let xi = inp.x[i];
+    let vi = inp.v[i];
+    let hi = inp.h[i];
+    let rhoi = inp.rho[i];
+    let ci = inp.c[i];
+    let pri = inp.p_rho2[i];
+    let sri = if STRENGTH { inp.sigma_rho2[i] } else { Sym3::ZERO };
+    let si = if STRENGTH { inp.s[i] } else { Sym3::ZERO };
+    let (ei, qi) = if HEAT { (inp.e[i], inp.q[i]) } else { (0.0, 0.0) };
+    let mut o = PassOut::default();
+    for &j in nl.row(i) {
+        let j = j as usize;
+        let dx = xi - inp.x[j];
+        let r2 = dx.norm_squared();
+        let hij = 0.5 * (hi + inp.h[j]);
+        let rc = K::SUPPORT * hij;
+        if r2 >= rc * rc || r2 == 0.0 {
+            continue;
+        }
+        o.pairs += 1;
+        let r = r2.sqrt();
+        let gw = dx * (K::dw_dr(r, hij) / r);
+        let dv = vi - inp.v[j];
+        let vdotg = dv.dot(&gw);
+        let mj = inp.m[j];
+        let rhoj = inp.rho[j];
+        let eta2 = 0.01 * hij * hij;
+        let mut pi_ij = 0.0;
+        if VISC {
+            let vx = dv.dot(&dx);
+            if vx < 0.0 {
+                let phi = hij * vx / (r2 + eta2);
+                pi_ij = (-inp.alpha * 0.5 * (ci + inp.c[j]) * phi + inp.beta * phi * phi) / (0.5 * (rhoi + rhoj));
+            }
+        }
+        let da = if STRENGTH {
+            (sri + inp.sigma_rho2[j]).mul_vec(&gw) * mj - gw * (mj * pi_ij)
+        } else {
+            gw * (-mj * (pri + inp.p_rho2[j] + pi_ij))
+        };
+        let de_pair = 0.5 * mj * (pri + inp.p_rho2[j] + pi_ij) * vdotg;
+        let mut de_wall = de_pair;
+        o.a += da;
+        o.drho += mj * vdotg;
+        o.de_visc += 0.5 * mj * pi_ij * vdotg;
+        if STRENGTH {
+            let w = mj / rhoj;
+            o.l -= (dv * w) * gw.transpose();
+            if j >= inp.n_real {
+                // The ghost's share of the deviatoric power (1/rho_i) S_i : edot_i.
+                de_wall -= w * dv.dot(&si.mul_vec(&gw)) / rhoi;
+            }
+        }
+        if HEAT {
+            let qij = 0.5 * (qi + inp.q[j]);
+            let rhoij = 0.5 * (rhoi + rhoj);
+            o.heat += 2.0 * mj * qij * (ei - inp.e[j]) * dx.dot(&gw) / (rhoij * (r2 + eta2));
+        }
+        o.de += de_pair;
+        if j >= inp.n_real {
+            o.wall_power += vi.dot(&da) + de_wall;
+        }
+    }
+    o
+}
+
+/// Shepard-normalised summation density (paper section 3.2, PHYSICS.md):
+/// `rho_i = sum_j m_j W_ij / sum_j (m_j/rho_j) W_ij`, self term included, `W_ij = W(r, h_ij)`.
+pub fn summation_density<K: Kernel>(x: &[Vec3], m: &[Real], rho: &[Real], h: &[Real], n_real: usize, nl: &NeighbourList) -> Vec<Real> {
+    (0..n_real)
+        .into_par_iter()
+        .map(|i| {
+            let w0 = K::w(0.0, h[i]);
+            let mut num = m[i] * w0;
+            let mut den = m[i] / rho[i] * w0;
+            for &j in nl.row(i) {
+                let j = j as usize;
+                let hij = 0.5 * (h[i] + h[j]);
+                let r = (x[i] - x[j]).norm();
+                let w = K::w(r, hij);
+                num += m[j] * w;
+                den += m[j] / rho[j] * w;
+            }
+            num / den
+        })
+        .collect()
+}
