@@ -102,39 +102,42 @@ impl Locator {
         best.map(|o| self.line_of(o))
     }
 
-    /// The dotted path of the deepest key whose value contains `offset`.
+    /// The dotted path of the deepest key whose key or value contains `offset`.
     pub fn path_at(&self, offset: usize) -> Option<KeyPath> {
         let doc = self.doc.as_ref()?;
-        let mut path = KeyPath::root();
-        let mut cur: &dyn TableLike = doc.as_table();
-        'outer: loop {
-            for (k, child) in cur.iter() {
-                if let Some(aot) = child.as_array_of_tables() {
-                    for (i, t) in aot.iter().enumerate() {
-                        if t.span().is_some_and(|s| s.contains(&offset)) {
-                            path = path.key(k).index(i);
-                            cur = t;
-                            continue 'outer;
-                        }
-                    }
-                    continue;
-                }
-                let key_span = cur.key(k).and_then(|key| key.span());
-                let val_span = child.span();
-                let hit = val_span.as_ref().is_some_and(|s| s.contains(&offset))
-                    || key_span.as_ref().is_some_and(|s| s.contains(&offset));
-                if hit {
-                    path = path.key(k);
-                    if let Some(t) = child.as_table_like() {
-                        cur = t;
-                        continue 'outer;
-                    }
-                    return Some(path);
+        find_in(doc.as_table(), offset).map(KeyPath)
+    }
+}
+
+fn find_in(table: &dyn TableLike, offset: usize) -> Option<Vec<Seg>> {
+    for (k, child) in table.iter() {
+        let here = |rest: Vec<Seg>| {
+            let mut v = vec![Seg::Key(k.to_string())];
+            v.extend(rest);
+            Some(v)
+        };
+        if let Some(aot) = child.as_array_of_tables() {
+            for (i, t) in aot.iter().enumerate() {
+                if let Some(p) = find_in(t, offset) {
+                    let mut v = vec![Seg::Index(i)];
+                    v.extend(p);
+                    return here(v);
                 }
             }
-            return if path.0.is_empty() { None } else { Some(path) };
+            continue;
+        }
+        if let Some(t) = child.as_table_like() {
+            if let Some(p) = find_in(t, offset) {
+                return here(p);
+            }
+        }
+        let key_hit = table.key(k).and_then(|key| key.span()).is_some_and(|s| s.contains(&offset));
+        let val_hit = child.span().is_some_and(|s| s.contains(&offset));
+        if key_hit || val_hit {
+            return here(Vec::new());
         }
     }
+    None
 }
 
 #[cfg(test)]
