@@ -88,6 +88,8 @@ pub struct Plan {
     pub viscosity: bool,
     /// Artificial heat on.
     pub heat: bool,
+    /// Balsara shear limiter on the viscosity.
+    pub balsara: bool,
     /// Mirror ghosts on.
     pub ghosts: bool,
     /// Repulsive wall particles on.
@@ -144,6 +146,7 @@ impl Plan {
             strength,
             viscosity: sc.viscosity.is_some(),
             heat: sc.heat.is_some(),
+            balsara: sc.viscosity.is_some_and(|v| v.balsara),
             ghosts,
             repulsive,
             density: sc.density,
@@ -180,6 +183,9 @@ impl Plan {
         }
         if self.viscosity {
             t.push(("Monaghan-Gingold viscosity Pi_ij", "Monaghan & Gingold 1983"));
+            if self.balsara {
+                t.push(("Balsara shear limiter on Pi_ij", "Balsara 1995"));
+            }
         }
         if self.heat {
             t.push(("artificial heat H_i", "Monaghan 1995; paper Eq. 2b"));

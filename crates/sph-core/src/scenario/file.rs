@@ -116,6 +116,9 @@ pub struct ViscosityFile {
     pub alpha: Real,
     /// Quadratic (von Neumann-Richtmyer) coefficient.
     pub beta: Real,
+    /// Balsara (1995) shear limiter (default false).
+    #[serde(default)]
+    pub balsara: Option<bool>,
 }
 
 /// `[sph.time_step]`.

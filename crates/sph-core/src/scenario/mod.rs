@@ -36,6 +36,8 @@ pub struct Viscosity {
     pub alpha: Real,
     /// Quadratic coefficient.
     pub beta: Real,
+    /// Balsara (1995) shear limiter.
+    pub balsara: bool,
 }
 
 /// Artificial heat coefficients.

@@ -165,12 +165,12 @@ impl Ctx<'_> {
             }
         };
         let viscosity = match &raw.sph.viscosity {
-            None => Some(Viscosity { alpha: 1.0, beta: 1.0 }),
+            None => Some(Viscosity { alpha: 1.0, beta: 1.0, balsara: false }),
             Some(v) => {
                 let p = sph.key("viscosity");
                 let alpha = self.non_negative(&p.key("alpha"), v.alpha, "alpha")?;
                 let beta = self.non_negative(&p.key("beta"), v.beta, "beta")?;
-                (alpha > 0.0 || beta > 0.0).then_some(Viscosity { alpha, beta })
+                (alpha > 0.0 || beta > 0.0).then_some(Viscosity { alpha, beta, balsara: v.balsara.unwrap_or(false) })
             }
         };
         let time_step = match &raw.sph.time_step {

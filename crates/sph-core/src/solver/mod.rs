@@ -62,6 +62,8 @@ pub struct Solver {
     ds: Vec<Sym3>,
     edot_eff: Vec<Real>,
     divv: Vec<Real>,
+    /// Balsara factor of each real particle, from the previous evaluation.
+    balsara: Vec<Real>,
     pass_out: Vec<PassOut>,
     viscous_power: Real,
     wall_power: Real,
@@ -151,6 +153,7 @@ impl Solver {
             ds: Vec::new(),
             edot_eff: vec![0.0; n],
             divv: vec![0.0; n],
+            balsara: vec![1.0; n],
             pass_out: Vec::new(),
             viscous_power: 0.0,
             wall_power: 0.0,
@@ -511,7 +514,14 @@ impl Solver {
                 .collect(),
             None => Vec::new(),
         };
-        let visc = self.scenario.viscosity.unwrap_or(crate::scenario::Viscosity { alpha: 0.0, beta: 0.0 });
+        let balsara: Vec<Real> = if self.plan.balsara {
+            (0..n_all)
+                .map(|k| self.balsara[if k < p.n_real { k } else { p.ghost_of[k - p.n_real].0 as usize }])
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let visc = self.scenario.viscosity.unwrap_or(crate::scenario::Viscosity { alpha: 0.0, beta: 0.0, balsara: false });
         let inp = PassInput {
             x: &p.x,
             v: &p.v,
@@ -524,11 +534,12 @@ impl Solver {
             s: s_all,
             e: &p.e,
             q: &q,
+            balsara: &balsara,
             n_real: p.n_real,
             alpha: visc.alpha,
             beta: visc.beta,
         };
-        let flags = (self.plan.strength, self.plan.viscosity, self.plan.heat);
+        let flags = (self.plan.strength, self.plan.viscosity, self.plan.heat, self.plan.balsara);
         match self.scenario.kernel {
             KernelKind::CubicSpline => run_pass::<CubicSpline>(flags, &inp, &self.nl, &mut self.pass_out),
             KernelKind::WendlandC2 => run_pass::<WendlandC2>(flags, &inp, &self.nl, &mut self.pass_out),
@@ -580,6 +591,15 @@ impl Solver {
                 self.ds[i] = ds;
                 self.edot_eff[i] = rate;
                 self.de[i] += power;
+            }
+        }
+        if self.plan.balsara {
+            // Balsara (1995): f = |div v| / (|div v| + |curl v| + 1e-4 c/h), lagged by one step.
+            for i in 0..n {
+                let l = &self.pass_out[i].l;
+                let div = l.trace().abs();
+                let curl = Vec3::new(l[(2, 1)] - l[(1, 2)], l[(0, 2)] - l[(2, 0)], l[(1, 0)] - l[(0, 1)]).norm();
+                self.balsara[i] = div / (div + curl + 1e-4 * p.c[i] / p.h[i]);
             }
         }
         if self.scenario.smoothing.scheme == SmoothingScheme::Benz {
@@ -639,15 +659,19 @@ impl Solver {
     }
 }
 
-fn run_pass<K: Kernel>(flags: (bool, bool, bool), inp: &PassInput<'_>, nl: &NeighbourList, out: &mut Vec<PassOut>) {
-    match flags {
-        (true, true, true) => force_pass::<K, true, true, true>(inp, nl, out),
-        (true, true, false) => force_pass::<K, true, true, false>(inp, nl, out),
-        (true, false, true) => force_pass::<K, true, false, true>(inp, nl, out),
-        (true, false, false) => force_pass::<K, true, false, false>(inp, nl, out),
-        (false, true, true) => force_pass::<K, false, true, true>(inp, nl, out),
-        (false, true, false) => force_pass::<K, false, true, false>(inp, nl, out),
-        (false, false, true) => force_pass::<K, false, false, true>(inp, nl, out),
-        (false, false, false) => force_pass::<K, false, false, false>(inp, nl, out),
+/// Pick the monomorphised pass for the plan's flags `(strength, viscosity, heat, balsara)`.
+fn run_pass<K: Kernel>(flags: (bool, bool, bool, bool), inp: &PassInput<'_>, nl: &NeighbourList, out: &mut Vec<PassOut>) {
+    macro_rules! pick {
+        ($($s:literal $v:literal $h:literal $b:literal),*) => {
+            match flags {
+                $(($s, $v, $h, $b) => force_pass::<K, $s, $v, $h, { $s || $b }, $b>(inp, nl, out),)*
+            }
+        };
     }
+    pick!(
+        true true true true, true true true false, true true false true, true true false false,
+        true false true true, true false true false, true false false true, true false false false,
+        false true true true, false true true false, false true false true, false true false false,
+        false false true true, false false true false, false false false true, false false false false
+    )
 }

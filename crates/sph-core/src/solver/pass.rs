@@ -46,6 +46,8 @@ pub struct PassInput<'a> {
     pub e: &'a [Real],
     /// Artificial heat coefficient `q_i` (heat only, else empty).
     pub q: &'a [Real],
+    /// Balsara (1995) shear-limiter factor `f_i` (Balsara only, else empty).
+    pub balsara: &'a [Real],
     /// Number of real rows; `j >= n_real` is a ghost.
     pub n_real: usize,
     /// Viscosity coefficients `(alpha, beta)`.
@@ -67,7 +69,7 @@ pub struct PassOut {
     pub de_visc: Real,
     /// Artificial heat `H_i` (W/kg).
     pub heat: Real,
-    /// Velocity gradient (strength only).
+    /// Velocity gradient (strength or Balsara only).
     pub l: Mat3,
     /// The ghost neighbours' share of the power per unit mass `v_i . a_i + de_i/dt` (W/kg).
     pub wall_power: Real,
@@ -75,20 +77,22 @@ pub struct PassOut {
     pub pairs: u32,
 }
 
-/// Evaluate the pass for every real particle. `STRENGTH`, `VISC`, `HEAT` select the fused terms.
-pub fn force_pass<K: Kernel, const STRENGTH: bool, const VISC: bool, const HEAT: bool>(
+/// Evaluate the pass for every real particle. `STRENGTH`, `VISC`, `HEAT` select the fused terms;
+/// `GRADV` computes the velocity gradient (always with strength, and for the Balsara switch);
+/// `BALSARA` scales `Pi_ij` by `(f_i + f_j)/2`.
+pub fn force_pass<K: Kernel, const STRENGTH: bool, const VISC: bool, const HEAT: bool, const GRADV: bool, const BALSARA: bool>(
     inp: &PassInput<'_>,
     nl: &NeighbourList,
     out: &mut Vec<PassOut>,
 ) {
     (0..inp.n_real)
         .into_par_iter()
-        .map(|i| pair_sum::<K, STRENGTH, VISC, HEAT>(inp, nl, i))
+        .map(|i| pair_sum::<K, STRENGTH, VISC, HEAT, GRADV, BALSARA>(inp, nl, i))
         .collect_into_vec(out);
 }
 
 #[inline(always)]
-fn pair_sum<K: Kernel, const STRENGTH: bool, const VISC: bool, const HEAT: bool>(
+fn pair_sum<K: Kernel, const STRENGTH: bool, const VISC: bool, const HEAT: bool, const GRADV: bool, const BALSARA: bool>(
     inp: &PassInput<'_>,
     nl: &NeighbourList,
     i: usize,
@@ -126,6 +130,9 @@ fn pair_sum<K: Kernel, const STRENGTH: bool, const VISC: bool, const HEAT: bool>
             if vx < 0.0 {
                 let phi = hij * vx / (r2 + eta2);
                 pi_ij = (-inp.alpha * 0.5 * (ci + inp.c[j]) * phi + inp.beta * phi * phi) / (0.5 * (rhoi + rhoj));
+                if BALSARA {
+                    pi_ij *= 0.5 * (inp.balsara[i] + inp.balsara[j]);
+                }
             }
         }
         let da = if STRENGTH {
@@ -138,10 +145,10 @@ fn pair_sum<K: Kernel, const STRENGTH: bool, const VISC: bool, const HEAT: bool>
         o.a += da;
         o.drho += mj * vdotg;
         o.de_visc += 0.5 * mj * pi_ij * vdotg;
-        if STRENGTH {
+        if GRADV {
             let w = mj / rhoj;
             o.l -= (dv * w) * gw.transpose();
-            if j >= inp.n_real {
+            if STRENGTH && j >= inp.n_real {
                 // The ghost's share of the deviatoric power (1/rho_i) S_i : edot_i.
                 de_wall -= w * dv.dot(&si.mul_vec(&gw)) / rhoi;
             }
