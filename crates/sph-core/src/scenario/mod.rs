@@ -11,7 +11,7 @@ mod resolve;
 
 pub use file::{DensityKind, SmoothingScheme};
 pub use geometry::Shape;
-pub use resolve::{parse_scenario, parse_scenario_file};
+pub use resolve::{parse_scenario, parse_scenario_file, parse_scenario_without_bodies};
 
 use crate::kernel::KernelKind;
 use crate::material::Material;
@@ -75,6 +75,67 @@ pub struct Body {
     pub internal_energy: Real,
     /// Rotation about the shape's reference point.
     pub rotation: Option<Rotation3<Real>>,
+    /// Particles given one by one instead of a lattice (built from arrays, e.g. from Python).
+    pub custom: Option<CustomParticles>,
+}
+
+/// Particles given explicitly: positions, velocities and volumes (mass = `rho0 * volume`,
+/// `h0 = factor * volume^(1/3)`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct CustomParticles {
+    /// Positions (m).
+    pub x: Vec<Vec3>,
+    /// Velocities (m/s).
+    pub v: Vec<Vec3>,
+    /// Volumes (m^3).
+    pub volume: Vec<Real>,
+}
+
+impl Scenario {
+    /// Add a body made of explicit particles (custom geometry). Checks the material name, the
+    /// array lengths and that every value is finite and every volume positive.
+    pub fn add_custom_body(&mut self, name: &str, material: &str, custom: CustomParticles) -> Result<(), crate::ConfigError> {
+        let err = |message: String| crate::ConfigError { file: self.file.clone(), line: None, key: Some(format!("body `{name}`")), message };
+        if self.bodies.iter().any(|b| b.name == name) {
+            return Err(err(format!("body `{name}` is defined twice")));
+        }
+        let Some(mat) = self.materials.iter().position(|m| m.name == material) else {
+            return Err(err(format!("no material named `{material}`")));
+        };
+        let n = custom.x.len();
+        if n == 0 {
+            return Err(err("a custom body needs at least one particle".into()));
+        }
+        if custom.v.len() != n || custom.volume.len() != n {
+            return Err(err(format!(
+                "positions, velocities and volumes must have the same length ({n}, {}, {})",
+                custom.v.len(),
+                custom.volume.len()
+            )));
+        }
+        for k in 0..n {
+            if !(custom.x[k].iter().all(|c| c.is_finite()) && custom.v[k].iter().all(|c| c.is_finite())) {
+                return Err(err(format!("particle {k}: position and velocity must be finite")));
+            }
+            if !(custom.volume[k].is_finite() && custom.volume[k] > 0.0) {
+                return Err(err(format!("particle {k}: volume must be positive, got {}", custom.volume[k])));
+            }
+        }
+        let spacing = (custom.volume.iter().sum::<Real>() / n as Real).cbrt();
+        let lo = custom.x.iter().fold(Vec3::repeat(Real::INFINITY), |a, p| a.inf(p));
+        let hi = custom.x.iter().fold(Vec3::repeat(Real::NEG_INFINITY), |a, p| a.sup(p));
+        self.bodies.push(Body {
+            name: name.to_string(),
+            material: mat,
+            shape: Shape::Box { min: lo, max: hi + Vec3::repeat(spacing) },
+            spacing,
+            velocity: Vec3::zeros(),
+            internal_energy: 0.0,
+            rotation: None,
+            custom: Some(custom),
+        });
+        Ok(())
+    }
 }
 
 /// Monaghan repulsive wall particles.

@@ -29,7 +29,17 @@ pub fn parse_scenario_file(path: &std::path::Path) -> Result<Scenario, ConfigErr
 
 /// Resolve a scenario from its TOML text; `file` names it in error messages.
 pub fn parse_scenario(text: &str, file: &str) -> Result<Scenario, ConfigError> {
-    let ctx = Ctx { file: file.to_string(), loc: Locator::new(text), text };
+    parse(text, file, true)
+}
+
+/// Like [`parse_scenario`], but a scenario without `[[body]]` is accepted: its bodies are added
+/// afterwards with [`Scenario::add_custom_body`].
+pub fn parse_scenario_without_bodies(text: &str, file: &str) -> Result<Scenario, ConfigError> {
+    parse(text, file, false)
+}
+
+fn parse(text: &str, file: &str, require_bodies: bool) -> Result<Scenario, ConfigError> {
+    let ctx = Ctx { file: file.to_string(), loc: Locator::new(text), text, require_bodies };
     let raw: ScenarioFile = toml::from_str(text).map_err(|e| ctx.from_toml(&e))?;
     ctx.resolve(raw)
 }
@@ -38,6 +48,7 @@ struct Ctx<'a> {
     file: String,
     loc: Locator,
     text: &'a str,
+    require_bodies: bool,
 }
 
 type R<T> = Result<T, ConfigError>;
@@ -221,7 +232,7 @@ impl Ctx<'_> {
         }
 
         // Bodies.
-        if raw.body.is_empty() {
+        if raw.body.is_empty() && self.require_bodies {
             return Err(self.err(&root, "the scenario defines no [[body]]"));
         }
         let max_particles = raw.sph.max_particles.unwrap_or(DEFAULT_MAX_PARTICLES);
@@ -279,6 +290,7 @@ impl Ctx<'_> {
                 velocity,
                 internal_energy,
                 rotation: rot,
+                custom: None,
             });
         }
 

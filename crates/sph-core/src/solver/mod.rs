@@ -95,18 +95,30 @@ impl Solver {
         let mut h0 = Vec::new();
         for (b, body) in scenario.bodies.iter().enumerate() {
             let rho0 = scenario.materials[body.material].rho0();
-            let pts = body.shape.lattice(body.spacing, body.rotation.as_ref());
             let start = p.x.len();
-            let hb = scenario.smoothing.factor * body.spacing;
-            for x in pts {
+            let factor = scenario.smoothing.factor;
+            let mut push = |x: Vec3, v: Vec3, volume: Real| {
+                let hb = factor * volume.cbrt();
                 p.x.push(x);
-                p.v.push(body.velocity);
-                p.m.push(rho0 * body.spacing.powi(3));
+                p.v.push(v);
+                p.m.push(rho0 * volume);
                 p.rho.push(rho0);
                 p.e.push(body.internal_energy);
                 p.h.push(hb);
                 p.body.push(b as u32);
                 h0.push(hb);
+            };
+            match &body.custom {
+                Some(c) => {
+                    for k in 0..c.x.len() {
+                        push(c.x[k], c.v[k], c.volume[k]);
+                    }
+                }
+                None => {
+                    for x in body.shape.lattice(body.spacing, body.rotation.as_ref()) {
+                        push(x, body.velocity, body.spacing.powi(3));
+                    }
+                }
             }
             p.body_ranges.push(start..p.x.len());
         }
