@@ -6,7 +6,7 @@
 
 use super::file::*;
 use super::geometry::{rotation, Shape};
-use super::locate::{KeyPath, Locator};
+use super::locate::{KeyPath, Locator, Seg};
 use super::*;
 use crate::error::ConfigError;
 use crate::material::eos::{EosModel, IdealGas, MieGruneisen, Tillotson};
@@ -78,8 +78,9 @@ impl Ctx<'_> {
                 }
             }
             key = Some(match key {
-                Some(k) if !k.0.is_empty() => k.key(&unknown),
-                _ => KeyPath::root().key(&unknown),
+                Some(k) if k.0.last() == Some(&Seg::Key(unknown.clone())) => k,
+                Some(k) => k.key(&unknown),
+                None => KeyPath::root().key(&unknown),
             });
             let expected = expected_names(&message);
             if let Some(best) = closest(&unknown, &expected) {
@@ -87,6 +88,7 @@ impl Ctx<'_> {
             }
         } else if let Some(missing) = between(&message, "missing field `", "`") {
             key = Some(match key {
+                Some(k) if k.0.last() == Some(&Seg::Key(missing.clone())) => k,
                 Some(k) => k.key(&missing),
                 None => KeyPath::root().key(&missing),
             });

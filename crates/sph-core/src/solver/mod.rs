@@ -518,7 +518,7 @@ impl Solver {
                     let i = if k < p.n_real { k } else { p.ghost_of[k - p.n_real].0 as usize };
                     let d = self.divv[i];
                     if d < 0.0 {
-                        heat.g1 * p.h[i] * p.c[i] * d.abs() + heat.g2 * p.h[i] * p.h[i] * d * d
+                        heat.g1 * p.h[i] * p.c[i] + heat.g2 * p.h[i] * p.h[i] * d.abs()
                     } else {
                         0.0
                     }

@@ -15,7 +15,11 @@
 //! - Monaghan-Gingold viscosity (Monaghan & Gingold 1983), approaching pairs only:
 //!   `phi = h_ij v_ij . x_ij / (r^2 + 0.01 h_ij^2)`, `Pi = (-alpha c_ij phi + beta phi^2)/rho_ij`;
 //! - artificial heat (Monaghan 1995 as in Liu & Liu 2003):
-//!   `H_i = sum_j 2 m_j q_ij (e_i - e_j) x_ij . grad_i W_ij / (rho_ij (r^2 + 0.01 h_ij^2))`.
+//!   `H_i = sum_j 2 m_j q_ij (e_i - e_j) x_ij . grad_i W_ij / (rho_ij (r^2 + 0.01 h_ij^2))`, with
+//!   the diffusivity `q_i = g1 h_i c_i + g2 h_i^2 |div v_i|` in compression (`div v_i < 0`), else 0.
+//!   This is the dimensionally consistent reading (q in m^2/s makes `H` a rate of specific energy);
+//!   the form `g1 h c |div v| + g2 h^2 (div v)^2` of PHYSICS.md has the units of a viscous pressure
+//!   over density and, taken as a diffusivity, is unstable by orders of magnitude.
 
 use crate::kernel::Kernel;
 use crate::math::{Mat3, Real, Sym3, Vec3};

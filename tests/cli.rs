@@ -1,0 +1,153 @@
+//! The `sph` command: exit codes, messages, outputs and the no-overwrite rule.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn sph() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_sph"))
+}
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("sph-cli-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+const SMALL: &str = r#"
+name = "small"
+end_time = 1e-6
+[[material]]
+name = "iron"
+eos = { type = "mie_gruneisen", rho0 = 7890.0, c0 = 3630.0, s = 1.8, gamma0 = 1.81 }
+strength = { type = "elastic_perfectly_plastic", shear_modulus = 80e9, yield_stress = 500e6 }
+[[body]]
+name = "bar"
+material = "iron"
+shape = { type = "cylinder", base = [0.0, 0.0, 0.0], axis = [0.0, 0.0, 1.0], radius = 1e-3, length = 3e-3 }
+spacing = 0.5e-3
+velocity = [0.0, 0.0, -200.0]
+[[wall]]
+type = "rigid_plane"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+[measures]
+taylor = { body = "bar" }
+"#;
+
+#[test]
+fn run_writes_summary_energy_and_particles() {
+    let d = tmp("run");
+    let f = d.join("small.toml");
+    std::fs::write(&f, SMALL).unwrap();
+    let out = d.join("out");
+    let st = sph().args(["run", f.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"]).output().unwrap();
+    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+    assert!(st.stderr.is_empty(), "--quiet printed: {}", String::from_utf8_lossy(&st.stderr));
+    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    for key in ["scenario", "particles", "steps", "end_time", "wall_seconds", "pair_interactions", "threads", "energy", "measures"] {
+        assert!(s.get(key).is_some(), "summary.json lacks {key}");
+    }
+    for key in ["initial", "final", "relative_drift"] {
+        assert!(s["energy"][key].is_number(), "energy.{key}");
+    }
+    assert_eq!(s["scenario"], "small");
+    assert!((s["end_time"].as_f64().unwrap() - 1e-6).abs() < 1e-15);
+    assert!(s["pair_interactions"].as_u64().unwrap() > 0);
+    assert!(s["measures"]["length_ratio"].as_f64().unwrap() < 1.0);
+    let n = s["particles"].as_u64().unwrap() as usize;
+    let particles = std::fs::read_to_string(out.join("particles.csv")).unwrap();
+    assert_eq!(particles.lines().count(), n + 1);
+    let energy = std::fs::read_to_string(out.join("energy.csv")).unwrap();
+    assert!(energy.starts_with("time_s,step,kinetic_J"));
+    assert!(energy.lines().count() > 10);
+}
+
+#[test]
+fn existing_results_are_not_overwritten_without_force() {
+    let d = tmp("force");
+    let f = d.join("small.toml");
+    std::fs::write(&f, SMALL).unwrap();
+    let out = d.join("out");
+    let run = |force: bool| {
+        let mut c = sph();
+        c.args(["run", f.to_str().unwrap(), "--out", out.to_str().unwrap(), "-q"]);
+        if force {
+            c.arg("--force");
+        }
+        c.output().unwrap()
+    };
+    assert!(run(false).status.success());
+    std::fs::write(out.join("summary.json"), "user data").unwrap();
+    let second = run(false);
+    assert_eq!(second.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&second.stderr).contains("--force"));
+    assert_eq!(std::fs::read_to_string(out.join("summary.json")).unwrap(), "user data");
+    assert!(run(true).status.success());
+    assert_ne!(std::fs::read_to_string(out.join("summary.json")).unwrap(), "user data");
+}
+
+#[test]
+fn bad_input_exits_2_naming_file_line_and_key() {
+    let d = tmp("bad");
+    let f = d.join("bad.toml");
+    std::fs::write(&f, SMALL.replace("yield_stress", "yeild_stress")).unwrap();
+    for cmd in ["check", "plan", "run"] {
+        let st = sph().args([cmd, f.to_str().unwrap()]).output().unwrap();
+        assert_eq!(st.status.code(), Some(2), "{cmd}");
+        let err = String::from_utf8_lossy(&st.stderr);
+        let line = SMALL.lines().position(|l| l.contains("yield_stress")).unwrap() + 1;
+        assert!(err.contains(&format!("bad.toml:{line}:")), "{cmd}: {err}");
+        assert!(err.contains("yeild_stress") && err.contains("did you mean `yield_stress`"), "{cmd}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+    let st = sph().args(["check", d.join("missing.toml").to_str().unwrap()]).output().unwrap();
+    assert_eq!(st.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&st.stderr).contains("missing.toml"));
+}
+
+#[test]
+fn check_and_plan_describe_the_scene() {
+    let f = repo().join("scenarios/taylor/case07_iron.toml");
+    let st = sph().args(["check", f.to_str().unwrap()]).output().unwrap();
+    assert!(st.status.success());
+    assert!(String::from_utf8_lossy(&st.stdout).contains("ok"));
+    let st = sph().args(["plan", f.to_str().unwrap()]).output().unwrap();
+    let plan = String::from_utf8_lossy(&st.stdout);
+    for word in ["cubic_spline", "stress_rate", "radial_return", "ghosts", "repulsive_wall", "Eq. 2a", "Balsara"] {
+        assert!(plan.contains(word), "plan lacks {word}:\n{plan}");
+    }
+    let d = tmp("plan");
+    let fluid = SMALL
+        .replace("strength = { type = \"elastic_perfectly_plastic\", shear_modulus = 80e9, yield_stress = 500e6 }\n", "")
+        .replace("[measures]\ntaylor = { body = \"bar\" }\n", "");
+    let fluid = fluid[..fluid.find("[[wall]]").unwrap()].to_string();
+    std::fs::write(d.join("fluid.toml"), fluid).unwrap();
+    let st = sph().args(["plan", d.join("fluid.toml").to_str().unwrap()]).output().unwrap();
+    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+    let plan = String::from_utf8_lossy(&st.stdout);
+    for word in ["stress_rate", "radial_return", "ghosts", "repulsive_wall", "deviatoric_stress"] {
+        assert!(!plan.contains(word), "a fluid without a wall should not have {word}:\n{plan}");
+    }
+}
+
+#[test]
+fn every_shipped_scenario_passes_check() {
+    let mut n = 0;
+    for dir in ["scenarios/taylor", "scenarios/impact", "scenarios/verification"] {
+        let Ok(rd) = std::fs::read_dir(repo().join(dir)) else { continue };
+        for e in rd {
+            let p = e.unwrap().path();
+            if p.extension().is_some_and(|x| x == "toml") {
+                let st = sph().args(["check", p.to_str().unwrap()]).output().unwrap();
+                assert!(st.status.success(), "{}: {}", p.display(), String::from_utf8_lossy(&st.stderr));
+                n += 1;
+            }
+        }
+    }
+    assert!(n >= 14, "found only {n} scenarios");
+}
