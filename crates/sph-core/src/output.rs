@@ -28,6 +28,11 @@ pub fn measures(s: &Solver) -> Value {
         m.insert("final_length_m".into(), json!(ext.length));
         m.insert("footprint_radius_m".into(), json!(ext.footprint_radius));
     }
+    if let Some(im) = s.impact_measures() {
+        if let Value::Object(o) = json!(im) {
+            m.extend(o);
+        }
+    }
     Value::Object(m)
 }
 
@@ -53,6 +58,7 @@ pub fn summary(s: &Solver, wall_seconds: f64, threads: usize, status: &str, erro
         "pair_interactions": s.pair_interactions,
         "pair_interactions_per_second": if wall_seconds > 0.0 { s.pair_interactions as f64 / wall_seconds } else { 0.0 },
         "neighbour_rebuilds": s.rebuilds,
+        "stage_seconds": s.timers,
         "threads": threads,
         "energy": {
             "initial": first.total,

@@ -435,6 +435,9 @@ pub struct OutputFile {
     /// Interval of the energy history (s, default `end_time / 500`).
     #[serde(default)]
     pub energy_every: Option<Real>,
+    /// Interval of the HDF5 snapshots (s); absent: only the final state is written.
+    #[serde(default)]
+    pub every: Option<Real>,
 }
 
 /// `[measures]`: which scenario measures to compute.
@@ -444,6 +447,19 @@ pub struct MeasuresFile {
     /// Taylor-bar ratios of the named body against the named wall (index, default 0).
     #[serde(default)]
     pub taylor: Option<TaylorMeasureFile>,
+    /// Crater and debris-cloud measures of a projectile hitting a box plate.
+    #[serde(default)]
+    pub impact: Option<ImpactMeasureFile>,
+}
+
+/// Impact measure options.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ImpactMeasureFile {
+    /// The plate body (a box).
+    pub plate: String,
+    /// The projectile body.
+    pub projectile: String,
 }
 
 /// Taylor-bar measure options.

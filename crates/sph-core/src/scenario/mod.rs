@@ -173,6 +173,8 @@ pub struct Wall {
 pub struct Measures {
     /// Taylor-bar ratios of this body (index) against wall 0.
     pub taylor_body: Option<usize>,
+    /// Impact measures: `(plate, projectile)` body indices.
+    pub impact: Option<(usize, usize)>,
 }
 
 /// A scenario whose names are resolved and whose values have been checked.
@@ -208,6 +210,8 @@ pub struct Scenario {
     pub walls: Vec<Wall>,
     /// Energy history interval (s).
     pub energy_every: Real,
+    /// Snapshot interval (s), `[output] every`; `None`: only the final state is written.
+    pub snapshot_every: Option<Real>,
     /// Measures.
     pub measures: Measures,
     /// The scenario text as given (kept for output metadata).

@@ -351,6 +351,10 @@ impl Ctx<'_> {
             Some(t) => self.positive(&root.key("output").key("energy_every"), t, "energy_every (s)")?,
             None => end_time / 500.0,
         };
+        let snapshot_every = match raw.output.every {
+            Some(t) => Some(self.positive(&root.key("output").key("every"), t, "every (s)")?),
+            None => None,
+        };
         let mut measures = Measures::default();
         if let Some(t) = &raw.measures.taylor {
             let p = root.key("measures").key("taylor").key("body");
@@ -361,6 +365,21 @@ impl Ctx<'_> {
                 return Err(self.err(&p, "the Taylor measures need a [[wall]] (the impact face)"));
             }
             measures.taylor_body = Some(idx);
+        }
+        if let Some(t) = &raw.measures.impact {
+            let p = root.key("measures").key("impact");
+            let find = |name: &str, key: &str| {
+                bodies.iter().position(|b| b.name == name).ok_or_else(|| self.err(&p.key(key), format!("no body named `{name}`")))
+            };
+            let plate = find(&t.plate, "plate")?;
+            let projectile = find(&t.projectile, "projectile")?;
+            if !matches!(bodies[plate].shape, Shape::Box { .. }) || bodies[plate].rotation.is_some() {
+                return Err(self.err(&p.key("plate"), "the impact measures need an unrotated box plate"));
+            }
+            if plate == projectile {
+                return Err(self.err(&p.key("projectile"), "the projectile must be another body than the plate"));
+            }
+            measures.impact = Some((plate, projectile));
         }
 
         Ok(Scenario {
@@ -379,6 +398,7 @@ impl Ctx<'_> {
             bodies,
             walls,
             energy_every,
+            snapshot_every,
             measures,
             source: self.text.to_string(),
             file: self.file.clone(),

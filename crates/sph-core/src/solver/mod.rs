@@ -15,7 +15,7 @@
 pub mod pass;
 
 use crate::boundary::{self, WallState};
-use crate::diagnostics::{relative_drift, taylor_extent, EnergyRecord, TaylorExtent};
+use crate::diagnostics::{relative_drift, taylor_extent, EnergyRecord, ImpactFrame, ImpactMeasures, TaylorExtent};
 use crate::error::SimError;
 use crate::kernel::{CubicSpline, Kernel, KernelKind, WendlandC2};
 use crate::material::{Eos, StrengthModel, StrengthState};
@@ -26,6 +26,7 @@ use crate::plan::Plan;
 use crate::scenario::{DensityKind, Scenario, SmoothingScheme, TimeStep};
 use pass::{force_pass, summation_density, PassInput, PassOut};
 use rayon::prelude::*;
+use std::time::Instant;
 
 /// Cumulative accounts carried from step to step (J).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -36,6 +37,22 @@ pub struct Accounts {
     pub viscous_dissipation: Real,
     /// Work done on the wall.
     pub wall_work: Real,
+}
+
+/// Wall-clock seconds spent in each part of the step (for performance reports; not part of the
+/// physics, so not compared between runs).
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct StageTimers {
+    /// Neighbour-list checks and rebuilds (kd-tree build and queries, ghost selection).
+    pub neighbours: f64,
+    /// EOS, predicted radial return and ghost refresh.
+    pub eos_and_ghosts: f64,
+    /// The fused pair pass (and summation density).
+    pub force_pass: f64,
+    /// Repulsive wall, stress rates and per-particle rate assembly.
+    pub rates: f64,
+    /// Kicks, drift, radial return, health check and energy accounts.
+    pub integrate: f64,
 }
 
 /// A running simulation.
@@ -85,6 +102,9 @@ pub struct Solver {
     /// Neighbour-list rebuilds.
     pub rebuilds: u64,
     initial_taylor: Option<TaylorExtent>,
+    impact_frame: Option<ImpactFrame>,
+    /// Time spent per stage.
+    pub timers: StageTimers,
 }
 
 impl Solver {
@@ -148,6 +168,14 @@ impl Solver {
             let w = &scenario.walls[0];
             taylor_extent(&p.x[r.clone()], &p.m[r], &w.point, &w.normal, scenario.bodies[b].spacing)
         });
+        let impact_frame = scenario.measures.impact.and_then(|(plate, proj)| {
+            let crate::scenario::Shape::Box { min, max } = scenario.bodies[plate].shape else { return None };
+            let r = p.body_ranges[proj].clone();
+            let mass: Real = p.m[r.clone()].iter().sum();
+            let x0 = r.clone().fold(Vec3::zeros(), |a, i| a + p.x[i] * p.m[i]) / mass;
+            let v0 = r.fold(Vec3::zeros(), |a, i| a + p.v[i] * p.m[i]) / mass;
+            Some(ImpactFrame::new(min, max, scenario.bodies[plate].spacing, x0, v0))
+        });
         let mut s = Solver {
             plan,
             particles: p,
@@ -179,6 +207,8 @@ impl Solver {
             pair_interactions: 0,
             rebuilds: 0,
             initial_taylor,
+            impact_frame,
+            timers: StageTimers::default(),
             scenario,
         };
         if s.plan.strength {
@@ -241,6 +271,16 @@ impl Solver {
         Some((now.length / init.length, now.footprint_radius / init.footprint_radius, now))
     }
 
+    /// Crater and debris-cloud measures, when the scenario asks for them.
+    pub fn impact_measures(&self) -> Option<ImpactMeasures> {
+        let frame = self.impact_frame?;
+        let (plate, proj) = self.scenario.measures.impact?;
+        let p = &self.particles;
+        let pr = p.body_ranges[plate].clone();
+        let jr = p.body_ranges[proj].clone();
+        Some(frame.measure(&p.x[pr], &p.x[jr.clone()], &p.v[jr.clone()], &p.m[jr], &p.x[..p.n_real]))
+    }
+
     fn record_energy(&mut self) {
         let rec = self.energy();
         self.history.push(rec);
@@ -268,6 +308,15 @@ impl Solver {
 
     /// Advance one step. On error the state is that of the failed step.
     pub fn step(&mut self) -> Result<(), SimError> {
+        let started = Instant::now();
+        let evaluate_before = self.timers.neighbours + self.timers.eos_and_ghosts + self.timers.force_pass + self.timers.rates;
+        let result = self.advance();
+        let evaluate_after = self.timers.neighbours + self.timers.eos_and_ghosts + self.timers.force_pass + self.timers.rates;
+        self.timers.integrate += started.elapsed().as_secs_f64() - (evaluate_after - evaluate_before);
+        result
+    }
+
+    fn advance(&mut self) -> Result<(), SimError> {
         let mut dt = self.choose_dt();
         if self.step == 0 {
             self.dt_initial = dt;
@@ -448,22 +497,43 @@ impl Solver {
         self.rebuilds += 1;
     }
 
+    /// Whether a pair that can now interact may be missing from the lists. A pair missing at the
+    /// build was at least `R + skin` apart; it can have come closer by at most the largest relative
+    /// displacement `|d_i - d_j| <= 2 max_k |d_k - u|` for any common translation `u` (taken as
+    /// the centre of the displacements' bounding box, so a body in uniform motion costs nothing),
+    /// and its cut-off can have grown by `SUPPORT * max(h - h_build)`.
     fn neighbours_stale(&self) -> bool {
         let p = &self.particles;
-        let mut dmax2: Real = 0.0;
+        let n = p.n_real;
+        let mut lo = Vec3::repeat(Real::INFINITY);
+        let mut hi = Vec3::repeat(Real::NEG_INFINITY);
         let mut dhmax: Real = 0.0;
-        for i in 0..p.n_real {
-            dmax2 = dmax2.max((p.x[i] - self.x_build[i]).norm_squared());
+        for i in 0..n {
+            let d = p.x[i] - self.x_build[i];
+            lo = lo.inf(&d);
+            hi = hi.sup(&d);
             dhmax = dhmax.max(p.h[i] - self.h_build[i]);
         }
-        !(2.0 * dmax2.sqrt() + self.scenario.kernel.support() * dhmax <= self.skin)
+        let u = if self.plan.ghosts || self.plan.repulsive {
+            // Walls do not move: displacements count in absolute terms.
+            Vec3::zeros()
+        } else {
+            0.5 * (lo + hi)
+        };
+        let mut rmax2: Real = 0.0;
+        for i in 0..n {
+            rmax2 = rmax2.max((p.x[i] - self.x_build[i] - u).norm_squared());
+        }
+        !(2.0 * rmax2.sqrt() + self.scenario.kernel.support() * dhmax <= self.skin)
     }
 
     /// Evaluate every rate at the current (predicted) state.
     fn evaluate(&mut self) {
+        let t0 = Instant::now();
         if self.neighbours_stale() {
             self.rebuild_neighbours();
         }
+        self.timers.neighbours += t0.elapsed().as_secs_f64();
         let ghosts = self.plan.ghosts;
         if ghosts {
             boundary::refresh_ghosts(&self.walls, &mut self.particles);
@@ -480,6 +550,7 @@ impl Solver {
                 self.clamp_h();
             }
         }
+        let t1 = Instant::now();
         self.eos();
         if self.plan.strength {
             // Keep the predicted deviator on the yield surface (no plastic strain is committed).
@@ -488,8 +559,13 @@ impl Solver {
         if ghosts {
             boundary::refresh_ghosts(&self.walls, &mut self.particles);
         }
+        let t2 = Instant::now();
+        self.timers.eos_and_ghosts += (t2 - t1).as_secs_f64();
         self.force_pass();
+        let t3 = Instant::now();
+        self.timers.force_pass += (t3 - t2).as_secs_f64();
         self.finish_rates();
+        self.timers.rates += t3.elapsed().as_secs_f64();
     }
 
     fn eos(&mut self) {
