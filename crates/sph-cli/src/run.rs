@@ -1,22 +1,54 @@
-//! `sph run`: run a scenario to its end time and write the results.
+//! `sph run`: run a scenario to its end time (or resume one) and write the results.
+//!
+//! Files in the output directory: `summary.json`, `energy.csv`, `particles.csv` (final state),
+//! HDF5 snapshots with `snapshots.xdmf`, and `checkpoint.bin` (the last checkpoint, from which
+//! `sph run --resume DIR` continues). Every file is written under a temporary name and renamed
+//! when complete. Ctrl-C stops the run cleanly after writing a checkpoint and the outputs.
 
 use anyhow::Context;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use sph_core::output;
-use sph_core::scenario::Scenario;
+use sph_core::solver::checkpoint::Checkpoint;
 use sph_core::solver::Solver;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::Instant;
 
 use crate::load;
 
-pub fn run(file: &Path, out: Option<PathBuf>, force: bool, quiet: bool, threads: Option<usize>) -> ExitCode {
-    let sc = match load(file) {
-        Ok(sc) => sc,
-        Err(code) => return code,
-    };
-    if let Some(t) = threads {
+/// Name of the checkpoint file in a run directory.
+pub const CHECKPOINT: &str = "checkpoint.bin";
+
+/// Options of `sph run`.
+pub struct RunOptions {
+    /// Scenario file (absent when resuming).
+    pub file: Option<PathBuf>,
+    /// Output directory.
+    pub out: Option<PathBuf>,
+    /// Replace existing results.
+    pub force: bool,
+    /// No progress output.
+    pub quiet: bool,
+    /// Worker threads.
+    pub threads: Option<usize>,
+    /// Checkpoint interval in simulated seconds.
+    pub checkpoint_every: Option<f64>,
+    /// Run directory to resume.
+    pub resume: Option<PathBuf>,
+}
+
+/// How a run ended.
+enum Outcome {
+    Completed,
+    Failed,
+    Interrupted,
+}
+
+pub fn run(o: RunOptions) -> ExitCode {
+    if let Some(t) = o.threads {
         if t == 0 {
             eprintln!("error: --threads must be at least 1");
             return ExitCode::from(2);
@@ -26,17 +58,55 @@ pub fn run(file: &Path, out: Option<PathBuf>, force: bool, quiet: bool, threads:
             return ExitCode::from(1);
         }
     }
-    let dir = out.unwrap_or_else(|| Path::new("out").join(&sc.name));
-    if dir.join("summary.json").exists() && !force {
-        eprintln!(
-            "error: {} already holds results (summary.json); pass --force to replace them or --out to choose another directory",
-            dir.display()
-        );
-        return ExitCode::from(2);
+    if let Some(every) = o.checkpoint_every {
+        if !(every.is_finite() && every > 0.0) {
+            eprintln!("error: --checkpoint-every must be a positive number of seconds, got {every}");
+            return ExitCode::from(2);
+        }
     }
-    match execute(sc, &dir, quiet) {
-        Ok(true) => ExitCode::SUCCESS,
-        Ok(false) => ExitCode::from(1),
+    let (solver, dir, resumed) = match (&o.resume, &o.file) {
+        (Some(dir), _) => {
+            let path = dir.join(CHECKPOINT);
+            let bytes = match std::fs::read(&path) {
+                Ok(b) => b,
+                Err(e) => {
+                    eprintln!("error: {}: cannot read the checkpoint: {e}", path.display());
+                    return ExitCode::from(2);
+                }
+            };
+            let restored = Checkpoint::from_bytes(&bytes, &path.display().to_string()).and_then(Solver::from_checkpoint);
+            match restored {
+                Ok(s) => (s, dir.clone(), true),
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            }
+        }
+        (None, Some(file)) => {
+            let sc = match load(file) {
+                Ok(sc) => sc,
+                Err(code) => return code,
+            };
+            let dir = o.out.clone().unwrap_or_else(|| Path::new("out").join(&sc.name));
+            if dir.join("summary.json").exists() && !o.force {
+                eprintln!(
+                    "error: {} already holds results (summary.json); pass --force to replace them, --out to choose another directory, or --resume to continue it",
+                    dir.display()
+                );
+                return ExitCode::from(2);
+            }
+            (Solver::new(sc), dir, false)
+        }
+        (None, None) => {
+            eprintln!("error: give a scenario file or --resume DIR");
+            return ExitCode::from(2);
+        }
+    };
+    match execute(solver, &dir, resumed, &o) {
+        Ok(Outcome::Completed) => ExitCode::SUCCESS,
+        Ok(Outcome::Failed) => ExitCode::from(1),
+        Ok(Outcome::Interrupted) => ExitCode::from(130),
         Err(e) => {
             eprintln!("error: {e:#}");
             ExitCode::from(1)
@@ -44,16 +114,44 @@ pub fn run(file: &Path, out: Option<PathBuf>, force: bool, quiet: bool, threads:
     }
 }
 
-/// Run to the end and write the outputs; `Ok(false)` when the run went unstable (its state up to
-/// the failure is still written).
-fn execute(sc: Scenario, dir: &Path, quiet: bool) -> anyhow::Result<bool> {
+fn write_checkpoint(dir: &Path, s: &Solver) -> anyhow::Result<()> {
+    output::write_atomic(&dir.join(CHECKPOINT), &s.checkpoint().to_bytes()).with_context(|| format!("writing the checkpoint into {}", dir.display()))
+}
+
+fn progress_bar(quiet: bool) -> Option<ProgressBar> {
+    if quiet || !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let bar = ProgressBar::with_draw_target(Some(1000), ProgressDrawTarget::stderr());
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} {percent:>3}%  {msg}  ETA {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    Some(bar)
+}
+
+fn execute(mut solver: Solver, dir: &Path, resumed: bool, o: &RunOptions) -> anyhow::Result<Outcome> {
     let started = Instant::now();
-    let mut solver = Solver::new(sc);
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let every = solver.scenario.snapshot_every;
+    let mut snaps = if resumed { sph_io::SnapshotWriter::resume(dir, every, &solver)? } else { sph_io::SnapshotWriter::new(dir, every)? };
+    snaps.maybe_write(&solver)?;
+    let mut snap_err = None;
     let threads = rayon::current_num_threads();
     let end = solver.scenario.end_time;
-    if !quiet {
+    let checkpoint_every = o.checkpoint_every.unwrap_or(end / 10.0);
+    let mut next_checkpoint = (solver.time / checkpoint_every).floor() * checkpoint_every + checkpoint_every;
+    let mut ck_err = None;
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = stop.clone();
+        // A second handler cannot be installed (tests call run once per process); ignore that.
+        let _ = ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst));
+    }
+    if !o.quiet {
         eprintln!(
-            "sph: {} with {} particles ({} repulsive wall particles) on {} threads, to t = {:e} s",
+            "sph: {}{} with {} particles ({} repulsive wall particles) on {} threads, to t = {:e} s",
+            if resumed { "resuming " } else { "" },
             solver.scenario.name,
             solver.n_particles(),
             solver.n_repulsive_particles(),
@@ -61,58 +159,92 @@ fn execute(sc: Scenario, dir: &Path, quiet: bool) -> anyhow::Result<bool> {
             end
         );
     }
-    let tty = std::io::stderr().is_terminal();
+    let bar = progress_bar(o.quiet);
+    let plain = !o.quiet && bar.is_none();
     let mut last_print = Instant::now();
+    let (t0, step0) = (solver.time, solver.step);
+    let mut interrupted = false;
     let result = solver.run(|s| {
-        if !quiet && last_print.elapsed().as_secs_f64() >= if tty { 0.25 } else { 2.0 } {
-            last_print = Instant::now();
-            let el = started.elapsed().as_secs_f64();
-            let frac = (s.time / end).clamp(1e-12, 1.0);
-            let eta = el * (1.0 - frac) / frac;
-            let line = format!(
-                "t = {:.4e} s ({:5.1}%)  step {}  dt = {:.3e} s  {:.0} steps/s  ETA {:.0} s",
-                s.time,
-                100.0 * frac,
-                s.step,
-                s.dt,
-                s.step as f64 / el.max(1e-9),
-                eta
-            );
-            if tty {
-                eprint!("\r{line}   ");
-            } else {
-                eprintln!("{line}");
+        if let Err(e) = snaps.maybe_write(s) {
+            snap_err = Some(e);
+            return false;
+        }
+        if s.time >= next_checkpoint && !s.finished() {
+            if let Err(e) = write_checkpoint(dir, s) {
+                ck_err = Some(e);
+                return false;
             }
+            next_checkpoint += checkpoint_every;
+        }
+        let el = started.elapsed().as_secs_f64().max(1e-9);
+        let frac = ((s.time - t0) / (end - t0)).clamp(1e-12, 1.0);
+        let line = format!("t = {:.4e} s  step {}  dt = {:.3e} s  {:.0} steps/s", s.time, s.step, s.dt, (s.step - step0) as f64 / el);
+        if let Some(bar) = &bar {
+            bar.set_position((1000.0 * s.time / end) as u64);
+            bar.set_message(line);
+        } else if plain && last_print.elapsed().as_secs_f64() >= 2.0 {
+            last_print = Instant::now();
+            eprintln!("{line}  ({:.1}%, ETA {:.0} s)", 100.0 * s.time / end, el * (1.0 - frac) / frac);
+        }
+        if stop.load(Ordering::SeqCst) {
+            interrupted = true;
+            return false;
         }
         true
     });
-    if !quiet && tty {
-        eprintln!();
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
     }
     let wall = started.elapsed().as_secs_f64();
-    let (status, err) = match &result {
-        Ok(()) => ("completed", None),
-        Err(e) => ("failed", Some(e.to_string())),
+    let (outcome, status, err) = match &result {
+        Ok(()) if interrupted => (Outcome::Interrupted, "interrupted", None),
+        Ok(()) => (Outcome::Completed, "completed", None),
+        Err(e) => (Outcome::Failed, "failed", Some(e.to_string())),
     };
     let summary = output::summary(&solver, wall, threads, status, err.as_deref());
+    let snapped = match snap_err.take() {
+        Some(e) => Err(e),
+        None => snaps.finish(&solver).map(|_| ()),
+    };
     output::write_run(dir, &solver, &summary).with_context(|| format!("writing results into {}", dir.display()))?;
-    if let Some(e) = &err {
-        eprintln!("error: {e}");
-        eprintln!("the state at the failure is in {}", dir.display());
-        return Ok(false);
+    snapped.with_context(|| format!("writing snapshots into {}", dir.display()))?;
+    if let Some(e) = ck_err {
+        return Err(e);
     }
-    if !quiet {
-        eprintln!(
-            "done: {} steps in {:.2} s ({:.3e} pair interactions/s), energy drift {:+.3e}; results in {}",
-            solver.step,
-            wall,
-            solver.pair_interactions as f64 / wall,
-            solver.energy_drift(),
-            dir.display()
-        );
-        if let Some(m) = summary.get("measures").and_then(|m| m.as_object()).filter(|m| !m.is_empty()) {
-            eprintln!("measures: {}", serde_json::to_string(m).unwrap_or_default());
+    match outcome {
+        Outcome::Interrupted => {
+            write_checkpoint(dir, &solver)?;
+            eprintln!(
+                "interrupted at t = {:.4e} s (step {}); the state is in {}; continue with: sph run --resume {}",
+                solver.time,
+                solver.step,
+                dir.display(),
+                dir.display()
+            );
+        }
+        Outcome::Failed => {
+            eprintln!("error: {}", err.unwrap_or_default());
+            eprintln!(
+                "the state at the failure is in {} (particles.csv, the last snapshot); the last good checkpoint is {}",
+                dir.display(),
+                dir.join(CHECKPOINT).display()
+            );
+        }
+        Outcome::Completed => {
+            if !o.quiet {
+                eprintln!(
+                    "done: {} steps in {:.2} s ({:.3e} pair interactions/s), energy drift {:+.3e}; results in {}",
+                    solver.step,
+                    wall,
+                    solver.pair_interactions as f64 / wall,
+                    solver.energy_drift(),
+                    dir.display()
+                );
+                if let Some(m) = summary.get("measures").and_then(|m| m.as_object()).filter(|m| !m.is_empty()) {
+                    eprintln!("measures: {}", serde_json::to_string(m).unwrap_or_default());
+                }
+            }
         }
     }
-    Ok(true)
+    Ok(outcome)
 }

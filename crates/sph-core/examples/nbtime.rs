@@ -18,8 +18,8 @@ fn main() {
     let c: usize = pts.par_iter().map(|q| mt.within_unsorted::<SquaredEuclidean>(q, r * r).len()).sum();
     println!("mutable: build {tb:.4} total {:.3} s, {c}", t.elapsed().as_secs_f64());
     let x: Vec<sph_core::math::Vec3> = pts.iter().map(|p| sph_core::math::Vec3::new(p[0], p[1], p[2])).collect();
-    let h = vec![1.5 * dx; x.len()];
-    for _ in 0..3 {
+    let h: Vec<f64> = (0..x.len()).map(|i| 1.5 * dx * (1.0 + 1e-3 * (i % 7) as f64)).collect();
+    for _ in 0..10 {
         let t = Instant::now();
         let nl = sph_core::neighbors::build(&x, &h, x.len(), 2.0, 0.3 * dx);
         println!("build: {:.3} s {}", t.elapsed().as_secs_f64(), nl.pairs());

@@ -7,10 +7,10 @@
 //! is `kinetic + internal + wall work`.
 
 use crate::math::{Real, Vec3};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// One row of the energy history (J, s).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct EnergyRecord {
     /// Simulated time (s).
     pub time: Real,
@@ -60,7 +60,7 @@ pub fn relative_drift(initial: Real, last: Real) -> Real {
 /// footprint particle from the bar axis (the wall normal through the body's centre of mass), plus
 /// half a spacing. Ratios are taken against the same rule applied to the initial lattice, so an
 /// undeformed bar measures exactly 1.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TaylorExtent {
     /// Length (m).
     pub length: Real,
@@ -131,7 +131,7 @@ pub struct ImpactMeasures {
 pub const CRATER_SECTORS: usize = 72;
 
 /// The geometry an impact is measured against, fixed at the start.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ImpactFrame {
     /// Unit plate normal, towards the front.
     pub normal: Vec3,

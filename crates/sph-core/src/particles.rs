@@ -18,7 +18,7 @@ pub struct Fields {
 }
 
 /// The particle columns (SI units).
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Particles {
     /// Number of real (integrated) particles; rows beyond are ghosts.
     pub n_real: usize,

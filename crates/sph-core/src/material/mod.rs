@@ -16,6 +16,9 @@ pub struct Material {
     pub eos: EosModel,
     /// Strength model, absent for a fluid.
     pub strength: Option<StrengthKind>,
+    /// Material at its tensile cut-off has failed: no deviatoric stress (spall without a damage
+    /// model).
+    pub tensile_failure: bool,
 }
 
 impl Material {

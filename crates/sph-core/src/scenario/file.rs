@@ -169,6 +169,10 @@ pub struct MaterialFile {
     /// Strength model; absent for a fluid.
     #[serde(default)]
     pub strength: Option<StrengthFile>,
+    /// When true, material whose pressure reaches the EOS tensile cut-off (`min_pressure`) has
+    /// failed and carries no deviatoric stress (default false).
+    #[serde(default)]
+    pub tensile_failure: Option<bool>,
 }
 
 /// Equation of state tables, tagged by `type`.

@@ -139,7 +139,7 @@ impl Scenario {
 }
 
 /// Monaghan repulsive wall particles.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Repulsive {
     /// Cut-off (m).
     pub r0: Real,
@@ -156,7 +156,7 @@ pub struct Repulsive {
 }
 
 /// A rigid plane wall.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Wall {
     /// A point of the plane.
     pub point: Vec3,

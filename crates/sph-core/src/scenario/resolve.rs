@@ -491,7 +491,14 @@ impl Ctx<'_> {
         if m.name.trim().is_empty() {
             return Err(self.err(&p.key("name"), "a material name must not be empty"));
         }
-        Ok(Material { name: m.name.clone(), eos, strength })
+        let tensile_failure = m.tensile_failure.unwrap_or(false);
+        if tensile_failure && (strength.is_none() || eos.min_pressure().is_none()) {
+            return Err(self.err(
+                &p.key("tensile_failure"),
+                "tensile_failure needs a strength model and an EOS tensile cut-off (`min_pressure`)",
+            ));
+        }
+        Ok(Material { name: m.name.clone(), eos, strength, tensile_failure })
     }
 
     fn shape(&self, p: &KeyPath, s: &ShapeFile) -> R<Shape> {

@@ -2,8 +2,10 @@
 //!
 //! **Integrator.** Kick-drift-kick leapfrog (velocity Verlet) with one evaluation of the rates per
 //! step, second order in time, the form of the paper's central-difference scheme:
-//! 1. `y^(n+1/2) = y^n + dt/2 f^n` for every evolved field `y` (velocity, energy, continuity
-//!    density, Benz `h`, deviatoric stress);
+//! 1. `y^(n+1/2) = y^n + dt/2 f^n` for every evolved field `y` (velocity, energy, deviatoric
+//!    stress); the continuity density and the Benz `h` are advanced in logarithmic form,
+//!    `rho^(n+1/2) = rho^n exp(dt/2 (drho/dt)/rho)` and `h ~ rho^(-1/3)`, which agrees to second
+//!    order and keeps both positive in violent expansion;
 //! 2. `x^(n+1) = x^n + dt v^(n+1/2)`;
 //! 3. the rates `f^(n+1)` are evaluated at `x^(n+1)` with the other fields predicted to
 //!    `y^(n+1/2) + dt/2 f^n`;
@@ -12,6 +14,7 @@
 //! Every particle writes only its own slot and every reduction runs in a fixed order, so the
 //! results are bit-identical whatever the number of threads.
 
+pub mod checkpoint;
 pub mod pass;
 
 use crate::boundary::{self, WallState};
@@ -29,7 +32,7 @@ use rayon::prelude::*;
 use std::time::Instant;
 
 /// Cumulative accounts carried from step to step (J).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Accounts {
     /// Plastic work (paper Eq. 4).
     pub plastic_work: Real,
@@ -41,7 +44,7 @@ pub struct Accounts {
 
 /// Wall-clock seconds spent in each part of the step (for performance reports; not part of the
 /// physics, so not compared between runs).
-#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StageTimers {
     /// Neighbour-list checks and rebuilds (kd-tree build and queries, ghost selection).
     pub neighbours: f64,
@@ -75,7 +78,8 @@ pub struct Solver {
     a: Vec<Vec3>,
     drho: Vec<Real>,
     de: Vec<Real>,
-    dh: Vec<Real>,
+    /// `(drho/dt)/rho`: the logarithmic density rate (also drives the Benz h).
+    dlnrho: Vec<Real>,
     ds: Vec<Sym3>,
     edot_eff: Vec<Real>,
     divv: Vec<Real>,
@@ -155,14 +159,8 @@ impl Solver {
             p.temperature = Some(vec![0.0; n]);
         }
         let walls: Vec<WallState> = scenario.walls.iter().map(|w| WallState::new(w.clone(), &p.x)).collect();
-        let body_shear = scenario
-            .bodies
-            .iter()
-            .map(|b| scenario.materials[b.material].strength.as_ref().map_or(0.0, |s| s.shear_modulus()))
-            .collect();
-        let support = scenario.kernel.support();
-        let h_min = h0.iter().cloned().fold(Real::INFINITY, Real::min);
-        let skin = scenario.skin_fraction * support * h_min;
+        let body_shear = body_shear_moduli(&scenario);
+        let skin = skin_length(&scenario, &h0);
         let initial_taylor = scenario.measures.taylor_body.map(|b| {
             let r = p.body_ranges[b].clone();
             let w = &scenario.walls[0];
@@ -189,7 +187,7 @@ impl Solver {
             a: vec![Vec3::zeros(); n],
             drho: vec![0.0; n],
             de: vec![0.0; n],
-            dh: vec![0.0; n],
+            dlnrho: vec![0.0; n],
             ds: Vec::new(),
             edot_eff: vec![0.0; n],
             divv: vec![0.0; n],
@@ -299,6 +297,11 @@ impl Solver {
                     for i in range.clone() {
                         let c = (p.c[i] * p.c[i] + 4.0 * g / (3.0 * p.rho[i])).sqrt();
                         dt = dt.min(p.h[i] / (c + p.v[i].norm()));
+                        // Force criterion (Monaghan 1992): dt <= C sqrt(h/|a|).
+                        let a = self.a[i].norm();
+                        if a > 0.0 {
+                            dt = dt.min((p.h[i] / a).sqrt());
+                        }
                     }
                 }
                 courant * dt
@@ -348,15 +351,19 @@ impl Solver {
             let eh = p.e[i] + self.de[i] * half;
             e_half.push(eh);
             p.e[i] = eh + self.de[i] * half;
-            let rh = if cont { p.rho[i] + self.drho[i] * half } else { p.rho[i] };
+            // Density and the Benz h are advanced in logarithmic form, d ln(rho)/dt = drho/dt / rho
+            // and d ln(h)/dt = -(1/3) d ln(rho)/dt: the same to second order, and never negative.
+            let grow = density_growth(self.dlnrho[i] * half);
+            let rh = if cont { p.rho[i] * grow } else { p.rho[i] };
             rho_half.push(rh);
             if cont {
-                p.rho[i] = rh + self.drho[i] * half;
+                p.rho[i] = rh * grow;
             }
-            let hh = if benz { p.h[i] + self.dh[i] * half } else { p.h[i] };
+            let hgrow = grow.powf(-1.0 / 3.0);
+            let hh = if benz { p.h[i] * hgrow } else { p.h[i] };
             h_half.push(hh);
             if benz {
-                p.h[i] = hh + self.dh[i] * half;
+                p.h[i] = hh * hgrow;
             }
         }
         let s_half: Vec<Sym3> = if strength {
@@ -384,11 +391,12 @@ impl Solver {
         for i in 0..n {
             p.v[i] = v_half[i] + self.a[i] * half;
             p.e[i] = e_half[i] + self.de[i] * half;
+            let grow = density_growth(self.dlnrho[i] * half);
             if cont {
-                p.rho[i] = rho_half[i] + self.drho[i] * half;
+                p.rho[i] = rho_half[i] * grow;
             }
             if benz {
-                p.h[i] = h_half[i] + self.dh[i] * half;
+                p.h[i] = h_half[i] * grow.powf(-1.0 / 3.0);
             }
         }
         if ml && cont {
@@ -459,8 +467,17 @@ impl Solver {
         };
         let mut work = 0.0;
         for (b, range) in p.body_ranges.iter().enumerate() {
-            let Some(model) = &self.scenario.materials[self.scenario.bodies[b].material].strength else { continue };
+            let mat = &self.scenario.materials[self.scenario.bodies[b].material];
+            let Some(model) = &mat.strength else { continue };
+            let cut_off = if mat.tensile_failure { mat.eos.min_pressure() } else { None };
             for i in range.clone() {
+                // Material held at its tensile cut-off has failed (spall without a damage model):
+                // it carries no deviatoric stress. Its elastic energy is already in `e`.
+                if cut_off.is_some_and(|pm| p.p[i] <= pm) {
+                    s[i] = Sym3::ZERO;
+                    seff[i] = 0.0;
+                    continue;
+                }
                 let temperature = model.temperature(p.e[i]).unwrap_or(0.0);
                 if let Some(t) = p.temperature.as_mut() {
                     t[i] = temperature;
@@ -490,11 +507,27 @@ impl Solver {
         };
         self.particles.set_ghosts(ghosts);
         boundary::refresh_ghosts(&self.walls, &mut self.particles);
-        let p = &self.particles;
-        self.nl = neighbors::build(&p.x, &p.h, p.n_real, self.scenario.kernel.support(), self.skin);
-        self.x_build = p.x[..p.n_real].to_vec();
-        self.h_build = p.h[..p.n_real].to_vec();
+        let n = self.particles.n_real;
+        self.x_build = self.particles.x[..n].to_vec();
+        self.h_build = self.particles.h[..n].to_vec();
+        self.lists_from_build_state();
         self.rebuilds += 1;
+    }
+
+    /// Build the neighbour lists from the positions and smoothing lengths recorded at the last
+    /// rebuild (`x_build`, `h_build`, and the ghost rows chosen then), so that a restart rebuilds
+    /// exactly the lists of the uninterrupted run.
+    fn lists_from_build_state(&mut self) {
+        let p = &self.particles;
+        let mut x = self.x_build.clone();
+        let mut h = self.h_build.clone();
+        for &(parent, w) in &p.ghost_of {
+            let wall = &self.walls[w as usize];
+            let xi = self.x_build[parent as usize];
+            x.push(xi - wall.wall.normal * (2.0 * wall.distance(&xi)));
+            h.push(self.h_build[parent as usize]);
+        }
+        self.nl = neighbors::build(&x, &h, p.n_real, self.scenario.kernel.support(), self.skin);
     }
 
     /// Whether a pair that can now interact may be missing from the lists. A pair missing at the
@@ -655,6 +688,7 @@ impl Solver {
             }
             self.a[i] = a;
             self.drho[i] = o.drho;
+            self.dlnrho[i] = o.drho / p.rho[i];
             self.divv[i] = -o.drho / p.rho[i];
             self.de[i] = o.de + o.heat;
             visc_power += p.m[i] * o.de_visc;
@@ -672,7 +706,7 @@ impl Solver {
                     let l = &out[i].l;
                     let edot = Sym3::sym_part(l);
                     let dev = edot.deviator();
-                    (jaumann_rate(&s[i], l, g), (2.0 / 3.0 * dev.ddot(&dev)).sqrt(), s[i].ddot(&edot) / p.rho[i])
+                    (jaumann_rate(&s[i], l, g), (2.0 / 3.0 * dev.ddot(&dev)).sqrt(), out[i].de_dev)
                 })
                 .collect();
             for (i, (ds, rate, power)) in res.into_iter().enumerate() {
@@ -688,11 +722,6 @@ impl Solver {
                 let div = l.trace().abs();
                 let curl = Vec3::new(l[(2, 1)] - l[(1, 2)], l[(0, 2)] - l[(2, 0)], l[(1, 0)] - l[(0, 1)]).norm();
                 self.balsara[i] = div / (div + curl + 1e-4 * p.c[i] / p.h[i]);
-            }
-        }
-        if self.scenario.smoothing.scheme == SmoothingScheme::Benz {
-            for i in 0..n {
-                self.dh[i] = -p.h[i] / (3.0 * p.rho[i]) * self.drho[i];
             }
         }
         self.pair_interactions += pairs;
@@ -745,6 +774,32 @@ impl Solver {
         }
         Ok(())
     }
+}
+
+/// Largest change of `ln(rho)` in half a step. A particle of vapour next to dense material gets a
+/// continuity rate meant for its dense neighbours; divided by its own small density it would grow
+/// or shrink by many orders of magnitude in one step. The limiter lets a density at most double or
+/// halve per half step; ordinary particles change by a percent or less and never feel it.
+pub const MAX_LOG_DENSITY_STEP: Real = std::f64::consts::LN_2;
+
+/// `exp(x)` with `x` limited to `[-MAX_LOG_DENSITY_STEP, MAX_LOG_DENSITY_STEP]`.
+#[inline]
+fn density_growth(x: Real) -> Real {
+    x.clamp(-MAX_LOG_DENSITY_STEP, MAX_LOG_DENSITY_STEP).exp()
+}
+
+/// Shear modulus of each body's material (0 for a fluid).
+fn body_shear_moduli(sc: &Scenario) -> Vec<Real> {
+    sc.bodies
+        .iter()
+        .map(|b| sc.materials[b.material].strength.as_ref().map_or(0.0, |s| s.shear_modulus()))
+        .collect()
+}
+
+/// The Verlet skin: a fraction of the support radius at the smallest initial `h`.
+fn skin_length(sc: &Scenario, h0: &[Real]) -> Real {
+    let h_min = h0.iter().cloned().fold(Real::INFINITY, Real::min);
+    sc.skin_fraction * sc.kernel.support() * h_min
 }
 
 /// Pick the monomorphised pass for the plan's flags `(strength, viscosity, heat, balsara)`.

@@ -10,7 +10,11 @@
 //! - momentum: `dv_i/dt = sum_j m_j (sigma_i/rho_i^2 + sigma_j/rho_j^2 - Pi_ij I) grad_i W_ij`
 //!   with `sigma = -p I + S` (Eq. 2a);
 //! - energy: `de_i/dt = 1/2 sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) v_ij . grad_i W_ij`
-//!   (Eq. 2b; the deviatoric power `(1/rho_i) S_i : edot_i` is added from `L_i` after the pass);
+//!   (Eq. 2b), plus the deviatoric power `(1/rho_i) S_i : edot_i` of Eq. 2b evaluated as
+//!   `sum_j m_j (S_i/rho_i^2) : (v_j - v_i) (x) grad_i W_ij`: the strain rate with `m_j/rho_i`
+//!   weights, the form that pairs exactly with the momentum term so that the total energy is
+//!   conserved also where materials of different density meet (with `m_j/rho_j` weights it is
+//!   not);
 //! - velocity gradient (strength only): `L_i = sum_j (m_j/rho_j) (v_j - v_i) (x) grad_i W_ij`;
 //! - Monaghan-Gingold viscosity (Monaghan & Gingold 1983), approaching pairs only:
 //!   `phi = h_ij v_ij . x_ij / (r^2 + 0.01 h_ij^2)`, `Pi = (-alpha c_ij phi + beta phi^2)/rho_ij`;
@@ -71,6 +75,8 @@ pub struct PassOut {
     pub de: Real,
     /// Viscous heating part of `de/dt` (W/kg).
     pub de_visc: Real,
+    /// Deviatoric stress power per unit mass (W/kg, strength only).
+    pub de_dev: Real,
     /// Artificial heat `H_i` (W/kg).
     pub heat: Real,
     /// Velocity gradient (strength or Balsara only).
@@ -152,10 +158,13 @@ fn pair_sum<K: Kernel, const STRENGTH: bool, const VISC: bool, const HEAT: bool,
         if GRADV {
             let w = mj / rhoj;
             o.l -= (dv * w) * gw.transpose();
-            if STRENGTH && j >= inp.n_real {
-                // The ghost's share of the deviatoric power (1/rho_i) S_i : edot_i.
-                de_wall -= w * dv.dot(&si.mul_vec(&gw)) / rhoi;
-            }
+        }
+        if STRENGTH {
+            // Deviatoric power in the form that pairs exactly with the momentum term:
+            // sum_j m_j (S_i/rho_i^2) : (v_j - v_i) (x) grad_i W_ij.
+            let dev = -mj * dv.dot(&si.mul_vec(&gw)) / (rhoi * rhoi);
+            o.de_dev += dev;
+            de_wall += dev;
         }
         if HEAT {
             let qij = 0.5 * (qi + inp.q[j]);

@@ -60,6 +60,15 @@ impl EosModel {
             EosModel::IdealGas(_) => "ideal_gas",
         }
     }
+    /// The tensile cut-off, when the material has one.
+    pub fn min_pressure(&self) -> Option<Real> {
+        match self {
+            EosModel::MieGruneisen(m) => m.min_pressure,
+            EosModel::Tillotson(t) => t.min_pressure,
+            EosModel::IdealGas(g) => g.min_pressure,
+        }
+    }
+
     /// A bulk sound speed scale (m/s), used for floors and defaults.
     pub fn reference_sound_speed(&self) -> Real {
         match self {

@@ -197,6 +197,32 @@ mod tests {
         }
     }
 
+    /// First contact of the paper's impact (Al on Al at 6.18 km/s, symmetric: particle velocity
+    /// up = 3.09 km/s). The Rankine-Hugoniot jump from rest, p = rho0 Us up,
+    /// rho = rho0 Us/(Us - up), e = up^2/2, closed by the Tillotson EOS, gives about 82 GPa.
+    #[test]
+    fn first_contact_hugoniot_state_is_about_82_gpa() {
+        let t = aluminium();
+        let up: Real = 3090.0;
+        let residual = |us: Real| {
+            let rho = t.rho0 * us / (us - up);
+            t.eval(rho, 0.5 * up * up).0 - t.rho0 * us * up
+        };
+        // Bisection on the shock speed between the acoustic speed and a generous bound.
+        let (mut lo, mut hi) = (up * 1.05, 20_000.0);
+        assert!(residual(lo) > 0.0 && residual(hi) < 0.0);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if residual(mid) > 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let p = t.rho0 * lo * up;
+        assert!((p - 82e9).abs() / 82e9 < 0.03, "Hugoniot pressure {p:e} Pa, Us = {lo} m/s");
+    }
+
     #[test]
     fn vanishing_density_stays_finite() {
         let t = aluminium();

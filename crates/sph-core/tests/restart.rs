@@ -1,0 +1,52 @@
+//! A run resumed from a checkpoint ends with the same bits as an uninterrupted one.
+
+mod common;
+
+use sph_core::scenario::parse_scenario;
+use sph_core::solver::checkpoint::Checkpoint;
+use sph_core::solver::Solver;
+
+fn assert_same(a: &Solver, b: &Solver) {
+    assert_eq!(a.step, b.step);
+    assert_eq!(a.time.to_bits(), b.time.to_bits());
+    assert_eq!(a.particles, b.particles);
+    assert_eq!(a.history, b.history);
+    assert_eq!(a.pair_interactions, b.pair_interactions);
+    assert_eq!(a.energy().total.to_bits(), b.energy().total.to_bits());
+}
+
+#[test]
+fn resume_gives_the_same_bits_as_an_uninterrupted_run() {
+    for text in [
+        common::bar_on_wall("viscosity = { alpha = 1.0, beta = 1.0, balsara = true }\nheat = { g1 = 0.1, g2 = 1.0 }"),
+        common::collision("smoothing = { scheme = \"benz\", factor = 1.5 }\ndensity = \"continuity\""),
+        common::bar_on_wall("density = \"summation\"\nsmoothing = { scheme = \"monaghan_lattanzio\", factor = 1.2 }"),
+    ] {
+        let sc = parse_scenario(&text, "restart.toml").unwrap();
+        let mut whole = Solver::new(sc.clone());
+        whole.run(|_| true).unwrap();
+
+        let mut first = Solver::new(sc);
+        let half = whole.step / 2;
+        while first.step < half {
+            first.step().unwrap();
+        }
+        let bytes = first.checkpoint().to_bytes();
+        drop(first);
+        let ck = Checkpoint::from_bytes(&bytes, "ck.bin").unwrap();
+        assert_eq!(ck.step, half);
+        let mut resumed = Solver::from_checkpoint(ck).unwrap();
+        resumed.run(|_| true).unwrap();
+        assert_same(&whole, &resumed);
+    }
+}
+
+#[test]
+fn a_damaged_checkpoint_is_refused_with_a_message() {
+    let sc = parse_scenario(&common::bar_on_wall(""), "restart.toml").unwrap();
+    let s = Solver::new(sc);
+    let bytes = s.checkpoint().to_bytes();
+    let e = Checkpoint::from_bytes(&bytes[..bytes.len() / 2], "ck.bin").unwrap_err();
+    assert_eq!(e.file, "ck.bin");
+    assert!(e.message.contains("checkpoint"), "{e}");
+}

@@ -1,0 +1,126 @@
+"""Shapes, dtypes and units of every array handed out, and that they are copies."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import sph
+from conftest import CUBE, TINY_TAYLOR, state
+
+VECTOR_FIELDS = {"positions", "velocities"}
+INT_FIELDS = {"material_id", "body_id"}
+TENSOR_FIELDS = {"deviatoric_stress"}
+
+
+def check_fields(sim: sph.Simulation) -> None:
+    n = sim.n_particles
+    assert n > 0
+    for name in sph.FIELDS:
+        a = getattr(sim, name)
+        if name == "temperature" and a is None:
+            continue
+        assert isinstance(a, np.ndarray), name
+        if name in VECTOR_FIELDS:
+            assert a.shape == (n, 3), name
+        elif name in TENSOR_FIELDS:
+            assert a.shape == (n, 3, 3), name
+        else:
+            assert a.shape == (n,), name
+        assert a.dtype == (np.int64 if name in INT_FIELDS else np.float64), name
+        assert np.all(np.isfinite(a)), name
+
+
+def test_fields_with_strength() -> None:
+    sim = sph.Simulation.from_file(TINY_TAYLOR)
+    assert sim.has_strength
+    sim.step(60)
+    check_fields(sim)
+    n = sim.n_particles
+    assert n == 384
+    assert sim.temperature is not None  # Johnson-Cook needs it
+    assert np.all((sim.temperature > 250.0) & (sim.temperature < 775.0))  # K: near room, below melt
+    s = sim.deviatoric_stress
+    np.testing.assert_array_equal(s, np.transpose(s, (0, 2, 1)))  # symmetric
+    np.testing.assert_allclose(np.trace(s, axis1=1, axis2=2), 0.0, atol=1e-6 * np.abs(s).max())  # deviatoric
+    assert sim.plastic_strain.max() > 0.0  # 300 m/s on a wall yields the aluminium
+    # Von Mises stress of the deviator: sqrt(3/2 S:S), Pa.
+    vm = np.sqrt(1.5 * np.einsum("nij,nij->n", s, s))
+    np.testing.assert_allclose(sim.von_mises, vm, rtol=1e-9, atol=1e-6)
+    np.testing.assert_array_equal(sim.material_id, np.zeros(n, dtype=np.int64))
+    np.testing.assert_array_equal(sim.body_id, np.zeros(n, dtype=np.int64))
+    assert sim.material_names == ["al2024"] and sim.body_names == ["bar"]
+    # Mass (kg) = rho0 * spacing^3 on the lattice.
+    np.testing.assert_allclose(sim.mass, 2790.0 * 0.8e-3**3, rtol=1e-12)
+    np.testing.assert_allclose(sim.smoothing_length, 1.25 * 0.8e-3, rtol=1e-12)
+
+
+def test_fields_without_strength() -> None:
+    sim = sph.Simulation.from_toml(CUBE)
+    assert not sim.has_strength
+    sim.step(5)
+    check_fields(sim)
+    assert sim.temperature is None
+    n = sim.n_particles
+    assert n == 64
+    # Documented: zeros, not None, without strength.
+    for name in ("plastic_strain", "von_mises", "deviatoric_stress"):
+        assert not np.any(getattr(sim, name)), name
+    # A uniformly moving free cube: momentum = M v (kg m/s).
+    np.testing.assert_allclose(sim.momentum(), [64 * 2790.0 * 1e-9 * 10.0, 0.0, 0.0], rtol=1e-12)
+    np.testing.assert_allclose(sim.momentum(), (sim.mass[:, None] * sim.velocities).sum(axis=0), rtol=1e-12)
+
+
+def test_scalars_and_accounts() -> None:
+    sim = sph.Simulation.from_file(TINY_TAYLOR)
+    assert (sim.time, sim.step_count, sim.dt, sim.finished) == (0.0, 0, 0.0, False)
+    assert sim.name == "tiny_taylor" and sim.end_time == pytest.approx(4.5e-6)
+    assert sim.step(10) == 10
+    assert sim.step_count == 10 and sim.time == pytest.approx(10 * 3e-8) and sim.dt == pytest.approx(3e-8)
+    hist = sim.energy_history()
+    assert set(hist) == {"time", "step", "kinetic", "internal", "plastic_work", "viscous_dissipation", "wall_work", "total"}
+    k = len(hist["time"])
+    assert k >= 2
+    for key, col in hist.items():
+        assert col.shape == (k,), key
+        assert col.dtype == (np.int64 if key == "step" else np.float64), key
+    np.testing.assert_allclose(hist["total"], hist["kinetic"] + hist["internal"] + hist["wall_work"], rtol=1e-12)
+    e = sim.energy()
+    assert e["step"] == 10 and e["time"] == sim.time
+    # Kinetic energy (J) from the arrays.
+    assert e["kinetic"] == pytest.approx(0.5 * np.sum(sim.mass * np.sum(sim.velocities**2, axis=1)), rel=1e-12)
+    assert e["internal"] == pytest.approx(np.sum(sim.mass * sim.internal_energy), rel=1e-12, abs=1e-300)
+    assert sim.energy_drift() == pytest.approx((e["total"] - hist["total"][0]) / abs(hist["total"][0]), abs=1e-15)
+    assert sim.measures().keys() == {"length_ratio", "radius_ratio", "final_length_m", "footprint_radius_m"}
+    summary = sim.summary()
+    assert summary["status"] == "incomplete" and summary["steps"] == 10
+    assert summary["units"].startswith("SI")
+    sim.run()
+    assert sim.finished and sim.summary()["status"] == "completed"
+    assert sim.step() == 0 and sim.run() == 0  # nothing left to do
+    assert "tiny_taylor" in repr(sim) and "completed" in repr(sim)
+
+
+def test_arrays_are_copies() -> None:
+    """Changing a returned array leaves the simulation alone; stepping leaves the array alone."""
+    sim = sph.Simulation.from_file(TINY_TAYLOR)
+    sim.step(20)
+    before = state(sim)
+    handed = {name: getattr(sim, name) for name in sph.FIELDS}
+    for name, a in handed.items():
+        if a is not None:
+            a[...] = -1  # mutate every array in place
+            assert not np.shares_memory(a, getattr(sim, name)), name
+    after = state(sim)
+    for name in sph.FIELDS:
+        if before[name] is not None:
+            np.testing.assert_array_equal(after[name], before[name], err_msg=name)
+    hist = sim.energy_history()
+    hist["total"][:] = 0.0
+    assert np.all(sim.energy_history()["total"] != 0.0)
+    # Arrays taken before a step keep the values of that moment.
+    x = sim.positions
+    x0 = x.copy()
+    sim.step(20)
+    np.testing.assert_array_equal(x, x0)
+    assert not np.array_equal(sim.positions, x0)
