@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# Every test of the project, as CI runs it: formatting and lints, the Rust workspace in release
-# mode (the Taylor-bar validation runs are heavy), and the benches compile.
+# Every test of the project, as CI runs it (after installing what a fresh machine lacks):
+# formatting and lints, the Rust workspace in release mode (the validation runs are heavy), the
+# HDF5 read-back with h5py, and the Python bindings installed into a fresh virtual environment.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+bash scripts/setup.sh
 
 echo "== cargo fmt --check"
 cargo fmt --all -- --check
@@ -10,6 +12,12 @@ echo "== cargo clippy"
 cargo clippy --release --all-targets -- -D warnings
 echo "== cargo test (release)"
 cargo test --release
+cargo build --release -p sph-cli
+
+echo "== HDF5 snapshots read back with h5py"
+python3 -m venv target/venv-h5
+target/venv-h5/bin/pip install --quiet h5py numpy pytest
+SPH_CLI="$PWD/target/release/sph" target/venv-h5/bin/python -m pytest -q tests/python/test_hdf5_h5py.py
 
 echo "== Python bindings (fresh virtual environment, README install command)"
 python3 -m venv target/venv-py

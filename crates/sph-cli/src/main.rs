@@ -2,6 +2,7 @@
 //!
 //! Exit codes: 0 success, 1 a run that failed (unstable or I/O), 2 bad input.
 
+mod render;
 mod run;
 
 use clap::{Parser, Subcommand};
@@ -19,12 +20,14 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Run a scenario and write summary.json, energy.csv and particles.csv.
+    /// Run a scenario (or resume one) and write summary.json, energy.csv, particles.csv,
+    /// HDF5 snapshots with snapshots.xdmf, and checkpoint.bin.
     Run {
         /// Scenario file.
-        file: PathBuf,
+        #[arg(required_unless_present = "resume")]
+        file: Option<PathBuf>,
         /// Output directory (default out/<scenario name>/).
-        #[arg(long)]
+        #[arg(long, conflicts_with = "resume")]
         out: Option<PathBuf>,
         /// Replace the results already in the output directory.
         #[arg(long)]
@@ -35,6 +38,12 @@ enum Command {
         /// Worker threads (default: RAYON_NUM_THREADS or all cores).
         #[arg(long)]
         threads: Option<usize>,
+        /// Checkpoint interval in seconds of simulated time (default: a tenth of the end time).
+        #[arg(long, value_name = "SECONDS")]
+        checkpoint_every: Option<f64>,
+        /// Continue the run in this directory from its last checkpoint.
+        #[arg(long, value_name = "DIR", conflicts_with = "file")]
+        resume: Option<PathBuf>,
     },
     /// Validate a scenario without running it.
     Check {
@@ -46,12 +55,17 @@ enum Command {
         /// Scenario file.
         file: PathBuf,
     },
+    /// Draw PNG pictures of a run: top, side and 3D views of its snapshots and its energy history.
+    Render(render::RenderArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
-        Command::Run { file, out, force, quiet, threads } => run::run(&file, out, force, quiet, threads),
+        Command::Run { file, out, force, quiet, threads, checkpoint_every, resume } => {
+            run::run(run::RunOptions { file, out, force, quiet, threads, checkpoint_every, resume })
+        }
+        Command::Render(args) => render::render(args),
         Command::Check { file } => match load(&file) {
             Ok(sc) => {
                 let n: usize = sc.bodies.iter().map(|b| b.shape.lattice(b.spacing, b.rotation.as_ref()).len()).sum();

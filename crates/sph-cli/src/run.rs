@@ -89,9 +89,12 @@ pub fn run(o: RunOptions) -> ExitCode {
                 Err(code) => return code,
             };
             let dir = o.out.clone().unwrap_or_else(|| Path::new("out").join(&sc.name));
-            if dir.join("summary.json").exists() && !o.force {
+            let held = dir.join("summary.json").exists()
+                || dir.join(CHECKPOINT).exists()
+                || sph_io::list_snapshots(&dir).is_ok_and(|s| !s.is_empty());
+            if held && !o.force {
                 eprintln!(
-                    "error: {} already holds results (summary.json); pass --force to replace them, --out to choose another directory, or --resume to continue it",
+                    "error: {} already holds results (summary, checkpoint or snapshots); pass --force to replace them, --out to choose another directory, or --resume to continue it",
                     dir.display()
                 );
                 return ExitCode::from(2);

@@ -44,6 +44,9 @@ pub struct Particles {
     pub eps_p: Option<Vec<Real>>,
     /// Von Mises stress after the return map (Pa), strength scenes only (real rows only).
     pub sigma_eff: Option<Vec<Real>>,
+    /// Failed in tension (persistent; no deviatoric stress), when a material has
+    /// `tensile_failure` (real rows only).
+    pub failed: Option<Vec<bool>>,
     /// Temperature (K), when a strength model needs it (real rows only).
     pub temperature: Option<Vec<Real>>,
     /// Body index of each real particle.

@@ -124,6 +124,7 @@ impl Solver {
         let plan = Plan::new(&scenario);
         let walls: Vec<WallState> = ck.walls.into_iter().map(|w| WallState::new(w, &[])).collect();
         let body_shear = super::body_shear_moduli(&scenario);
+        let rho_floor = super::density_floors(&scenario);
         let skin = super::skin_length(&scenario, &ck.h0);
         let mut s = Solver {
             plan,
@@ -135,6 +136,7 @@ impl Solver {
             skin,
             h0: ck.h0,
             body_shear,
+            rho_floor,
             a: ck.a,
             drho: ck.drho,
             dlnrho: ck.dlnrho,
@@ -150,6 +152,7 @@ impl Solver {
             step: ck.step,
             dt: ck.dt,
             dt_initial: ck.dt_initial,
+            dt_particle: None,
             accounts: ck.accounts,
             history: ck.history,
             next_record: ck.next_record,

@@ -74,6 +74,8 @@ pub struct Solver {
     h0: Vec<Real>,
     /// Per-body shear modulus (0 for a fluid) and material index.
     body_shear: Vec<Real>,
+    /// Per-body density floor (kg/m^3).
+    rho_floor: Vec<Real>,
     // Rates of the real particles at the current state.
     a: Vec<Vec3>,
     drho: Vec<Real>,
@@ -96,6 +98,8 @@ pub struct Solver {
     pub dt: Real,
     /// The first time step (s).
     pub dt_initial: Real,
+    /// The particle that set the last CFL step.
+    pub dt_particle: Option<usize>,
     /// Cumulative accounts.
     pub accounts: Accounts,
     /// Energy history.
@@ -158,8 +162,12 @@ impl Solver {
         if plan.fields.temperature {
             p.temperature = Some(vec![0.0; n]);
         }
+        if scenario.materials.iter().any(|m| m.tensile_failure) {
+            p.failed = Some(vec![false; n]);
+        }
         let walls: Vec<WallState> = scenario.walls.iter().map(|w| WallState::new(w.clone(), &p.x)).collect();
         let body_shear = body_shear_moduli(&scenario);
+        let rho_floor = density_floors(&scenario);
         let skin = skin_length(&scenario, &h0);
         let initial_taylor = scenario.measures.taylor_body.map(|b| {
             let r = p.body_ranges[b].clone();
@@ -184,6 +192,7 @@ impl Solver {
             skin,
             h0,
             body_shear,
+            rho_floor,
             a: vec![Vec3::zeros(); n],
             drho: vec![0.0; n],
             de: vec![0.0; n],
@@ -199,6 +208,7 @@ impl Solver {
             step: 0,
             dt: 0.0,
             dt_initial: 0.0,
+            dt_particle: None,
             accounts: Accounts::default(),
             history: Vec::new(),
             next_record: 0.0,
@@ -286,25 +296,33 @@ impl Solver {
     }
 
     /// Time step for the current state.
-    fn choose_dt(&self) -> Real {
+    /// Time step for the current state, and the particle that sets it (CFL only).
+    fn choose_dt(&self) -> (Real, Option<usize>) {
         match self.scenario.time_step {
-            TimeStep::Constant(dt) => dt,
+            TimeStep::Constant(dt) => (dt, None),
             TimeStep::Cfl(courant) => {
                 let p = &self.particles;
                 let mut dt = Real::INFINITY;
+                let mut who = None;
                 for (b, range) in p.body_ranges.iter().enumerate() {
-                    let g = self.body_shear[b];
+                    let g_body = self.body_shear[b];
                     for i in range.clone() {
+                        // Failed material carries no shear: only the bulk sound speed counts.
+                        let g = if p.failed.as_ref().is_some_and(|f| f[i]) { 0.0 } else { g_body };
                         let c = (p.c[i] * p.c[i] + 4.0 * g / (3.0 * p.rho[i])).sqrt();
-                        dt = dt.min(p.h[i] / (c + p.v[i].norm()));
+                        let mut di = p.h[i] / (c + p.v[i].norm());
                         // Force criterion (Monaghan 1992): dt <= C sqrt(h/|a|).
                         let a = self.a[i].norm();
                         if a > 0.0 {
-                            dt = dt.min((p.h[i] / a).sqrt());
+                            di = di.min((p.h[i] / a).sqrt());
+                        }
+                        if di < dt {
+                            dt = di;
+                            who = Some(i);
                         }
                     }
                 }
-                courant * dt
+                (courant * dt, who)
             }
         }
     }
@@ -320,7 +338,8 @@ impl Solver {
     }
 
     fn advance(&mut self) -> Result<(), SimError> {
-        let mut dt = self.choose_dt();
+        let (mut dt, who) = self.choose_dt();
+        self.dt_particle = who;
         if self.step == 0 {
             self.dt_initial = dt;
         }
@@ -354,10 +373,11 @@ impl Solver {
             // Density and the Benz h are advanced in logarithmic form, d ln(rho)/dt = drho/dt / rho
             // and d ln(h)/dt = -(1/3) d ln(rho)/dt: the same to second order, and never negative.
             let grow = density_growth(self.dlnrho[i] * half);
-            let rh = if cont { p.rho[i] * grow } else { p.rho[i] };
+            let floor = self.rho_floor[p.body[i] as usize];
+            let rh = if cont { (p.rho[i] * grow).max(floor) } else { p.rho[i] };
             rho_half.push(rh);
             if cont {
-                p.rho[i] = rh * grow;
+                p.rho[i] = (rh * grow).max(floor);
             }
             let hgrow = grow.powf(-1.0 / 3.0);
             let hh = if benz { p.h[i] * hgrow } else { p.h[i] };
@@ -393,7 +413,7 @@ impl Solver {
             p.e[i] = e_half[i] + self.de[i] * half;
             let grow = density_growth(self.dlnrho[i] * half);
             if cont {
-                p.rho[i] = rho_half[i] * grow;
+                p.rho[i] = (rho_half[i] * grow).max(self.rho_floor[p.body[i] as usize]);
             }
             if benz {
                 p.h[i] = h_half[i] * grow.powf(-1.0 / 3.0);
@@ -471,12 +491,15 @@ impl Solver {
             let Some(model) = &mat.strength else { continue };
             let cut_off = if mat.tensile_failure { mat.eos.min_pressure() } else { None };
             for i in range.clone() {
-                // Material held at its tensile cut-off has failed (spall without a damage model):
-                // it carries no deviatoric stress. Its elastic energy is already in `e`.
-                if cut_off.is_some_and(|pm| p.p[i] <= pm) {
-                    s[i] = Sym3::ZERO;
-                    seff[i] = 0.0;
-                    continue;
+                // Material that reaches its tensile cut-off has failed for good (spall without a
+                // damage model): it carries no deviatoric stress. Its elastic energy is already in `e`.
+                if let Some(failed) = p.failed.as_mut() {
+                    if failed[i] || cut_off.is_some_and(|pm| p.p[i] <= pm) {
+                        failed[i] = true;
+                        s[i] = Sym3::ZERO;
+                        seff[i] = 0.0;
+                        continue;
+                    }
                 }
                 let temperature = model.temperature(p.e[i]).unwrap_or(0.0);
                 if let Some(t) = p.temperature.as_mut() {
@@ -768,13 +791,33 @@ impl Solver {
                 }
             }
         }
-        if self.dt_initial > 0.0 && self.dt < 1e-6 * self.dt_initial && self.time < self.scenario.end_time * (1.0 - 1e-9) {
-            // Find the particle that sets the step.
-            return Err(fail(0, "time_step", self.dt, "collapsed below 1e-6 of the initial step"));
+        if self.dt_initial > 0.0 && self.dt < DT_COLLAPSE * self.dt_initial && self.time < self.scenario.end_time * (1.0 - 1e-9) {
+            return Err(fail(self.dt_particle.unwrap_or(0), "time_step", self.dt, "collapsed below 1e-6 of the initial step"));
+        }
+        let first = self.history.first().map_or(0.0, |r| r.total);
+        let total = self.energy().total;
+        let scale = first.abs().max(Real::MIN_POSITIVE);
+        if (total - first) > MAX_ENERGY_GROWTH * scale {
+            // Name the particle with the largest specific energy (kinetic plus internal).
+            let i = (0..p.n_real)
+                .max_by(|&a, &b| (0.5 * p.v[a].norm_squared() + p.e[a]).total_cmp(&(0.5 * p.v[b].norm_squared() + p.e[b])))
+                .unwrap_or(0);
+            return Err(fail(i, "total_energy", total, &format!("grew by more than {} of the initial {first:e} J", MAX_ENERGY_GROWTH)));
         }
         Ok(())
     }
 }
+
+/// Continuity densities are kept above this fraction of the material's reference density (a
+/// particle that has flown apart from its neighbours would otherwise thin out without bound).
+pub const DENSITY_FLOOR_FRACTION: Real = 1e-4;
+
+/// A time step below this fraction of the first one stops the run.
+pub const DT_COLLAPSE: Real = 1e-6;
+
+/// Relative growth of the conserved total energy that stops the run (energy can only be lost to
+/// round-off or time-integration error, never gained by this much in a sound run).
+pub const MAX_ENERGY_GROWTH: Real = 0.1;
 
 /// Largest change of `ln(rho)` in half a step. A particle of vapour next to dense material gets a
 /// continuity rate meant for its dense neighbours; divided by its own small density it would grow
@@ -794,6 +837,11 @@ fn body_shear_moduli(sc: &Scenario) -> Vec<Real> {
         .iter()
         .map(|b| sc.materials[b.material].strength.as_ref().map_or(0.0, |s| s.shear_modulus()))
         .collect()
+}
+
+/// Density floor of each body (`DENSITY_FLOOR_FRACTION rho0`).
+fn density_floors(sc: &Scenario) -> Vec<Real> {
+    sc.bodies.iter().map(|b| DENSITY_FLOOR_FRACTION * sc.materials[b.material].rho0()).collect()
 }
 
 /// The Verlet skin: a fraction of the support radius at the smallest initial `h`.

@@ -1,0 +1,240 @@
+//! `sph render RUN_DIR`: PNG pictures of a run's snapshots (top, side and 3D views, coloured by
+//! material or by a field) and of its energy history, written into `RUN_DIR/pictures/` unless
+//! `--out` says otherwise.
+
+use clap::Args;
+use sph_io::render::{self, Bounds, Colouring, Picture, View};
+use sph_io::{list_snapshots, read_header, read_snapshot, Snapshot};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Options of `sph render`.
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    /// Run directory (the output directory of `sph run`, holding snap_*.h5 and energy.csv).
+    pub run_dir: PathBuf,
+    /// Simulated times to draw, in seconds, comma-separated (the nearest snapshot to each).
+    /// Default: the last snapshot.
+    #[arg(long, value_delimiter = ',', value_name = "SECONDS")]
+    pub time: Vec<f64>,
+    /// Snapshot numbers to draw, comma-separated (snap_00003.h5 is 3).
+    #[arg(long, value_delimiter = ',', value_name = "N")]
+    pub snapshot: Vec<usize>,
+    /// Draw every snapshot.
+    #[arg(long, conflicts_with_all = ["time", "snapshot"])]
+    pub all: bool,
+    /// Colouring: material, body, speed, velocity_x|y|z, density, pressure, internal_energy,
+    /// smoothing_length, sound_speed, von_mises_stress, plastic_strain, temperature,
+    /// deviatoric_stress_xx|yy|zz|xy|xz|yz (those the run has).
+    #[arg(long, default_value = "material")]
+    pub field: String,
+    /// Views, comma-separated: top (x-y), side (x-z), 3d.
+    #[arg(long, value_delimiter = ',', default_value = "top,side,3d")]
+    pub view: Vec<String>,
+    /// Output directory (default RUN_DIR/pictures).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Picture size in pixels, WIDTHxHEIGHT.
+    #[arg(long, default_value = "1200x900")]
+    pub size: String,
+    /// Colour range of the field in SI units, MIN,MAX (default: the range over the snapshots drawn).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        num_args = 2,
+        value_name = "MIN,MAX",
+        allow_negative_numbers = true
+    )]
+    pub range: Vec<f64>,
+    /// Do not draw the energy history.
+    #[arg(long)]
+    pub no_energy: bool,
+}
+
+fn bad(msg: impl std::fmt::Display) -> ExitCode {
+    eprintln!("error: {msg}");
+    ExitCode::from(2)
+}
+
+fn failed(msg: impl std::fmt::Display) -> ExitCode {
+    eprintln!("error: {msg}");
+    ExitCode::from(1)
+}
+
+fn parse_size(s: &str) -> Option<(u32, u32)> {
+    let (w, h) = s.split_once(['x', 'X'])?;
+    let (w, h) = (w.trim().parse().ok()?, h.trim().parse().ok()?);
+    (200..=8000).contains(&w).then_some(())?;
+    (150..=8000).contains(&h).then_some((w, h))
+}
+
+/// Run `sph render`.
+pub fn render(args: RenderArgs) -> ExitCode {
+    let dir = &args.run_dir;
+    if !dir.is_dir() {
+        return bad(format!("{}: no such run directory", dir.display()));
+    }
+    let Some(size) = parse_size(&args.size) else {
+        return bad(format!(
+            "--size `{}`: expected WIDTHxHEIGHT, e.g. 1200x900 (200x150 to 8000x8000)",
+            args.size
+        ));
+    };
+    let mut views = Vec::new();
+    for v in &args.view {
+        match View::parse(v) {
+            Some(view) if !views.contains(&view) => views.push(view),
+            Some(_) => {}
+            None => return bad(format!("--view `{v}`: expected top, side or 3d")),
+        }
+    }
+    let range = match args.range.as_slice() {
+        [] => None,
+        [lo, hi] if lo.is_finite() && hi.is_finite() && lo < hi => Some((*lo, *hi)),
+        _ => return bad("--range: expected MIN,MAX with MIN < MAX"),
+    };
+    let files = match list_snapshots(dir) {
+        Ok(f) => f,
+        Err(e) => return failed(e),
+    };
+    let out = args.out.clone().unwrap_or_else(|| dir.join("pictures"));
+    let mut selected: Vec<&Path> = Vec::new();
+    if files.is_empty() {
+        if args.no_energy || !dir.join("energy.csv").exists() {
+            return bad(format!(
+                "{}: no snapshots (snap_*.h5) to draw; `sph run` writes them (set [output] every for a series)",
+                dir.display()
+            ));
+        }
+    } else if args.all {
+        selected = files.iter().map(PathBuf::as_path).collect();
+    } else if args.time.is_empty() && args.snapshot.is_empty() {
+        selected.push(files.last().expect("non-empty"));
+    } else {
+        for &k in &args.snapshot {
+            let name = sph_io::snapshot::snapshot_name(k);
+            match files
+                .iter()
+                .find(|f| f.file_name().and_then(|n| n.to_str()) == Some(name.as_str()))
+            {
+                Some(f) => selected.push(f),
+                None => {
+                    return bad(format!(
+                        "--snapshot {k}: no {name} in {} ({} snapshots)",
+                        dir.display(),
+                        files.len()
+                    ))
+                }
+            }
+        }
+        if !args.time.is_empty() {
+            let mut times = Vec::new();
+            for f in &files {
+                match read_header(f) {
+                    Ok(h) => times.push(h.time),
+                    Err(e) => return failed(e),
+                }
+            }
+            for &t in &args.time {
+                if !t.is_finite() {
+                    return bad(format!("--time {t}: not a time"));
+                }
+                let k = (0..times.len())
+                    .min_by(|&a, &b| (times[a] - t).abs().total_cmp(&(times[b] - t).abs()))
+                    .expect("non-empty");
+                selected.push(&files[k]);
+            }
+        }
+        selected.sort();
+        selected.dedup();
+    }
+    let mut snaps: Vec<Snapshot> = Vec::new();
+    for f in &selected {
+        match read_snapshot(f) {
+            Ok(s) => snaps.push(s),
+            Err(e) => return failed(e),
+        }
+    }
+    let colouring = Colouring::parse(&args.field);
+    // One scale and one colour range for all pictures of a series, so frames compare.
+    let refs: Vec<&Snapshot> = snaps.iter().collect();
+    let bounds = (!refs.is_empty()).then(|| Bounds::of(&refs));
+    let mut shared_range = range;
+    if let (Colouring::Field(name), None) = (&colouring, range) {
+        let mut all = Vec::new();
+        for s in &snaps {
+            match render::field_values(s, name) {
+                Ok((v, _)) => all.extend(v),
+                Err(e) => return bad(e),
+            }
+        }
+        if !snaps.is_empty() {
+            shared_range = Some(render::value_range(&all));
+        }
+    }
+    if let Err(e) = std::fs::create_dir_all(&out) {
+        return failed(format!("{}: {e}", out.display()));
+    }
+    for s in &snaps {
+        let stem = s
+            .path
+            .file_stem()
+            .and_then(|n| n.to_str())
+            .unwrap_or("snap")
+            .to_string();
+        for &view in &views {
+            let pic = Picture {
+                view,
+                colouring: colouring.clone(),
+                size,
+                range: shared_range,
+                bounds,
+            };
+            let path = out.join(format!("{stem}_{}_{}.png", view.name(), colouring.name()));
+            if let Err(e) = render::render_snapshot(s, &pic, &path) {
+                return match e {
+                    sph_io::Error::Format { .. } => bad(e),
+                    _ => failed(e),
+                };
+            }
+            println!("{}", path.display());
+        }
+    }
+    let csv = dir.join("energy.csv");
+    if !args.no_energy && csv.exists() {
+        let rows = match render::read_energy_csv(&csv) {
+            Ok(r) => r,
+            Err(e) => return failed(e),
+        };
+        let name = snaps
+            .first()
+            .map(|s| s.scenario_name.clone())
+            .unwrap_or_else(|| {
+                dir.file_name()
+                    .map(|n| n.to_string_lossy().into_owned())
+                    .unwrap_or_default()
+            });
+        let path = out.join("energy.png");
+        if let Err(e) =
+            render::render_energy(&rows, &format!("{name}: energy history"), &path, size)
+        {
+            return failed(e);
+        }
+        println!("{}", path.display());
+    }
+    ExitCode::SUCCESS
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parse_size;
+
+    #[test]
+    fn sizes_parse() {
+        assert_eq!(parse_size("1200x900"), Some((1200, 900)));
+        assert_eq!(parse_size("640X480"), Some((640, 480)));
+        assert_eq!(parse_size("100x900"), None);
+        assert_eq!(parse_size("1200"), None);
+        assert_eq!(parse_size("axb"), None);
+    }
+}
