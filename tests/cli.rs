@@ -48,8 +48,19 @@ fn run_writes_summary_energy_and_particles() {
     let st = sph().args(["run", f.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"]).output().unwrap();
     assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
     assert!(st.stderr.is_empty(), "--quiet printed: {}", String::from_utf8_lossy(&st.stderr));
-    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
-    for key in ["scenario", "particles", "steps", "end_time", "wall_seconds", "pair_interactions", "threads", "energy", "measures"] {
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    for key in [
+        "scenario",
+        "particles",
+        "steps",
+        "end_time",
+        "wall_seconds",
+        "pair_interactions",
+        "threads",
+        "energy",
+        "measures",
+    ] {
         assert!(s.get(key).is_some(), "summary.json lacks {key}");
     }
     for key in ["initial", "final", "relative_drift"] {
@@ -123,7 +134,10 @@ fn check_and_plan_describe_the_scene() {
     }
     let d = tmp("plan");
     let fluid = SMALL
-        .replace("strength = { type = \"elastic_perfectly_plastic\", shear_modulus = 80e9, yield_stress = 500e6 }\n", "")
+        .replace(
+            "strength = { type = \"elastic_perfectly_plastic\", shear_modulus = 80e9, yield_stress = 500e6 }\n",
+            "",
+        )
         .replace("[measures]\ntaylor = { body = \"bar\" }\n", "");
     let fluid = fluid[..fluid.find("[[wall]]").unwrap()].to_string();
     std::fs::write(d.join("fluid.toml"), fluid).unwrap();

@@ -30,7 +30,10 @@ fn coarse(angle_file: &str, out_name: &str) -> serde_json::Value {
 fn coarse_normal_impact_is_stable_and_roughly_right() {
     let s = coarse("scenarios/impact/normal.toml", "normal");
     let m = &s["measures"];
-    println!("coarse normal impact: {} particles, {} steps, drift {:+.2e}, measures {m}", s["particles"], s["steps"], s["energy"]["relative_drift"]);
+    println!(
+        "coarse normal impact: {} particles, {} steps, drift {:+.2e}, measures {m}",
+        s["particles"], s["steps"], s["energy"]["relative_drift"].as_f64().unwrap_or(f64::NAN)
+    );
     assert!((s["end_time"].as_f64().unwrap() - 20e-6).abs() < 1e-12);
     assert!(s["energy"]["relative_drift"].as_f64().unwrap().abs() < 0.03);
     // Momentum: only the sphere moves at the start, along -z.
@@ -53,7 +56,13 @@ fn coarse_normal_impact_is_stable_and_roughly_right() {
 fn coarse_grazing_impact_reflects_most_of_the_sphere() {
     let s = coarse("scenarios/impact/oblique15.toml", "oblique15");
     let m = &s["measures"];
-    println!("coarse 15-degree impact: {} steps, drift {:+.2e}, measures {m}", s["steps"], s["energy"]["relative_drift"]);
+    println!(
+        "coarse 15-degree impact: {} steps, drift {:+.2e}, measures {m}",
+        s["steps"], s["energy"]["relative_drift"].as_f64().unwrap_or(f64::NAN)
+    );
     assert!(s["energy"]["relative_drift"].as_f64().unwrap().abs() < 0.03);
-    assert!(m["reflected_fraction"].as_f64().unwrap() > 0.5, "the paper: at 15 degrees most of the sphere is reflected");
+    assert!(
+        m["reflected_fraction"].as_f64().unwrap() > 0.5,
+        "the paper: at 15 degrees most of the sphere is reflected"
+    );
 }

@@ -22,7 +22,8 @@ fn run(case: &Case) {
         .output()
         .unwrap();
     assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
-    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let l = s["measures"]["length_ratio"].as_f64().unwrap();
     let r = s["measures"]["radius_ratio"].as_f64().unwrap();
     let drift = s["energy"]["relative_drift"].as_f64().unwrap();
@@ -40,10 +41,20 @@ fn run(case: &Case) {
 
 #[test]
 fn iron_case_7_matches_the_experiment() {
-    run(&Case { file: "scenarios/taylor/case07_iron.toml", length: (0.780, 0.064), radius: (1.80, 0.10), ours: (0.7480, 1.7353) });
+    run(&Case {
+        file: "scenarios/taylor/case07_iron.toml",
+        length: (0.780, 0.064),
+        radius: (1.80, 0.10),
+        ours: (0.7480, 1.7353),
+    });
 }
 
 #[test]
 fn copper_case_14_matches_the_experiment() {
-    run(&Case { file: "scenarios/taylor/case14_copper.toml", length: (0.638, 0.058), radius: (1.78, 0.10), ours: (0.6796, 1.8284) });
+    run(&Case {
+        file: "scenarios/taylor/case14_copper.toml",
+        length: (0.638, 0.058),
+        radius: (1.78, 0.10),
+        ours: (0.6796, 1.8284),
+    });
 }

@@ -93,4 +93,3 @@ pub(crate) fn load(file: &Path) -> Result<Scenario, ExitCode> {
         ExitCode::from(2)
     })
 }
-

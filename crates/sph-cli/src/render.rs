@@ -38,13 +38,7 @@ pub struct RenderArgs {
     #[arg(long, default_value = "1200x900")]
     pub size: String,
     /// Colour range of the field in SI units, MIN,MAX (default: the range over the snapshots drawn).
-    #[arg(
-        long,
-        value_delimiter = ',',
-        num_args = 2,
-        value_name = "MIN,MAX",
-        allow_negative_numbers = true
-    )]
+    #[arg(long, value_delimiter = ',', num_args = 2, value_name = "MIN,MAX", allow_negative_numbers = true)]
     pub range: Vec<f64>,
     /// Do not draw the energy history.
     #[arg(long)]
@@ -75,10 +69,7 @@ pub fn render(args: RenderArgs) -> ExitCode {
         return bad(format!("{}: no such run directory", dir.display()));
     }
     let Some(size) = parse_size(&args.size) else {
-        return bad(format!(
-            "--size `{}`: expected WIDTHxHEIGHT, e.g. 1200x900 (200x150 to 8000x8000)",
-            args.size
-        ));
+        return bad(format!("--size `{}`: expected WIDTHxHEIGHT, e.g. 1200x900 (200x150 to 8000x8000)", args.size));
     };
     let mut views = Vec::new();
     for v in &args.view {
@@ -113,17 +104,10 @@ pub fn render(args: RenderArgs) -> ExitCode {
     } else {
         for &k in &args.snapshot {
             let name = sph_io::snapshot::snapshot_name(k);
-            match files
-                .iter()
-                .find(|f| f.file_name().and_then(|n| n.to_str()) == Some(name.as_str()))
-            {
+            match files.iter().find(|f| f.file_name().and_then(|n| n.to_str()) == Some(name.as_str())) {
                 Some(f) => selected.push(f),
                 None => {
-                    return bad(format!(
-                        "--snapshot {k}: no {name} in {} ({} snapshots)",
-                        dir.display(),
-                        files.len()
-                    ))
+                    return bad(format!("--snapshot {k}: no {name} in {} ({} snapshots)", dir.display(), files.len()))
                 }
             }
         }
@@ -176,20 +160,9 @@ pub fn render(args: RenderArgs) -> ExitCode {
         return failed(format!("{}: {e}", out.display()));
     }
     for s in &snaps {
-        let stem = s
-            .path
-            .file_stem()
-            .and_then(|n| n.to_str())
-            .unwrap_or("snap")
-            .to_string();
+        let stem = s.path.file_stem().and_then(|n| n.to_str()).unwrap_or("snap").to_string();
         for &view in &views {
-            let pic = Picture {
-                view,
-                colouring: colouring.clone(),
-                size,
-                range: shared_range,
-                bounds,
-            };
+            let pic = Picture { view, colouring: colouring.clone(), size, range: shared_range, bounds };
             let path = out.join(format!("{stem}_{}_{}.png", view.name(), colouring.name()));
             if let Err(e) = render::render_snapshot(s, &pic, &path) {
                 return match e {
@@ -209,15 +182,9 @@ pub fn render(args: RenderArgs) -> ExitCode {
         let name = snaps
             .first()
             .map(|s| s.scenario_name.clone())
-            .unwrap_or_else(|| {
-                dir.file_name()
-                    .map(|n| n.to_string_lossy().into_owned())
-                    .unwrap_or_default()
-            });
+            .unwrap_or_else(|| dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default());
         let path = out.join("energy.png");
-        if let Err(e) =
-            render::render_energy(&rows, &format!("{name}: energy history"), &path, size)
-        {
+        if let Err(e) = render::render_energy(&rows, &format!("{name}: energy history"), &path, size) {
             return failed(e);
         }
         println!("{}", path.display());

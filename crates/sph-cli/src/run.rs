@@ -74,7 +74,8 @@ pub fn run(o: RunOptions) -> ExitCode {
                     return ExitCode::from(2);
                 }
             };
-            let restored = Checkpoint::from_bytes(&bytes, &path.display().to_string()).and_then(Solver::from_checkpoint);
+            let restored =
+                Checkpoint::from_bytes(&bytes, &path.display().to_string()).and_then(Solver::from_checkpoint);
             match restored {
                 Ok(s) => (s, dir.clone(), true),
                 Err(e) => {
@@ -118,7 +119,8 @@ pub fn run(o: RunOptions) -> ExitCode {
 }
 
 fn write_checkpoint(dir: &Path, s: &Solver) -> anyhow::Result<()> {
-    output::write_atomic(&dir.join(CHECKPOINT), &s.checkpoint().to_bytes()).with_context(|| format!("writing the checkpoint into {}", dir.display()))
+    output::write_atomic(&dir.join(CHECKPOINT), &s.checkpoint().to_bytes())
+        .with_context(|| format!("writing the checkpoint into {}", dir.display()))
 }
 
 fn progress_bar(quiet: bool) -> Option<ProgressBar> {
@@ -137,7 +139,11 @@ fn execute(mut solver: Solver, dir: &Path, resumed: bool, o: &RunOptions) -> any
     let started = Instant::now();
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let every = solver.scenario.snapshot_every;
-    let mut snaps = if resumed { sph_io::SnapshotWriter::resume(dir, every, &solver)? } else { sph_io::SnapshotWriter::new(dir, every)? };
+    let mut snaps = if resumed {
+        sph_io::SnapshotWriter::resume(dir, every, &solver)?
+    } else {
+        sph_io::SnapshotWriter::new(dir, every)?
+    };
     snaps.maybe_write(&solver)?;
     let mut snap_err = None;
     let threads = rayon::current_num_threads();
@@ -181,7 +187,13 @@ fn execute(mut solver: Solver, dir: &Path, resumed: bool, o: &RunOptions) -> any
         }
         let el = started.elapsed().as_secs_f64().max(1e-9);
         let frac = ((s.time - t0) / (end - t0)).clamp(1e-12, 1.0);
-        let line = format!("t = {:.4e} s  step {}  dt = {:.3e} s  {:.0} steps/s", s.time, s.step, s.dt, (s.step - step0) as f64 / el);
+        let line = format!(
+            "t = {:.4e} s  step {}  dt = {:.3e} s  {:.0} steps/s",
+            s.time,
+            s.step,
+            s.dt,
+            (s.step - step0) as f64 / el
+        );
         if let Some(bar) = &bar {
             bar.set_position((1000.0 * s.time / end) as u64);
             bar.set_message(line);

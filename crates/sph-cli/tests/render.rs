@@ -30,10 +30,7 @@ every = 0.2e-6
 "#;
 
 fn sph(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sph"))
-        .args(args)
-        .output()
-        .expect("sph runs")
+    Command::new(env!("CARGO_BIN_EXE_sph")).args(args).output().expect("sph runs")
 }
 
 fn tmp_dir(name: &str) -> PathBuf {
@@ -48,13 +45,7 @@ fn run(dir: &Path) -> PathBuf {
     let file = dir.join("scene.toml");
     std::fs::write(&file, SCENE).unwrap();
     let out = dir.join("run");
-    let o = sph(&[
-        "run",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
+    let o = sph(&["run", file.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     out
 }
@@ -62,22 +53,14 @@ fn run(dir: &Path) -> PathBuf {
 /// Width and height from a PNG's IHDR chunk, after checking the signature.
 fn png_size(path: &Path) -> (u32, u32) {
     let b = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    assert_eq!(
-        &b[..8],
-        b"\x89PNG\r\n\x1a\n",
-        "{} is not a PNG",
-        path.display()
-    );
+    assert_eq!(&b[..8], b"\x89PNG\r\n\x1a\n", "{} is not a PNG", path.display());
     assert_eq!(&b[12..16], b"IHDR");
     let be = |k: usize| u32::from_be_bytes([b[k], b[k + 1], b[k + 2], b[k + 3]]);
     (be(16), be(20))
 }
 
 fn stdout_lines(o: &Output) -> Vec<String> {
-    String::from_utf8_lossy(&o.stdout)
-        .lines()
-        .map(String::from)
-        .collect()
+    String::from_utf8_lossy(&o.stdout).lines().map(String::from).collect()
 }
 
 #[test]
@@ -95,21 +78,12 @@ fn run_writes_snapshots_and_render_draws_them() {
     let o = sph(&["render", out.to_str().unwrap()]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let pictures = out.join("pictures");
-    let want: Vec<PathBuf> = [
-        "snap_00003_top_material.png",
-        "snap_00003_side_material.png",
-        "snap_00003_3d_material.png",
-        "energy.png",
-    ]
-    .iter()
-    .map(|n| pictures.join(n))
-    .collect();
-    assert_eq!(
-        stdout_lines(&o),
-        want.iter()
-            .map(|p| p.display().to_string())
-            .collect::<Vec<_>>()
-    );
+    let want: Vec<PathBuf> =
+        ["snap_00003_top_material.png", "snap_00003_side_material.png", "snap_00003_3d_material.png", "energy.png"]
+            .iter()
+            .map(|n| pictures.join(n))
+            .collect();
+    assert_eq!(stdout_lines(&o), want.iter().map(|p| p.display().to_string()).collect::<Vec<_>>());
     for p in &want {
         assert_eq!(png_size(p), (1200, 900), "{}", p.display());
     }
@@ -133,10 +107,7 @@ fn run_writes_snapshots_and_render_draws_them() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(stdout_lines(&o).len(), 4);
     for k in 0..4 {
-        assert_eq!(
-            png_size(&other.join(format!("snap_{k:05}_side_von_mises_stress.png"))),
-            (640, 400)
-        );
+        assert_eq!(png_size(&other.join(format!("snap_{k:05}_side_von_mises_stress.png"))), (640, 400));
     }
 
     // --time picks the nearest snapshot; --snapshot by number.
@@ -155,8 +126,7 @@ fn run_writes_snapshots_and_render_draws_them() {
     let lines = stdout_lines(&o);
     assert_eq!(lines.len(), 2, "{lines:?}");
     assert!(
-        lines[0].ends_with("snap_00000_top_material.png")
-            && lines[1].ends_with("snap_00001_top_material.png"),
+        lines[0].ends_with("snap_00000_top_material.png") && lines[1].ends_with("snap_00001_top_material.png"),
         "{lines:?}"
     );
     let o = sph(&[
@@ -181,23 +151,11 @@ fn bad_render_options_are_errors_with_exit_code_2() {
     let out = run(&dir);
     let run_dir = out.to_str().unwrap();
     for (args, says) in [
-        (
-            vec!["render", run_dir, "--field", "colour"],
-            "available: material, body, speed",
-        ),
-        (
-            vec!["render", run_dir, "--view", "front"],
-            "expected top, side or 3d",
-        ),
-        (
-            vec!["render", run_dir, "--snapshot", "9"],
-            "no snap_00009.h5",
-        ),
+        (vec!["render", run_dir, "--field", "colour"], "available: material, body, speed"),
+        (vec!["render", run_dir, "--view", "front"], "expected top, side or 3d"),
+        (vec!["render", run_dir, "--snapshot", "9"], "no snap_00009.h5"),
         (vec!["render", run_dir, "--size", "10x10"], "--size"),
-        (
-            vec!["render", run_dir, "--field", "pressure", "--range", "5,1"],
-            "--range",
-        ),
+        (vec!["render", run_dir, "--field", "pressure", "--range", "5,1"], "--range"),
     ] {
         let o = sph(&args);
         assert_eq!(o.status.code(), Some(2), "{args:?}");

@@ -38,7 +38,14 @@ impl EnergyRecord {
     pub fn csv_row(&self) -> String {
         format!(
             "{:e},{},{:e},{:e},{:e},{:e},{:e},{:e}",
-            self.time, self.step, self.kinetic, self.internal, self.plastic_work, self.viscous_dissipation, self.wall_work, self.total
+            self.time,
+            self.step,
+            self.kinetic,
+            self.internal,
+            self.plastic_work,
+            self.viscous_dissipation,
+            self.wall_work,
+            self.total
         )
     }
 }
@@ -79,12 +86,7 @@ pub fn taylor_extent(x: &[Vec3], m: &[Real], point: &Vec3, normal: &Vec3, dx: Re
         let q = p - com;
         (q - normal * q.dot(normal)).norm()
     };
-    let r = x
-        .iter()
-        .zip(&d)
-        .filter(|(_, di)| **di < dmin + dx)
-        .map(|(p, _)| radial(p))
-        .fold(0.0, Real::max);
+    let r = x.iter().zip(&d).filter(|(_, di)| **di < dmin + dx).map(|(p, _)| radial(p)).fold(0.0, Real::max);
     TaylorExtent { length: dmax - dmin + dx, footprint_radius: r + 0.5 * dx }
 }
 
@@ -172,7 +174,14 @@ impl ImpactFrame {
     }
 
     /// Measure the impact.
-    pub fn measure(&self, plate_x: &[Vec3], proj_x: &[Vec3], proj_v: &[Vec3], proj_m: &[Real], all_x: &[Vec3]) -> ImpactMeasures {
+    pub fn measure(
+        &self,
+        plate_x: &[Vec3],
+        proj_x: &[Vec3],
+        proj_v: &[Vec3],
+        proj_m: &[Real],
+        all_x: &[Vec3],
+    ) -> ImpactMeasures {
         let half = 0.5 * self.thickness;
         let without = self.crater(plate_x, half + 0.5 * self.spacing);
         let with = self.crater(plate_x, half + self.thickness);
@@ -255,7 +264,13 @@ mod tests {
     /// A plate with a round hole of radius 5 (units arbitrary) and a cloud of known size behind it.
     #[test]
     fn impact_measures_of_a_known_configuration() {
-        let frame = ImpactFrame::new(Vec3::new(-20.0, -20.0, -4.0), Vec3::new(20.0, 20.0, 0.0), 0.5, Vec3::new(0.0, 0.0, 6.0), Vec3::new(0.0, 0.0, -1.0));
+        let frame = ImpactFrame::new(
+            Vec3::new(-20.0, -20.0, -4.0),
+            Vec3::new(20.0, 20.0, 0.0),
+            0.5,
+            Vec3::new(0.0, 0.0, 6.0),
+            Vec3::new(0.0, 0.0, -1.0),
+        );
         assert_eq!(frame.normal, Vec3::z());
         assert!((frame.center - Vec3::new(0.0, 0.0, -2.0)).norm() < 1e-12);
         let mut plate = Vec::new();

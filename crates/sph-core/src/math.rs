@@ -57,9 +57,7 @@ impl Sym3 {
     /// The full matrix.
     #[inline]
     pub fn to_mat(&self) -> Mat3 {
-        Mat3::new(
-            self.xx, self.xy, self.xz, self.xy, self.yy, self.yz, self.xz, self.yz, self.zz,
-        )
+        Mat3::new(self.xx, self.xy, self.xz, self.xy, self.yy, self.yz, self.xz, self.yz, self.zz)
     }
 
     /// Trace `S^aa`.
@@ -78,10 +76,7 @@ impl Sym3 {
     /// Double contraction `A : B = A^ab B^ab`.
     #[inline]
     pub fn ddot(&self, o: &Sym3) -> Real {
-        self.xx * o.xx
-            + self.yy * o.yy
-            + self.zz * o.zz
-            + 2.0 * (self.xy * o.xy + self.xz * o.xz + self.yz * o.yz)
+        self.xx * o.xx + self.yy * o.yy + self.zz * o.zz + 2.0 * (self.xy * o.xy + self.xz * o.xz + self.yz * o.yz)
     }
 
     /// Von Mises equivalent of a deviator, `sqrt(3/2 S:S)`.
@@ -152,14 +147,7 @@ impl Mul<Real> for Sym3 {
     type Output = Sym3;
     #[inline]
     fn mul(self, s: Real) -> Sym3 {
-        Sym3 {
-            xx: self.xx * s,
-            yy: self.yy * s,
-            zz: self.zz * s,
-            xy: self.xy * s,
-            xz: self.xz * s,
-            yz: self.yz * s,
-        }
+        Sym3 { xx: self.xx * s, yy: self.yy * s, zz: self.zz * s, xy: self.xy * s, xz: self.xz * s, yz: self.yz * s }
     }
 }
 

@@ -151,9 +151,11 @@ pub fn brute_force(x: &[Vec3], h: &[Real], rows: usize, support: Real, skin: Rea
     let out = (0..rows)
         .map(|i| {
             (0..x.len())
-                .filter(|&j| j != i && {
-                    let d = (x[i] - x[j]).norm_squared();
-                    d < rad[i] * rad[i] || d < rad[j] * rad[j]
+                .filter(|&j| {
+                    j != i && {
+                        let d = (x[i] - x[j]).norm_squared();
+                        d < rad[i] * rad[i] || d < rad[j] * rad[j]
+                    }
                 })
                 .map(|j| j as u32)
                 .collect()

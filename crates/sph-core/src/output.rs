@@ -11,10 +11,7 @@ use std::path::Path;
 /// Write `bytes` to `path` atomically (temporary file in the same directory, then rename).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
     let io = |e: std::io::Error| Error::Io { path: path.display().to_string(), source: e };
-    let tmp = path.with_extension(format!(
-        "{}.partial",
-        path.extension().and_then(|e| e.to_str()).unwrap_or("")
-    ));
+    let tmp = path.with_extension(format!("{}.partial", path.extension().and_then(|e| e.to_str()).unwrap_or("")));
     std::fs::write(&tmp, bytes).map_err(io)?;
     std::fs::rename(&tmp, path).map_err(io)
 }
@@ -100,7 +97,21 @@ pub fn particles_csv(s: &Solver) -> String {
         let vm = p.sigma_eff.as_ref().map_or(0.0, |e| e[i]);
         out.push_str(&format!(
             "{i},{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e}\n",
-            p.body[i], p.x[i].x, p.x[i].y, p.x[i].z, p.v[i].x, p.v[i].y, p.v[i].z, p.m[i], p.rho[i], p.p[i], p.e[i], p.h[i], p.c[i], eps, vm
+            p.body[i],
+            p.x[i].x,
+            p.x[i].y,
+            p.x[i].z,
+            p.v[i].x,
+            p.v[i].y,
+            p.v[i].z,
+            p.m[i],
+            p.rho[i],
+            p.p[i],
+            p.e[i],
+            p.h[i],
+            p.c[i],
+            eps,
+            vm
         ));
     }
     out

@@ -106,10 +106,12 @@ impl Plan {
     /// Compose the plan for a scenario.
     pub fn new(sc: &Scenario) -> Plan {
         let strength = sc.materials.iter().any(|m| m.strength.is_some());
-        let temperature = sc.materials.iter().any(|m| m.strength.as_ref().is_some_and(|s| {
-            use crate::material::StrengthModel;
-            s.needs_temperature()
-        }));
+        let temperature = sc.materials.iter().any(|m| {
+            m.strength.as_ref().is_some_and(|s| {
+                use crate::material::StrengthModel;
+                s.needs_temperature()
+            })
+        });
         let ghosts = sc.walls.iter().any(|w| w.ghosts);
         let repulsive = sc.walls.iter().any(|w| w.repulsive.is_some());
         let mut stages = vec![Stage::TimeStep, Stage::HalfKick, Stage::Drift, Stage::Neighbours];
@@ -157,7 +159,17 @@ impl Plan {
 
     /// Names of the allocated per-particle fields.
     pub fn field_names(&self) -> Vec<&'static str> {
-        let mut f = vec!["position", "velocity", "mass", "density", "internal_energy", "smoothing_length", "pressure", "sound_speed", "body"];
+        let mut f = vec![
+            "position",
+            "velocity",
+            "mass",
+            "density",
+            "internal_energy",
+            "smoothing_length",
+            "pressure",
+            "sound_speed",
+            "body",
+        ];
         if self.strength {
             f.extend(["deviatoric_stress", "plastic_strain", "von_mises_stress", "velocity_gradient (transient)"]);
         }
@@ -200,21 +212,34 @@ impl Plan {
         match s {
             Stage::TimeStep => match self.time_step {
                 TimeStep::Constant(dt) => format!("constant dt = {dt:e} s"),
-                TimeStep::Cfl(c) => format!("CFL, dt = {c} min(h/(c + |v|), sqrt(h/|a|)) (Libersky-Petschek; Monaghan 1992){}", if self.strength { ", c longitudinal sqrt(c^2 + 4G/3rho)" } else { "" }),
+                TimeStep::Cfl(c) => format!(
+                    "CFL, dt = {c} min(h/(c + |v|), sqrt(h/|a|)) (Libersky-Petschek; Monaghan 1992){}",
+                    if self.strength { ", c longitudinal sqrt(c^2 + 4G/3rho)" } else { "" }
+                ),
             },
             Stage::HalfKick => "v, e, S += dt/2 rates; rho, h by exp(dt/2 d ln/dt) (leapfrog, kick-drift-kick)".into(),
             Stage::Drift => "x += dt v^(n+1/2) (paper Eq. 1d)".into(),
             Stage::Neighbours => "kiddo kd-tree, Verlet skin, sorted CSR rows".into(),
-            Stage::Ghosts => "mirror rows: x, v (free slip), m, rho, p, e, h, S_g = R S R (Libersky et al. 1993)".into(),
+            Stage::Ghosts => {
+                "mirror rows: x, v (free slip), m, rho, p, e, h, S_g = R S R (Libersky et al. 1993)".into()
+            }
             Stage::SummationDensity => "rho = sum m W / sum (m/rho) W, Shepard-normalised".into(),
             Stage::SmoothingLengthMl => "h = kappa (m/rho)^(1/3) (Monaghan & Lattanzio 1985)".into(),
             Stage::Eos => "p, c per body (Mie-Grueneisen / Tillotson / ideal gas)".into(),
-            Stage::ForcePass => format!("{} kernel; terms: {}", self.kernel.name(), self.pass_terms().iter().map(|(a, b)| format!("{a} [{b}]")).collect::<Vec<_>>().join("; ")),
+            Stage::ForcePass => format!(
+                "{} kernel; terms: {}",
+                self.kernel.name(),
+                self.pass_terms().iter().map(|(a, b)| format!("{a} [{b}]")).collect::<Vec<_>>().join("; ")
+            ),
             Stage::RepulsiveWall => "D((r0/r)^n1 - (r0/r)^n2) x/r^2 (Monaghan 1994)".into(),
             Stage::StressRate => "Jaumann: dS/dt = 2G edot' + S Omega^T + Omega S; de += S:edot/rho".into(),
-            Stage::SmoothingLengthBenz => "dh/dt = -(1/3)(h/rho) drho/dt (Benz 1990), as d ln h = -(1/3) d ln rho".into(),
+            Stage::SmoothingLengthBenz => {
+                "dh/dt = -(1/3)(h/rho) drho/dt (Benz 1990), as d ln h = -(1/3) d ln rho".into()
+            }
             Stage::FinalKick => "v, e, rho, h, S += dt/2 rates at the new state".into(),
-            Stage::RadialReturn => "S <- S Y/sigma*, d eps_p = (sigma* - Y)/3G, dW_p (paper Eqs. 3-4; Wilkins 1984)".into(),
+            Stage::RadialReturn => {
+                "S <- S Y/sigma*, d eps_p = (sigma* - Y)/3G, dW_p (paper Eqs. 3-4; Wilkins 1984)".into()
+            }
             Stage::HealthCheck => "finite values, positive density and sound speed".into(),
             Stage::EnergyAccounts => "kinetic, internal, plastic work, viscous dissipation, wall work".into(),
         }

@@ -24,7 +24,9 @@ fn misspelt_key_names_its_line_and_suggests_the_right_one() {
     assert_eq!(e.line, Some(line_of(&text, "shear_modulus")));
     assert_eq!(e.key.as_deref(), Some("material[0].strength.sheer_modulus"));
     assert!(e.message.contains("did you mean `shear_modulus`"), "{e}");
-    assert!(e.to_string().starts_with(&format!("bad.toml:{}: key `material[0].strength.sheer_modulus`", e.line.unwrap())));
+    assert!(e
+        .to_string()
+        .starts_with(&format!("bad.toml:{}: key `material[0].strength.sheer_modulus`", e.line.unwrap())));
 }
 
 #[test]

@@ -101,7 +101,15 @@ velocity = [0.0, 0.0, -10.0]
     assert!(s.particles.s.is_none() && s.particles.eps_p.is_none() && s.particles.temperature.is_none());
     assert_eq!(s.particles.n_ghost(), 0);
     assert_eq!(s.n_repulsive_particles(), 0);
-    for st in [Stage::StressRate, Stage::RadialReturn, Stage::Ghosts, Stage::RepulsiveWall, Stage::SmoothingLengthBenz, Stage::SmoothingLengthMl, Stage::SummationDensity] {
+    for st in [
+        Stage::StressRate,
+        Stage::RadialReturn,
+        Stage::Ghosts,
+        Stage::RepulsiveWall,
+        Stage::SmoothingLengthBenz,
+        Stage::SmoothingLengthMl,
+        Stage::SummationDensity,
+    ] {
         assert!(!s.plan.stages.contains(&st), "{st:?} should not run");
     }
     assert!(!s.plan.heat);
@@ -109,7 +117,8 @@ velocity = [0.0, 0.0, -10.0]
     let wall = solver(&common::bar_on_wall("smoothing = { scheme = \"benz\", factor = 1.2 }"));
     assert!(wall.particles.s.is_some() && wall.particles.temperature.is_some());
     assert!(wall.particles.n_ghost() > 0 && wall.n_repulsive_particles() > 0);
-    for st in [Stage::StressRate, Stage::RadialReturn, Stage::Ghosts, Stage::RepulsiveWall, Stage::SmoothingLengthBenz] {
+    for st in [Stage::StressRate, Stage::RadialReturn, Stage::Ghosts, Stage::RepulsiveWall, Stage::SmoothingLengthBenz]
+    {
         assert!(wall.plan.stages.contains(&st), "{st:?} should run");
     }
 }

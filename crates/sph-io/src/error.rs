@@ -42,22 +42,13 @@ pub type Result<T> = std::result::Result<T, Error>;
 
 impl Error {
     pub(crate) fn hdf5(path: &std::path::Path) -> impl FnOnce(hdf5::Error) -> Error + '_ {
-        move |source| Error::Hdf5 {
-            path: path.display().to_string(),
-            source,
-        }
+        move |source| Error::Hdf5 { path: path.display().to_string(), source }
     }
     pub(crate) fn io(path: &std::path::Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
-        move |source| Error::Io {
-            path: path.display().to_string(),
-            source,
-        }
+        move |source| Error::Io { path: path.display().to_string(), source }
     }
     pub(crate) fn format(path: &std::path::Path, message: impl Into<String>) -> Error {
-        Error::Format {
-            path: path.display().to_string(),
-            message: message.into(),
-        }
+        Error::Format { path: path.display().to_string(), message: message.into() }
     }
 }
 
@@ -65,10 +56,7 @@ impl From<sph_core::Error> for Error {
     fn from(e: sph_core::Error) -> Error {
         match e {
             sph_core::Error::Io { path, source } => Error::Io { path, source },
-            other => Error::Format {
-                path: String::new(),
-                message: other.to_string(),
-            },
+            other => Error::Format { path: String::new(), message: other.to_string() },
         }
     }
 }

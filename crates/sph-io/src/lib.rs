@@ -36,6 +36,4 @@ pub mod snapshot;
 mod xdmf;
 
 pub use error::{Error, Result};
-pub use snapshot::{
-    list_snapshots, read_header, read_snapshot, Snapshot, SnapshotWriter, XDMF_NAME,
-};
+pub use snapshot::{list_snapshots, read_header, read_snapshot, Snapshot, SnapshotWriter, XDMF_NAME};

@@ -57,14 +57,7 @@ const fn field(
     optional: bool,
     description: &'static str,
 ) -> FieldInfo {
-    FieldInfo {
-        name,
-        units,
-        components,
-        kind,
-        optional,
-        description,
-    }
+    FieldInfo { name, units, components, kind, optional, description }
 }
 
 /// Name of the dataset holding the vertex list `0..N-1` of the XDMF polyvertex topology.
@@ -75,97 +68,20 @@ pub const STRESS_COMPONENTS: [&str; 6] = ["xx", "yy", "zz", "xy", "xz", "yz"];
 
 /// Every per-particle dataset a snapshot can hold, in file order.
 pub const FIELDS: &[FieldInfo] = &[
-    field(
-        "position",
-        "m",
-        3,
-        Kind::F64,
-        false,
-        "particle position x, y, z",
-    ),
-    field(
-        "velocity",
-        "m/s",
-        3,
-        Kind::F64,
-        false,
-        "particle velocity vx, vy, vz",
-    ),
+    field("position", "m", 3, Kind::F64, false, "particle position x, y, z"),
+    field("velocity", "m/s", 3, Kind::F64, false, "particle velocity vx, vy, vz"),
     field("mass", "kg", 1, Kind::F64, false, "particle mass"),
     field("density", "kg/m^3", 1, Kind::F64, false, "mass density"),
-    field(
-        "pressure",
-        "Pa",
-        1,
-        Kind::F64,
-        false,
-        "pressure from the equation of state",
-    ),
-    field(
-        "internal_energy",
-        "J/kg",
-        1,
-        Kind::F64,
-        false,
-        "specific internal energy",
-    ),
-    field(
-        "smoothing_length",
-        "m",
-        1,
-        Kind::F64,
-        false,
-        "smoothing length h",
-    ),
-    field(
-        "sound_speed",
-        "m/s",
-        1,
-        Kind::F64,
-        false,
-        "sound speed from the equation of state",
-    ),
-    field(
-        "deviatoric_stress",
-        "Pa",
-        6,
-        Kind::F64,
-        true,
-        "deviatoric stress S, components xx yy zz xy xz yz",
-    ),
-    field(
-        "von_mises_stress",
-        "Pa",
-        1,
-        Kind::F64,
-        true,
-        "von Mises stress sqrt(3/2 S:S) after the return map",
-    ),
-    field(
-        "plastic_strain",
-        "1",
-        1,
-        Kind::F64,
-        true,
-        "effective plastic strain",
-    ),
+    field("pressure", "Pa", 1, Kind::F64, false, "pressure from the equation of state"),
+    field("internal_energy", "J/kg", 1, Kind::F64, false, "specific internal energy"),
+    field("smoothing_length", "m", 1, Kind::F64, false, "smoothing length h"),
+    field("sound_speed", "m/s", 1, Kind::F64, false, "sound speed from the equation of state"),
+    field("deviatoric_stress", "Pa", 6, Kind::F64, true, "deviatoric stress S, components xx yy zz xy xz yz"),
+    field("von_mises_stress", "Pa", 1, Kind::F64, true, "von Mises stress sqrt(3/2 S:S) after the return map"),
+    field("plastic_strain", "1", 1, Kind::F64, true, "effective plastic strain"),
     field("temperature", "K", 1, Kind::F64, true, "temperature"),
-    field(
-        "body_id",
-        "1",
-        1,
-        Kind::U32,
-        false,
-        "index of the body (order of [[body]] in the scenario)",
-    ),
-    field(
-        "material_id",
-        "1",
-        1,
-        Kind::U32,
-        false,
-        "index of the material (order of [[material]] in the scenario)",
-    ),
+    field("body_id", "1", 1, Kind::U32, false, "index of the body (order of [[body]] in the scenario)"),
+    field("material_id", "1", 1, Kind::U32, false, "index of the material (order of [[material]] in the scenario)"),
 ];
 
 /// Look a field up by name.
@@ -248,58 +164,30 @@ impl SnapshotWriter {
         // Remove the unfinished snapshot a killed run may have left.
         for entry in std::fs::read_dir(&dir).map_err(Error::io(&dir))? {
             let path = entry.map_err(Error::io(&dir))?.path();
-            let name = path
-                .file_name()
-                .and_then(|n| n.to_str())
-                .unwrap_or_default();
-            if name
-                .strip_suffix(".partial")
-                .is_some_and(|n| snapshot_index(n).is_some())
-            {
+            let name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default();
+            if name.strip_suffix(".partial").is_some_and(|n| snapshot_index(n).is_some()) {
                 std::fs::remove_file(&path).map_err(Error::io(&path))?;
             }
         }
-        Ok(SnapshotWriter {
-            dir,
-            every,
-            next_k: 0,
-            entries: Vec::new(),
-        })
+        Ok(SnapshotWriter { dir, every, next_k: 0, entries: Vec::new() })
     }
 
     /// A writer that continues the snapshots already in `dir` after a restart from `solver`'s
     /// state: snapshots of steps up to `solver.step` are kept (and listed in the XDMF), later ones
     /// (written by the interrupted run past its last checkpoint) are removed, and the next output
     /// time follows the last kept snapshot.
-    pub fn resume(
-        dir: impl AsRef<Path>,
-        every: Option<Real>,
-        solver: &Solver,
-    ) -> Result<SnapshotWriter> {
+    pub fn resume(dir: impl AsRef<Path>, every: Option<Real>, solver: &Solver) -> Result<SnapshotWriter> {
         let mut w = SnapshotWriter::open(dir, every)?;
         for (k, path) in list_snapshots(&w.dir)?.into_iter().enumerate() {
             let header = read_header(&path)?;
             let expected = snapshot_name(k);
-            let name = path
-                .file_name()
-                .and_then(|n| n.to_str())
-                .unwrap_or_default()
-                .to_string();
+            let name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default().to_string();
             if header.step > solver.step || name != expected || k != w.entries.len() {
                 std::fs::remove_file(&path).map_err(Error::io(&path))?;
                 continue;
             }
-            let fields = FIELDS
-                .iter()
-                .filter(|f| header.fields.contains(&f.name))
-                .collect();
-            w.entries.push(Entry {
-                file: name,
-                time: header.time,
-                step: header.step,
-                n: header.n,
-                fields,
-            });
+            let fields = FIELDS.iter().filter(|f| header.fields.contains(&f.name)).collect();
+            w.entries.push(Entry { file: name, time: header.time, step: header.step, n: header.n, fields });
         }
         if let Some(last) = w.entries.last() {
             w.advance_past(last.time);
@@ -369,13 +257,7 @@ impl SnapshotWriter {
         let name = snapshot_name(self.entries.len());
         let path = self.dir.join(&name);
         let fields = write_snapshot(&path, solver)?;
-        self.entries.push(Entry {
-            file: name,
-            time: solver.time,
-            step: solver.step,
-            n: solver.n_particles(),
-            fields,
-        });
+        self.entries.push(Entry { file: name, time: solver.time, step: solver.step, n: solver.n_particles(), fields });
         self.advance_past(solver.time);
         self.write_xdmf()?;
         Ok(path)
@@ -409,32 +291,17 @@ fn varlen(path: &Path, s: &str) -> Result<VarLenUnicode> {
 
 fn string_attr(path: &Path, loc: &hdf5::Location, name: &str, value: &str) -> Result<()> {
     let v = varlen(path, value)?;
-    loc.new_attr::<VarLenUnicode>()
-        .shape(())
-        .create(name)
-        .and_then(|a| a.write_scalar(&v))
-        .map_err(Error::hdf5(path))
+    loc.new_attr::<VarLenUnicode>().shape(()).create(name).and_then(|a| a.write_scalar(&v)).map_err(Error::hdf5(path))
 }
 
 fn string_dataset(path: &Path, g: &hdf5::Group, name: &str, value: &str) -> Result<()> {
     let v = varlen(path, value)?;
-    g.new_dataset::<VarLenUnicode>()
-        .shape(())
-        .create(name)
-        .and_then(|d| d.write_scalar(&v))
-        .map_err(Error::hdf5(path))
+    g.new_dataset::<VarLenUnicode>().shape(()).create(name).and_then(|d| d.write_scalar(&v)).map_err(Error::hdf5(path))
 }
 
 fn string_list(path: &Path, g: &hdf5::Group, name: &str, values: &[String]) -> Result<()> {
-    let v = values
-        .iter()
-        .map(|s| varlen(path, s))
-        .collect::<Result<Vec<_>>>()?;
-    g.new_dataset_builder()
-        .with_data(v.as_slice())
-        .create(name)
-        .map(|_| ())
-        .map_err(Error::hdf5(path))
+    let v = values.iter().map(|s| varlen(path, s)).collect::<Result<Vec<_>>>()?;
+    g.new_dataset_builder().with_data(v.as_slice()).create(name).map(|_| ()).map_err(Error::hdf5(path))
 }
 
 /// The per-particle columns of the solver's real rows, flattened row-major, by field name.
@@ -443,10 +310,7 @@ fn columns(solver: &Solver) -> Vec<(&'static FieldInfo, Column)> {
     let n = p.n_real;
     let sc = &solver.scenario;
     let info = |name: &str| field_info(name).expect("known field");
-    let scalar = |v: &[Real]| Column::F64 {
-        data: v[..n].to_vec(),
-        components: 1,
-    };
+    let scalar = |v: &[Real]| Column::F64 { data: v[..n].to_vec(), components: 1 };
     let vec3 = |v: &[sph_core::math::Vec3]| Column::F64 {
         data: v[..n].iter().flat_map(|x| [x.x, x.y, x.z]).collect(),
         components: 3,
@@ -462,17 +326,8 @@ fn columns(solver: &Solver) -> Vec<(&'static FieldInfo, Column)> {
         (info("sound_speed"), scalar(&p.c)),
     ];
     if let Some(s) = &p.s {
-        let data = s[..n]
-            .iter()
-            .flat_map(|t| [t.xx, t.yy, t.zz, t.xy, t.xz, t.yz])
-            .collect();
-        out.push((
-            info("deviatoric_stress"),
-            Column::F64 {
-                data,
-                components: 6,
-            },
-        ));
+        let data = s[..n].iter().flat_map(|t| [t.xx, t.yy, t.zz, t.xy, t.xz, t.yz]).collect();
+        out.push((info("deviatoric_stress"), Column::F64 { data, components: 6 }));
     }
     if let Some(v) = &p.sigma_eff {
         out.push((info("von_mises_stress"), scalar(v)));
@@ -484,10 +339,7 @@ fn columns(solver: &Solver) -> Vec<(&'static FieldInfo, Column)> {
         out.push((info("temperature"), scalar(v)));
     }
     out.push((info("body_id"), Column::U32(p.body[..n].to_vec())));
-    let material = p.body[..n]
-        .iter()
-        .map(|&b| sc.bodies[b as usize].material as u32)
-        .collect();
+    let material = p.body[..n].iter().map(|&b| sc.bodies[b as usize].material as u32).collect();
     out.push((info("material_id"), Column::U32(material)));
     out
 }
@@ -554,12 +406,7 @@ pub(crate) fn write_snapshot(path: &Path, solver: &Solver) -> Result<Vec<&'stati
             .create(CONNECTIVITY)
             .and_then(|d| d.write_raw(vertices.as_slice()).map(|_| d))
             .map_err(Error::hdf5(path))?;
-        string_attr(
-            path,
-            &ds,
-            "description",
-            "vertex list 0..N-1 of the XDMF polyvertex topology",
-        )?;
+        string_attr(path, &ds, "description", "vertex list 0..N-1 of the XDMF polyvertex topology")?;
         let meta = file.create_group("meta").map_err(Error::hdf5(path))?;
         let sc = &solver.scenario;
         string_dataset(path, &meta, "scenario", &sc.source)?;
@@ -568,21 +415,8 @@ pub(crate) fn write_snapshot(path: &Path, solver: &Solver) -> Result<Vec<&'stati
         string_dataset(path, &meta, "plan", &format!("{}", solver.plan))?;
         string_dataset(path, &meta, "code_version", sph_core::VERSION)?;
         string_dataset(path, &meta, "units", UNITS)?;
-        string_list(
-            path,
-            &meta,
-            "body_names",
-            &sc.bodies.iter().map(|b| b.name.clone()).collect::<Vec<_>>(),
-        )?;
-        string_list(
-            path,
-            &meta,
-            "material_names",
-            &sc.materials
-                .iter()
-                .map(|m| m.name.clone())
-                .collect::<Vec<_>>(),
-        )?;
+        string_list(path, &meta, "body_names", &sc.bodies.iter().map(|b| b.name.clone()).collect::<Vec<_>>())?;
+        string_list(path, &meta, "material_names", &sc.materials.iter().map(|m| m.name.clone()).collect::<Vec<_>>())?;
         let body_material: Vec<u32> = sc.bodies.iter().map(|b| b.material as u32).collect();
         meta.new_dataset_builder()
             .with_data(body_material.as_slice())
@@ -669,37 +503,19 @@ pub struct Header {
 
 fn open(path: &Path) -> Result<hdf5::File> {
     if !path.exists() {
-        return Err(Error::Io {
-            path: path.display().to_string(),
-            source: std::io::ErrorKind::NotFound.into(),
-        });
+        return Err(Error::Io { path: path.display().to_string(), source: std::io::ErrorKind::NotFound.into() });
     }
     hdf5::File::open(path).map_err(Error::hdf5(path))
 }
 
 fn header_of(path: &Path, file: &hdf5::File) -> Result<Header> {
     let h = Error::hdf5(path);
-    let time = file
-        .attr("time")
-        .and_then(|a| a.read_scalar::<f64>())
-        .map_err(h)?;
-    let step = file
-        .attr("step")
-        .and_then(|a| a.read_scalar::<u64>())
-        .map_err(Error::hdf5(path))?;
+    let time = file.attr("time").and_then(|a| a.read_scalar::<f64>()).map_err(h)?;
+    let step = file.attr("step").and_then(|a| a.read_scalar::<u64>()).map_err(Error::hdf5(path))?;
     let pos = file.dataset("position").map_err(Error::hdf5(path))?;
     let n = pos.shape().first().copied().unwrap_or(0);
-    let fields = FIELDS
-        .iter()
-        .filter(|f| file.link_exists(f.name))
-        .map(|f| f.name)
-        .collect();
-    Ok(Header {
-        time,
-        step,
-        n,
-        fields,
-    })
+    let fields = FIELDS.iter().filter(|f| file.link_exists(f.name)).map(|f| f.name).collect();
+    Ok(Header { time, step, n, fields })
 }
 
 /// Read the time, step, particle count and field names of a snapshot.
@@ -736,27 +552,17 @@ pub fn read_snapshot(path: &Path) -> Result<Snapshot> {
             return Err(Error::format(path, format!("no dataset `{}`", info.name)));
         }
         let ds = file.dataset(info.name).map_err(Error::hdf5(path))?;
-        let want: Vec<usize> = if info.components == 1 {
-            vec![n]
-        } else {
-            vec![n, info.components]
-        };
+        let want: Vec<usize> = if info.components == 1 { vec![n] } else { vec![n, info.components] };
         if ds.shape() != want {
             return Err(Error::format(
                 path,
-                format!(
-                    "dataset `{}` has shape {:?}, expected {:?}",
-                    info.name,
-                    ds.shape(),
-                    want
-                ),
+                format!("dataset `{}` has shape {:?}, expected {:?}", info.name, ds.shape(), want),
             ));
         }
         let col = match info.kind {
-            Kind::F64 => Column::F64 {
-                data: ds.read_raw::<f64>().map_err(Error::hdf5(path))?,
-                components: info.components,
-            },
+            Kind::F64 => {
+                Column::F64 { data: ds.read_raw::<f64>().map_err(Error::hdf5(path))?, components: info.components }
+            }
             Kind::U32 => Column::U32(ds.read_raw::<u32>().map_err(Error::hdf5(path))?),
         };
         columns.insert(info.name.to_string(), col);

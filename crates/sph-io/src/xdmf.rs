@@ -21,11 +21,7 @@ fn number_type(f: &FieldInfo) -> (&'static str, u32) {
 
 fn data_item(out: &mut String, indent: &str, e: &Entry, f: &FieldInfo) {
     let (nt, prec) = number_type(f);
-    let dims = if f.components == 1 {
-        format!("{}", e.n)
-    } else {
-        format!("{} {}", e.n, f.components)
-    };
+    let dims = if f.components == 1 { format!("{}", e.n) } else { format!("{} {}", e.n, f.components) };
     let _ = writeln!(
         out,
         r#"{indent}<DataItem Dimensions="{dims}" NumberType="{nt}" Precision="{prec}" Format="HDF">{}:/{}</DataItem>"#,
@@ -35,10 +31,7 @@ fn data_item(out: &mut String, indent: &str, e: &Entry, f: &FieldInfo) {
 }
 
 fn xml_escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
 /// The XDMF document for the snapshots written so far (a valid, empty collection when none).
@@ -47,22 +40,12 @@ pub(crate) fn document(entries: &[Entry]) -> String {
     out.push_str("<?xml version=\"1.0\" encoding=\"utf-8\"?>\n");
     out.push_str("<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n");
     out.push_str("<Xdmf Version=\"3.0\">\n  <Domain>\n");
-    out.push_str(
-        "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n",
-    );
+    out.push_str("    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
     for e in entries {
         let name = e.file.trim_end_matches(".h5");
-        let _ = writeln!(
-            out,
-            r#"      <Grid Name="{}" GridType="Uniform">"#,
-            xml_escape(name)
-        );
+        let _ = writeln!(out, r#"      <Grid Name="{}" GridType="Uniform">"#, xml_escape(name));
         let _ = writeln!(out, r#"        <Time Value="{:e}"/>"#, e.time);
-        let _ = writeln!(
-            out,
-            r#"        <Information Name="step" Value="{}"/>"#,
-            e.step
-        );
+        let _ = writeln!(out, r#"        <Information Name="step" Value="{}"/>"#, e.step);
         let _ = writeln!(
             out,
             r#"        <Topology TopologyType="Polyvertex" NumberOfElements="{}" NodesPerElement="1">"#,
@@ -88,11 +71,7 @@ pub(crate) fn document(entries: &[Entry]) -> String {
                 3 => "Vector",
                 _ => "Matrix",
             };
-            let _ = writeln!(
-                out,
-                r#"        <Attribute Name="{}" AttributeType="{ty}" Center="Node">"#,
-                f.name
-            );
+            let _ = writeln!(out, r#"        <Attribute Name="{}" AttributeType="{ty}" Center="Node">"#, f.name);
             data_item(&mut out, "          ", e, f);
             out.push_str("        </Attribute>\n");
         }

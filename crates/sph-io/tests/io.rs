@@ -97,19 +97,12 @@ fn run_with_snapshots(text: &str, dir: &Path) -> (Solver, SnapshotWriter) {
 }
 
 fn read_f64(f: &hdf5::File, name: &str) -> (Vec<f64>, Vec<usize>) {
-    let d = f
-        .dataset(name)
-        .unwrap_or_else(|e| panic!("dataset {name}: {e}"));
+    let d = f.dataset(name).unwrap_or_else(|e| panic!("dataset {name}: {e}"));
     (d.read_raw::<f64>().unwrap(), d.shape())
 }
 
 fn read_str(f: &hdf5::File, name: &str) -> String {
-    f.dataset(name)
-        .unwrap()
-        .read_scalar::<hdf5::types::VarLenUnicode>()
-        .unwrap()
-        .as_str()
-        .to_string()
+    f.dataset(name).unwrap().read_scalar::<hdf5::types::VarLenUnicode>().unwrap().as_str().to_string()
 }
 
 /// Every field of the solver comes back bit for bit through the HDF5 crate, with the time, step,
@@ -127,35 +120,14 @@ fn hdf5_round_trip_is_exact() {
     let p = &s.particles;
     let n = p.n_real;
     assert!(n > 150 && n < 600, "{n} particles");
-    assert!(
-        p.s.is_some() && p.temperature.is_some(),
-        "the scene should allocate every optional column"
-    );
+    assert!(p.s.is_some() && p.temperature.is_some(), "the scene should allocate every optional column");
     // The run has moved on from the initial state, so the comparison is not of trivial values.
-    assert!(
-        p.eps_p.as_ref().unwrap().iter().any(|&e| e > 0.0)
-            || p.s.as_ref().unwrap().iter().any(|t| t.xy != 0.0)
-    );
+    assert!(p.eps_p.as_ref().unwrap().iter().any(|&e| e > 0.0) || p.s.as_ref().unwrap().iter().any(|t| t.xy != 0.0));
 
     let f = hdf5::File::open(&path).unwrap();
-    assert_eq!(
-        f.attr("time")
-            .unwrap()
-            .read_scalar::<f64>()
-            .unwrap()
-            .to_bits(),
-        s.time.to_bits()
-    );
-    assert_eq!(
-        f.attr("step").unwrap().read_scalar::<u64>().unwrap(),
-        s.step
-    );
-    let vec3 = |v: &[sph_core::math::Vec3]| {
-        v[..n]
-            .iter()
-            .flat_map(|x| [x.x, x.y, x.z])
-            .collect::<Vec<_>>()
-    };
+    assert_eq!(f.attr("time").unwrap().read_scalar::<f64>().unwrap().to_bits(), s.time.to_bits());
+    assert_eq!(f.attr("step").unwrap().read_scalar::<u64>().unwrap(), s.step);
+    let vec3 = |v: &[sph_core::math::Vec3]| v[..n].iter().flat_map(|x| [x.x, x.y, x.z]).collect::<Vec<_>>();
     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
     let expect: Vec<(&str, Vec<f64>, Vec<usize>)> = vec![
         ("position", vec3(&p.x), vec![n, 3]),
@@ -168,54 +140,28 @@ fn hdf5_round_trip_is_exact() {
         ("sound_speed", p.c[..n].to_vec(), vec![n]),
         (
             "deviatoric_stress",
-            p.s.as_ref().unwrap()[..n]
-                .iter()
-                .flat_map(|t| [t.xx, t.yy, t.zz, t.xy, t.xz, t.yz])
-                .collect(),
+            p.s.as_ref().unwrap()[..n].iter().flat_map(|t| [t.xx, t.yy, t.zz, t.xy, t.xz, t.yz]).collect(),
             vec![n, 6],
         ),
-        (
-            "von_mises_stress",
-            p.sigma_eff.as_ref().unwrap()[..n].to_vec(),
-            vec![n],
-        ),
-        (
-            "plastic_strain",
-            p.eps_p.as_ref().unwrap()[..n].to_vec(),
-            vec![n],
-        ),
-        (
-            "temperature",
-            p.temperature.as_ref().unwrap()[..n].to_vec(),
-            vec![n],
-        ),
+        ("von_mises_stress", p.sigma_eff.as_ref().unwrap()[..n].to_vec(), vec![n]),
+        ("plastic_strain", p.eps_p.as_ref().unwrap()[..n].to_vec(), vec![n]),
+        ("temperature", p.temperature.as_ref().unwrap()[..n].to_vec(), vec![n]),
     ];
     for (name, want, shape) in &expect {
         let (got, got_shape) = read_f64(&f, name);
         assert_eq!(&got_shape, shape, "{name} shape");
         assert_eq!(bits(&got), bits(want), "{name} values");
-        let units = f
-            .dataset(name)
-            .unwrap()
-            .attr("units")
-            .unwrap()
-            .read_scalar::<hdf5::types::VarLenUnicode>()
-            .unwrap();
+        let units =
+            f.dataset(name).unwrap().attr("units").unwrap().read_scalar::<hdf5::types::VarLenUnicode>().unwrap();
         let info = FIELDS.iter().find(|i| i.name == *name).unwrap();
         assert_eq!(units.as_str(), info.units, "{name} units");
     }
     let body = f.dataset("body_id").unwrap().read_raw::<u32>().unwrap();
     assert_eq!(body, p.body[..n].to_vec());
     let material = f.dataset("material_id").unwrap().read_raw::<u32>().unwrap();
-    let want: Vec<u32> = p.body[..n]
-        .iter()
-        .map(|&b| s.scenario.bodies[b as usize].material as u32)
-        .collect();
+    let want: Vec<u32> = p.body[..n].iter().map(|&b| s.scenario.bodies[b as usize].material as u32).collect();
     assert_eq!(material, want);
-    assert_eq!(
-        BTreeSet::from_iter(material.iter().copied()),
-        BTreeSet::from([0, 1, 2])
-    );
+    assert_eq!(BTreeSet::from_iter(material.iter().copied()), BTreeSet::from([0, 1, 2]));
     // Every dataset at the root is one of the documented fields, and every field is there.
     let names: BTreeSet<String> = f.member_names().unwrap().into_iter().collect();
     let mut documented: BTreeSet<String> = FIELDS.iter().map(|i| i.name.to_string()).collect();
@@ -228,15 +174,8 @@ fn hdf5_round_trip_is_exact() {
     assert_eq!(read_str(&f, "meta/code_version"), sph_core::VERSION);
     assert!(read_str(&f, "meta/units").contains("Pa"));
     assert_eq!(read_str(&f, "meta/scenario_name"), "io_scene");
-    let mats = f
-        .dataset("meta/material_names")
-        .unwrap()
-        .read_raw::<hdf5::types::VarLenUnicode>()
-        .unwrap();
-    assert_eq!(
-        mats.iter().map(|m| m.as_str()).collect::<Vec<_>>(),
-        ["iron", "water", "aluminium"]
-    );
+    let mats = f.dataset("meta/material_names").unwrap().read_raw::<hdf5::types::VarLenUnicode>().unwrap();
+    assert_eq!(mats.iter().map(|m| m.as_str()).collect::<Vec<_>>(), ["iron", "water", "aluminium"]);
     drop(f);
 
     // The crate's own reader agrees.
@@ -244,11 +183,7 @@ fn hdf5_round_trip_is_exact() {
     assert_eq!(snap.n, n);
     assert_eq!(snap.step, s.step);
     for (name, want, _) in &expect {
-        assert_eq!(
-            bits(snap.f64(name).unwrap().0),
-            bits(want),
-            "{name} via read_snapshot"
-        );
+        assert_eq!(bits(snap.f64(name).unwrap().0), bits(want), "{name} via read_snapshot");
     }
     assert_eq!(snap.body_names, ["plate", "drop", "rod"]);
     assert!(!dir.join("snap_00000.h5.partial").exists());
@@ -261,24 +196,12 @@ fn optional_columns_are_absent_when_not_allocated() {
     let dir = tmp_dir("fluid");
     let (s, _) = run_with_snapshots(&fluid_scene(), &dir);
     let snaps = list_snapshots(&dir).unwrap();
-    assert_eq!(
-        snaps.len(),
-        1,
-        "without [output] every only the final state is written"
-    );
+    assert_eq!(snaps.len(), 1, "without [output] every only the final state is written");
     let f = hdf5::File::open(&snaps[0]).unwrap();
-    for name in [
-        "deviatoric_stress",
-        "von_mises_stress",
-        "plastic_strain",
-        "temperature",
-    ] {
+    for name in ["deviatoric_stress", "von_mises_stress", "plastic_strain", "temperature"] {
         assert!(!f.link_exists(name), "{name} should not exist");
     }
-    assert_eq!(
-        f.attr("step").unwrap().read_scalar::<u64>().unwrap(),
-        s.step
-    );
+    assert_eq!(f.attr("step").unwrap().read_scalar::<u64>().unwrap(), s.step);
     let snap = read_snapshot(&snaps[0]).unwrap();
     assert_eq!(snap.n, s.n_particles());
     assert!(snap.f64("temperature").is_none());
@@ -312,24 +235,13 @@ fn snapshots_follow_the_interval() {
     if *want.last().unwrap() != s.time {
         want.push(s.time);
     }
-    assert!(
-        want.len() >= 4,
-        "the test should cover several intervals: {want:?}"
-    );
+    assert!(want.len() >= 4, "the test should cover several intervals: {want:?}");
     assert_eq!(w.times(), want);
     let files = list_snapshots(&dir).unwrap();
     assert_eq!(files.len(), want.len());
     for (k, f) in files.iter().enumerate() {
-        assert_eq!(
-            f.file_name().unwrap().to_str().unwrap(),
-            format!("snap_{k:05}.h5")
-        );
-        let t = hdf5::File::open(f)
-            .unwrap()
-            .attr("time")
-            .unwrap()
-            .read_scalar::<f64>()
-            .unwrap();
+        assert_eq!(f.file_name().unwrap().to_str().unwrap(), format!("snap_{k:05}.h5"));
+        let t = hdf5::File::open(f).unwrap().attr("time").unwrap().read_scalar::<f64>().unwrap();
         assert_eq!(t, want[k]);
     }
     let leftovers: Vec<_> = std::fs::read_dir(&dir)
@@ -346,34 +258,21 @@ fn fname_of(p: &Path) -> &str {
 }
 
 fn attr<'a>(node: roxmltree::Node<'a, 'a>, name: &str) -> &'a str {
-    node.attribute(name)
-        .unwrap_or_else(|| panic!("<{}> without {name}", node.tag_name().name()))
+    node.attribute(name).unwrap_or_else(|| panic!("<{}> without {name}", node.tag_name().name()))
 }
 
 /// Check an XDMF document against the files beside it; returns the number of grids.
 fn check_xdmf(dir: &Path) -> usize {
     let text = std::fs::read_to_string(dir.join(XDMF_NAME)).unwrap();
-    let opt = roxmltree::ParsingOptions {
-        allow_dtd: true,
-        ..Default::default()
-    };
+    let opt = roxmltree::ParsingOptions { allow_dtd: true, ..Default::default() };
     let doc = roxmltree::Document::parse_with_options(&text, opt).expect("well-formed XML");
     let root = doc.root_element();
     assert_eq!(root.tag_name().name(), "Xdmf");
-    let domain = root
-        .children()
-        .find(|n| n.has_tag_name("Domain"))
-        .expect("Domain");
-    let series = domain
-        .children()
-        .find(|n| n.has_tag_name("Grid"))
-        .expect("temporal collection");
+    let domain = root.children().find(|n| n.has_tag_name("Domain")).expect("Domain");
+    let series = domain.children().find(|n| n.has_tag_name("Grid")).expect("temporal collection");
     assert_eq!(attr(series, "GridType"), "Collection");
     assert_eq!(attr(series, "CollectionType"), "Temporal");
-    let grids: Vec<_> = series
-        .children()
-        .filter(|n| n.has_tag_name("Grid"))
-        .collect();
+    let grids: Vec<_> = series.children().filter(|n| n.has_tag_name("Grid")).collect();
     let files = list_snapshots(dir).unwrap();
     assert_eq!(grids.len(), files.len(), "one grid per snapshot file");
     let mut last_time = f64::NEG_INFINITY;
@@ -381,110 +280,56 @@ fn check_xdmf(dir: &Path) -> usize {
         assert_eq!(attr(*g, "GridType"), "Uniform");
         let file = hdf5::File::open(&files[k]).unwrap();
         let n = file.dataset("position").unwrap().shape()[0];
-        let time: f64 = attr(
-            g.children().find(|c| c.has_tag_name("Time")).expect("Time"),
-            "Value",
-        )
-        .parse()
-        .unwrap();
-        assert_eq!(
-            time,
-            file.attr("time").unwrap().read_scalar::<f64>().unwrap(),
-            "grid {k} time"
-        );
+        let time: f64 = attr(g.children().find(|c| c.has_tag_name("Time")).expect("Time"), "Value").parse().unwrap();
+        assert_eq!(time, file.attr("time").unwrap().read_scalar::<f64>().unwrap(), "grid {k} time");
         assert!(time > last_time, "times increase");
         last_time = time;
-        let topo = g
-            .children()
-            .find(|c| c.has_tag_name("Topology"))
-            .expect("Topology");
+        let topo = g.children().find(|c| c.has_tag_name("Topology")).expect("Topology");
         assert_eq!(attr(topo, "TopologyType"), "Polyvertex");
         assert_eq!(attr(topo, "NumberOfElements").parse::<usize>().unwrap(), n);
-        let geo = g
-            .children()
-            .find(|c| c.has_tag_name("Geometry"))
-            .expect("Geometry");
+        let geo = g.children().find(|c| c.has_tag_name("Geometry")).expect("Geometry");
         assert_eq!(attr(geo, "GeometryType"), "XYZ");
         // Every HDF data item names an existing dataset of the stated shape and type.
         let mut referenced = BTreeSet::new();
-        for item in g
-            .descendants()
-            .filter(|d| d.has_tag_name("DataItem") && d.attribute("Format") == Some("HDF"))
-        {
+        for item in g.descendants().filter(|d| d.has_tag_name("DataItem") && d.attribute("Format") == Some("HDF")) {
             let reference = item.text().unwrap().trim();
             let (fname, dpath) = reference.split_once(':').expect("file:/path");
             assert_eq!(dir.join(fname), files[k], "grid {k} refers to its own file");
             let dname = dpath.trim_start_matches('/');
-            let ds = file
-                .dataset(dname)
-                .unwrap_or_else(|e| panic!("{reference}: {e}"));
-            let dims: Vec<usize> = attr(item, "Dimensions")
-                .split_whitespace()
-                .map(|d| d.parse().unwrap())
-                .collect();
+            let ds = file.dataset(dname).unwrap_or_else(|e| panic!("{reference}: {e}"));
+            let dims: Vec<usize> = attr(item, "Dimensions").split_whitespace().map(|d| d.parse().unwrap()).collect();
             assert_eq!(dims, ds.shape(), "{reference} dimensions");
             let size: usize = attr(item, "Precision").parse().unwrap();
             assert_eq!(size, ds.dtype().unwrap().size(), "{reference} precision");
             let float = ds.dtype().unwrap().is::<f64>();
-            assert_eq!(
-                attr(item, "NumberType"),
-                if float { "Float" } else { "UInt" },
-                "{reference} type"
-            );
+            assert_eq!(attr(item, "NumberType"), if float { "Float" } else { "UInt" }, "{reference} type");
             assert!(float || ds.dtype().unwrap().is::<u32>());
             referenced.insert(dname.to_string());
         }
         // The topology lists every particle once, in order.
         let conn = topo.first_element_child().expect("topology DataItem");
-        assert_eq!(
-            conn.text().unwrap().trim(),
-            format!("{}:/connectivity", fname_of(&files[k]))
-        );
-        let vertices = file
-            .dataset("connectivity")
-            .unwrap()
-            .read_raw::<u32>()
-            .unwrap();
+        assert_eq!(conn.text().unwrap().trim(), format!("{}:/connectivity", fname_of(&files[k])));
+        let vertices = file.dataset("connectivity").unwrap().read_raw::<u32>().unwrap();
         assert_eq!(vertices, (0..n as u32).collect::<Vec<_>>());
         // Every per-particle dataset in the file is referenced, and nothing else.
-        let mut present: BTreeSet<String> = FIELDS
-            .iter()
-            .filter(|f| file.link_exists(f.name))
-            .map(|f| f.name.to_string())
-            .collect();
+        let mut present: BTreeSet<String> =
+            FIELDS.iter().filter(|f| file.link_exists(f.name)).map(|f| f.name.to_string()).collect();
         present.insert("connectivity".into());
         assert_eq!(referenced, present, "grid {k}");
         // Attribute names are unique and typed by their components.
         let mut names = BTreeMap::new();
         for a in g.children().filter(|c| c.has_tag_name("Attribute")) {
             assert_eq!(attr(a, "Center"), "Node");
-            assert!(names
-                .insert(
-                    attr(a, "Name").to_string(),
-                    attr(a, "AttributeType").to_string()
-                )
-                .is_none());
+            assert!(names.insert(attr(a, "Name").to_string(), attr(a, "AttributeType").to_string()).is_none());
         }
-        assert_eq!(
-            names.len(),
-            present.len() - 2,
-            "every dataset but position and connectivity is an attribute"
-        );
-        for f in FIELDS
-            .iter()
-            .filter(|f| present.contains(f.name) && f.name != "position")
-        {
+        assert_eq!(names.len(), present.len() - 2, "every dataset but position and connectivity is an attribute");
+        for f in FIELDS.iter().filter(|f| present.contains(f.name) && f.name != "position") {
             let want = match f.components {
                 1 => "Scalar",
                 3 => "Vector",
                 _ => "Matrix",
             };
-            assert_eq!(
-                names.get(f.name).map(String::as_str),
-                Some(want),
-                "{}",
-                f.name
-            );
+            assert_eq!(names.get(f.name).map(String::as_str), Some(want), "{}", f.name);
         }
     }
     grids.len()
@@ -497,10 +342,7 @@ fn xdmf_describes_every_snapshot() {
     let dir = tmp_dir("xdmf");
     let mut s = solver(&scene("[output]\nevery = 2e-7"));
     let mut w = SnapshotWriter::new(&dir, s.scenario.snapshot_every).unwrap();
-    assert!(
-        w.maybe_write(&s).unwrap().is_some(),
-        "the initial state is written"
-    );
+    assert!(w.maybe_write(&s).unwrap().is_some(), "the initial state is written");
     assert_eq!(check_xdmf(&dir), 1);
     let mut written = 1;
     while !s.finished() {
@@ -551,10 +393,7 @@ fn decode_png(path: &Path) -> (u32, u32, Vec<u8>) {
 }
 
 fn distinct_colours(rgb: &[u8]) -> usize {
-    rgb.chunks_exact(3)
-        .map(|c| (c[0], c[1], c[2]))
-        .collect::<BTreeSet<_>>()
-        .len()
+    rgb.chunks_exact(3).map(|c| (c[0], c[1], c[2])).collect::<BTreeSet<_>>().len()
 }
 
 /// Pictures of every view, by material and by a field, and the energy plot: the files exist,
@@ -567,17 +406,12 @@ fn pictures_decode_and_are_not_blank() {
     let material_colours = |rgb: &[u8]| {
         let set: BTreeSet<(u8, u8, u8)> = rgb.chunks_exact(3).map(|c| (c[0], c[1], c[2])).collect();
         // The first three palette entries (iron, water, aluminium).
-        [(31u8, 119u8, 180u8), (255, 127, 14), (44, 160, 44)]
-            .iter()
-            .filter(|c| set.contains(c))
-            .count()
+        [(31u8, 119u8, 180u8), (255, 127, 14), (44, 160, 44)].iter().filter(|c| set.contains(c)).count()
     };
     for view in View::ALL {
-        for colouring in [
-            Colouring::Material,
-            Colouring::Field("pressure".into()),
-            Colouring::Field("deviatoric_stress_xz".into()),
-        ] {
+        for colouring in
+            [Colouring::Material, Colouring::Field("pressure".into()), Colouring::Field("deviatoric_stress_xz".into())]
+        {
             let mut pic = Picture::new(view, colouring.clone());
             pic.size = (640, 480);
             let path = dir.join(format!("{}_{}.png", view.name(), colouring.name()));
@@ -586,33 +420,17 @@ fn pictures_decode_and_are_not_blank() {
             assert_eq!((w, h), (640, 480));
             let n = distinct_colours(&rgb);
             assert!(n > 20, "{}: only {n} colours", path.display());
-            let white = rgb
-                .chunks_exact(3)
-                .filter(|c| c == &[255, 255, 255])
-                .count() as f64
-                / (w * h) as f64;
-            assert!(
-                white < 0.995 && white > 0.2,
-                "{}: white fraction {white}",
-                path.display()
-            );
+            let white = rgb.chunks_exact(3).filter(|c| c == &[255, 255, 255]).count() as f64 / (w * h) as f64;
+            assert!(white < 0.995 && white > 0.2, "{}: white fraction {white}", path.display());
             if colouring == Colouring::Material && view != View::Oblique {
-                assert_eq!(
-                    material_colours(&rgb),
-                    3,
-                    "{}: each material's colour appears",
-                    path.display()
-                );
+                assert_eq!(material_colours(&rgb), 3, "{}: each material's colour appears", path.display());
             }
         }
     }
     // An unknown field is an error naming the available ones, not a panic.
-    let err = render::render_snapshot(
-        &snap,
-        &Picture::new(View::Top, Colouring::Field("colour".into())),
-        &dir.join("x.png"),
-    )
-    .unwrap_err();
+    let err =
+        render::render_snapshot(&snap, &Picture::new(View::Top, Colouring::Field("colour".into())), &dir.join("x.png"))
+            .unwrap_err();
     assert!(err.to_string().contains("density"), "{err}");
     assert!(!dir.join("x.png").exists());
 

@@ -14,11 +14,7 @@ pub fn dict_error(file: &str, key: &str, message: impl Into<String>) -> ConfigEr
     ConfigError {
         file: file.to_string(),
         line: None,
-        key: if key.is_empty() {
-            None
-        } else {
-            Some(key.to_string())
-        },
+        key: if key.is_empty() { None } else { Some(key.to_string()) },
         message: message.into(),
     }
 }
@@ -50,26 +46,17 @@ pub fn py_to_toml(obj: &Bound<'_, PyAny>, path: &str) -> Result<Option<toml::Val
         return Ok(Some(toml::Value::Float(f.value())));
     }
     if let Ok(s) = obj.cast::<PyString>() {
-        let s = s
-            .to_str()
-            .map_err(|e| dict_error(DICT_FILE, path, e.to_string()))?;
+        let s = s.to_str().map_err(|e| dict_error(DICT_FILE, path, e.to_string()))?;
         return Ok(Some(toml::Value::String(s.to_string())));
     }
     if let Ok(map) = obj.cast::<PyMapping>() {
         let mut table = toml::Table::new();
-        let items = map
-            .items()
-            .map_err(|e| dict_error(DICT_FILE, path, e.to_string()))?;
+        let items = map.items().map_err(|e| dict_error(DICT_FILE, path, e.to_string()))?;
         for item in items.iter() {
-            let (k, v): (Bound<'_, PyAny>, Bound<'_, PyAny>) = item
-                .extract()
-                .map_err(|e: PyErr| dict_error(DICT_FILE, path, e.to_string()))?;
+            let (k, v): (Bound<'_, PyAny>, Bound<'_, PyAny>) =
+                item.extract().map_err(|e: PyErr| dict_error(DICT_FILE, path, e.to_string()))?;
             let Ok(k) = k.extract::<String>() else {
-                return Err(dict_error(
-                    DICT_FILE,
-                    path,
-                    format!("keys must be strings, got {}", type_name(&k)),
-                ));
+                return Err(dict_error(DICT_FILE, path, format!("keys must be strings, got {}", type_name(&k))));
             };
             let sub = join(path, &k);
             if let Some(value) = py_to_toml(&v, &sub)? {
@@ -80,11 +67,7 @@ pub fn py_to_toml(obj: &Bound<'_, PyAny>, path: &str) -> Result<Option<toml::Val
     }
     if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
         let mut out = Vec::new();
-        for (i, item) in obj
-            .try_iter()
-            .map_err(|e| dict_error(DICT_FILE, path, e.to_string()))?
-            .enumerate()
-        {
+        for (i, item) in obj.try_iter().map_err(|e| dict_error(DICT_FILE, path, e.to_string()))?.enumerate() {
             let item = item.map_err(|e| dict_error(DICT_FILE, path, e.to_string()))?;
             let sub = format!("{path}[{i}]");
             match py_to_toml(&item, &sub)? {
@@ -96,9 +79,7 @@ pub fn py_to_toml(obj: &Bound<'_, PyAny>, path: &str) -> Result<Option<toml::Val
     }
     if obj.hasattr("tolist").unwrap_or(false) {
         // numpy arrays and numpy scalars.
-        let plain = obj
-            .call_method0("tolist")
-            .map_err(|e| dict_error(DICT_FILE, path, e.to_string()))?;
+        let plain = obj.call_method0("tolist").map_err(|e| dict_error(DICT_FILE, path, e.to_string()))?;
         if !plain.is(obj) {
             return py_to_toml(&plain, path);
         }
@@ -106,22 +87,23 @@ pub fn py_to_toml(obj: &Bound<'_, PyAny>, path: &str) -> Result<Option<toml::Val
     Err(dict_error(
         DICT_FILE,
         path,
-        format!("a value of type `{}` cannot be written in a scenario (use str, int, float, bool, list or dict)", type_name(obj)),
+        format!(
+            "a value of type `{}` cannot be written in a scenario (use str, int, float, bool, list or dict)",
+            type_name(obj)
+        ),
     ))
 }
 
 fn type_name(obj: &Bound<'_, PyAny>) -> String {
-    obj.get_type()
-        .name()
-        .map(|n| n.to_string())
-        .unwrap_or_else(|_| "?".into())
+    obj.get_type().name().map(|n| n.to_string()).unwrap_or_else(|_| "?".into())
 }
 
 /// The TOML text of a scenario given as a Python mapping.
 pub fn dict_to_toml_text(d: &Bound<'_, PyDict>) -> Result<String, ConfigError> {
     match py_to_toml(d.as_any(), "")? {
-        Some(toml::Value::Table(t)) => toml::to_string(&t)
-            .map_err(|e| dict_error(DICT_FILE, "", format!("cannot be written as TOML: {e}"))),
+        Some(toml::Value::Table(t)) => {
+            toml::to_string(&t).map_err(|e| dict_error(DICT_FILE, "", format!("cannot be written as TOML: {e}")))
+        }
         _ => Err(dict_error(DICT_FILE, "", "a scenario must be a mapping")),
     }
 }
@@ -161,26 +143,11 @@ pub fn json_to_py<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound
 
 /// An array-like as float64 values in row-major order, with its shape. A value that numpy cannot
 /// read as float64 is a [`ConfigError`] about `key`.
-pub fn float_array(
-    obj: &Bound<'_, PyAny>,
-    file: &str,
-    key: &str,
-) -> Result<(Vec<usize>, Vec<f64>), ConfigError> {
+pub fn float_array(obj: &Bound<'_, PyAny>, file: &str, key: &str) -> Result<(Vec<usize>, Vec<f64>), ConfigError> {
     let py = obj.py();
-    let bad = |e: PyErr| {
-        dict_error(
-            file,
-            key,
-            format!("cannot be read as an array of float64: {e}"),
-        )
-    };
-    let arr = py
-        .import("numpy")
-        .and_then(|np| np.call_method1("asarray", (obj, "float64")))
-        .map_err(bad)?;
-    let arr = arr
-        .cast_into::<PyArrayDyn<f64>>()
-        .map_err(|e| bad(e.into()))?;
+    let bad = |e: PyErr| dict_error(file, key, format!("cannot be read as an array of float64: {e}"));
+    let arr = py.import("numpy").and_then(|np| np.call_method1("asarray", (obj, "float64"))).map_err(bad)?;
+    let arr = arr.cast_into::<PyArrayDyn<f64>>().map_err(|e| bad(e.into()))?;
     let shape = arr.shape().to_vec();
     let ro = arr.readonly();
     let values: Vec<f64> = ro.as_array().iter().copied().collect();

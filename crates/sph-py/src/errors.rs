@@ -41,11 +41,7 @@ pub fn config_error(py: Python<'_>, e: &ConfigError) -> PyErr {
 /// `sph.SimulationError` from the core's [`SimError`]. With `earlier`, the message says that the
 /// failure happened in an earlier call (a failed simulation cannot be stepped again).
 pub fn simulation_error(py: Python<'_>, e: &SimError, earlier: bool) -> PyErr {
-    let text = if earlier {
-        format!("the simulation failed earlier and cannot continue: {e}")
-    } else {
-        e.to_string()
-    };
+    let text = if earlier { format!("the simulation failed earlier and cannot continue: {e}") } else { e.to_string() };
     build(py, "SimulationError", text, |inst| {
         inst.setattr("step", e.step)?;
         inst.setattr("time", e.time)?;

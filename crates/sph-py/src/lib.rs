@@ -17,14 +17,14 @@ use pyo3::prelude::*;
 #[pyfunction]
 fn set_num_threads(py: Python<'_>, n: usize) -> PyResult<()> {
     if n == 0 {
-        return Err(pyo3::exceptions::PyValueError::new_err(
-            "the number of threads must be at least 1",
-        ));
+        return Err(pyo3::exceptions::PyValueError::new_err("the number of threads must be at least 1"));
     }
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(n)
-        .build_global()
-        .map_err(|e| errors::sph_error(py, format!("cannot set {n} threads: {e} (call set_num_threads before building a simulation)")))
+    rayon::ThreadPoolBuilder::new().num_threads(n).build_global().map_err(|e| {
+        errors::sph_error(
+            py,
+            format!("cannot set {n} threads: {e} (call set_num_threads before building a simulation)"),
+        )
+    })
 }
 
 /// The number of worker threads the solver uses.

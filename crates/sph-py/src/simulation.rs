@@ -55,8 +55,7 @@ fn config_text(config: &Bound<'_, PyAny>) -> PyResult<(String, &'static str)> {
         return Ok((s.to_str()?.to_string(), "<string>"));
     }
     if let Ok(d) = config.cast::<PyDict>() {
-        let text =
-            convert::dict_to_toml_text(d).map_err(|e| errors::config_error(config.py(), &e))?;
+        let text = convert::dict_to_toml_text(d).map_err(|e| errors::config_error(config.py(), &e))?;
         return Ok((text, DICT_FILE));
     }
     Err(PyTypeError::new_err(format!(
@@ -67,11 +66,7 @@ fn config_text(config: &Bound<'_, PyAny>) -> PyResult<(String, &'static str)> {
 
 /// Parse, hiding line numbers for dict-built scenarios (they would point into generated text).
 fn parse(text: &str, file: &str, bodies: bool) -> Result<Scenario, ConfigError> {
-    let r = if bodies {
-        parse_scenario(text, file)
-    } else {
-        parse_scenario_without_bodies(text, file)
-    };
+    let r = if bodies { parse_scenario(text, file) } else { parse_scenario_without_bodies(text, file) };
     r.map_err(|mut e| {
         if file == DICT_FILE {
             e.line = None;
@@ -88,42 +83,24 @@ fn vec3_rows(
     file: &str,
     key: &str,
 ) -> Result<Vec<Vec3>, ConfigError> {
-    let rows = |v: &[f64]| {
-        v.chunks_exact(3)
-            .map(|c| Vec3::new(c[0], c[1], c[2]))
-            .collect::<Vec<_>>()
-    };
+    let rows = |v: &[f64]| v.chunks_exact(3).map(|c| Vec3::new(c[0], c[1], c[2])).collect::<Vec<_>>();
     match (shape, n) {
         ([_, 3], _) => Ok(rows(values)),
         ([3], Some(n)) => Ok(vec![Vec3::new(values[0], values[1], values[2]); n]),
         _ => Err(dict_error(
             file,
             key,
-            format!(
-                "must have shape (N, 3){}, got {:?}",
-                if n.is_some() { " or (3,)" } else { "" },
-                shape
-            ),
+            format!("must have shape (N, 3){}, got {:?}", if n.is_some() { " or (3,)" } else { "" }, shape),
         )),
     }
 }
 
 /// A per-particle scalar column: shape `(N,)`, or a scalar repeated `n` times.
-fn scalar_rows(
-    shape: &[usize],
-    values: Vec<f64>,
-    n: usize,
-    file: &str,
-    key: &str,
-) -> Result<Vec<Real>, ConfigError> {
+fn scalar_rows(shape: &[usize], values: Vec<f64>, n: usize, file: &str, key: &str) -> Result<Vec<Real>, ConfigError> {
     match shape {
         [] => Ok(vec![values[0]; n]),
         [_] => Ok(values),
-        _ => Err(dict_error(
-            file,
-            key,
-            format!("must have shape (N,) or be a scalar, got {shape:?}"),
-        )),
+        _ => Err(dict_error(file, key, format!("must have shape (N,) or be a scalar, got {shape:?}"))),
     }
 }
 
@@ -149,11 +126,7 @@ fn add_body(sc: &mut Scenario, spec: &BodySpec<'_>, key: &str) -> Result<(), Con
             return Err(dict_error(
                 &file,
                 &k("material"),
-                format!(
-                    "name the material: the scenario defines {} ({})",
-                    names.len(),
-                    names.join(", ")
-                ),
+                format!("name the material: the scenario defines {} ({})", names.len(), names.join(", ")),
             ));
         }
     };
@@ -168,16 +141,8 @@ fn add_body(sc: &mut Scenario, spec: &BodySpec<'_>, key: &str) -> Result<(), Con
         }
     };
     let volume = match (&spec.volumes, &spec.masses) {
-        (Some(_), Some(_)) => {
-            return Err(dict_error(&file, key, "give volumes or masses, not both"))
-        }
-        (None, None) => {
-            return Err(dict_error(
-                &file,
-                key,
-                "give the particle volumes (m^3) or masses (kg)",
-            ))
-        }
+        (Some(_), Some(_)) => return Err(dict_error(&file, key, "give volumes or masses, not both")),
+        (None, None) => return Err(dict_error(&file, key, "give the particle volumes (m^3) or masses (kg)")),
         (Some(obj), None) => {
             let (shape, values) = convert::float_array(obj, &file, &k("volumes"))?;
             scalar_rows(&shape, values, n, &file, &k("volumes"))?
@@ -193,11 +158,7 @@ fn add_body(sc: &mut Scenario, spec: &BodySpec<'_>, key: &str) -> Result<(), Con
                 ));
             }
             // An unknown material is reported by add_custom_body below; its rho0 is not needed then.
-            let rho0 = sc
-                .materials
-                .iter()
-                .find(|mat| mat.name == material)
-                .map_or(1.0, |mat| mat.rho0());
+            let rho0 = sc.materials.iter().find(|mat| mat.name == material).map_or(1.0, |mat| mat.rho0());
             m.iter().map(|mi| mi / rho0).collect()
         }
     };
@@ -207,36 +168,22 @@ fn add_body(sc: &mut Scenario, spec: &BodySpec<'_>, key: &str) -> Result<(), Con
 fn body_spec<'py>(item: &Bound<'py, PyAny>, index: usize, file: &str) -> PyResult<BodySpec<'py>> {
     let py = item.py();
     let key = format!("bodies[{index}]");
-    let d = item
-        .cast::<PyDict>()
-        .map_err(|_| PyTypeError::new_err(format!("{key} must be a dict with keys name, material, positions, velocities, volumes or masses")))?;
-    const KEYS: [&str; 6] = [
-        "name",
-        "material",
-        "positions",
-        "velocities",
-        "volumes",
-        "masses",
-    ];
+    let d = item.cast::<PyDict>().map_err(|_| {
+        PyTypeError::new_err(format!(
+            "{key} must be a dict with keys name, material, positions, velocities, volumes or masses"
+        ))
+    })?;
+    const KEYS: [&str; 6] = ["name", "material", "positions", "velocities", "volumes", "masses"];
     for (k, _) in d.iter() {
         let ks: String = k.extract().unwrap_or_default();
         if !KEYS.contains(&ks.as_str()) {
-            let e = dict_error(
-                file,
-                &key,
-                format!("unknown key `{ks}`, expected one of {}", KEYS.join(", ")),
-            );
+            let e = dict_error(file, &key, format!("unknown key `{ks}`, expected one of {}", KEYS.join(", ")));
             return Err(errors::config_error(py, &e));
         }
     }
-    let get = |k: &str| -> PyResult<Option<Bound<'py, PyAny>>> {
-        Ok(d.get_item(k)?.filter(|v| !v.is_none()))
-    };
+    let get = |k: &str| -> PyResult<Option<Bound<'py, PyAny>>> { Ok(d.get_item(k)?.filter(|v| !v.is_none())) };
     let Some(positions) = get("positions")? else {
-        return Err(errors::config_error(
-            py,
-            &dict_error(file, &key, "missing key `positions`"),
-        ));
+        return Err(errors::config_error(py, &dict_error(file, &key, "missing key `positions`")));
     };
     Ok(BodySpec {
         name: match get("name")? {
@@ -253,29 +200,17 @@ fn body_spec<'py>(item: &Bound<'py, PyAny>, index: usize, file: &str) -> PyResul
 
 impl Simulation {
     fn new(scenario: Scenario) -> Simulation {
-        Simulation {
-            solver: Solver::new(scenario),
-            wall_seconds: 0.0,
-            failure: None,
-        }
+        Simulation { solver: Solver::new(scenario), wall_seconds: 0.0, failure: None }
     }
 
-    fn from_config(
-        py: Python<'_>,
-        config: &Bound<'_, PyAny>,
-        bodies: &[BodySpec<'_>],
-    ) -> PyResult<Simulation> {
+    fn from_config(py: Python<'_>, config: &Bound<'_, PyAny>, bodies: &[BodySpec<'_>]) -> PyResult<Simulation> {
         let (text, file) = config_text(config)?;
         let mut sc = parse(&text, file, false).map_err(|e| errors::config_error(py, &e))?;
         for (i, spec) in bodies.iter().enumerate() {
-            add_body(&mut sc, spec, &format!("bodies[{i}]"))
-                .map_err(|e| errors::config_error(py, &e))?;
+            add_body(&mut sc, spec, &format!("bodies[{i}]")).map_err(|e| errors::config_error(py, &e))?;
         }
         if sc.bodies.is_empty() {
-            return Err(errors::config_error(
-                py,
-                &dict_error(file, "", "the scenario has no body"),
-            ));
+            return Err(errors::config_error(py, &dict_error(file, "", "the scenario has no body")));
         }
         Ok(py.detach(move || Simulation::new(sc)))
     }
@@ -295,9 +230,7 @@ impl Simulation {
         }
         if let Some(dt) = every_time {
             if !(dt.is_finite() && dt > 0.0) {
-                return Err(PyValueError::new_err(format!(
-                    "every_time must be a positive time in s, got {dt}"
-                )));
+                return Err(PyValueError::new_err(format!("every_time must be a positive time in s, got {dt}")));
             }
         }
         if let Some(t) = until {
@@ -306,11 +239,7 @@ impl Simulation {
             }
         }
         let has_cb = callback.is_some();
-        let every = if has_cb && every.is_none() && every_time.is_none() {
-            Some(1)
-        } else {
-            every
-        };
+        let every = if has_cb && every.is_none() && every_time.is_none() { Some(1) } else { every };
         let next_after = |t: f64, dt: f64| ((t / dt).floor() + 1.0) * dt;
         let t0 = slf.try_borrow()?.solver.time;
         let mut next_time = every_time.map(|dt| next_after(t0, dt));
@@ -338,8 +267,7 @@ impl Simulation {
                     }
                     *taken += 1;
                     if has_cb
-                        && (every.is_some_and(|k| solver.step % k == 0)
-                            || next_time.is_some_and(|t| solver.time >= t))
+                        && (every.is_some_and(|k| solver.step % k == 0) || next_time.is_some_and(|t| solver.time >= t))
                     {
                         return Chunk::Callback;
                     }
@@ -372,18 +300,13 @@ impl Simulation {
     }
 
     fn column<'py>(&self, py: Python<'py>, f: impl Fn(usize) -> f64) -> Bound<'py, PyArray1<f64>> {
-        (0..self.solver.particles.n_real)
-            .map(f)
-            .collect::<Vec<f64>>()
-            .into_pyarray(py)
+        (0..self.solver.particles.n_real).map(f).collect::<Vec<f64>>().into_pyarray(py)
     }
 
     fn vec3_column<'py>(&self, py: Python<'py>, col: &[Vec3]) -> Bound<'py, PyArray2<f64>> {
         let n = self.solver.particles.n_real;
         let flat: Vec<f64> = col[..n].iter().flat_map(|v| [v.x, v.y, v.z]).collect();
-        Array2::from_shape_vec((n, 3), flat)
-            .expect("n rows of 3")
-            .into_pyarray(py)
+        Array2::from_shape_vec((n, 3), flat).expect("n rows of 3").into_pyarray(py)
     }
 
     fn status(&self) -> (&'static str, Option<String>) {
@@ -425,8 +348,7 @@ impl Simulation {
     /// the key path (e.g. `material[0].eos.rho0`).
     #[staticmethod]
     fn from_dict(py: Python<'_>, scenario: &Bound<'_, PyDict>) -> PyResult<Simulation> {
-        let text =
-            convert::dict_to_toml_text(scenario).map_err(|e| errors::config_error(py, &e))?;
+        let text = convert::dict_to_toml_text(scenario).map_err(|e| errors::config_error(py, &e))?;
         let sc = parse(&text, DICT_FILE, true).map_err(|e| errors::config_error(py, &e))?;
         Ok(py.detach(move || Simulation::new(sc)))
     }
@@ -452,32 +374,17 @@ impl Simulation {
         material: Option<String>,
         body: &str,
     ) -> PyResult<Simulation> {
-        let spec = BodySpec {
-            name: body.to_string(),
-            material,
-            positions,
-            velocities,
-            volumes,
-            masses,
-        };
+        let spec = BodySpec { name: body.to_string(), material, positions, velocities, volumes, masses };
         Simulation::from_config(py, config, std::slice::from_ref(&spec))
     }
 
     /// Several bodies of explicit particles; each item is a dict with keys `name`, `material`,
     /// `positions`, `velocities`, `volumes` or `masses`.
     #[staticmethod]
-    fn from_bodies(
-        py: Python<'_>,
-        config: &Bound<'_, PyAny>,
-        bodies: &Bound<'_, PyAny>,
-    ) -> PyResult<Simulation> {
+    fn from_bodies(py: Python<'_>, config: &Bound<'_, PyAny>, bodies: &Bound<'_, PyAny>) -> PyResult<Simulation> {
         let (_, file) = config_text(config)?;
         let items: Vec<Bound<'_, PyAny>> = bodies.try_iter()?.collect::<PyResult<_>>()?;
-        let specs = items
-            .iter()
-            .enumerate()
-            .map(|(i, b)| body_spec(b, i, file))
-            .collect::<PyResult<Vec<_>>>()?;
+        let specs = items.iter().enumerate().map(|(i, b)| body_spec(b, i, file)).collect::<PyResult<Vec<_>>>()?;
         Simulation::from_config(py, config, &specs)
     }
 
@@ -568,22 +475,12 @@ impl Simulation {
     /// Body names, indexed by `body_id`.
     #[getter]
     fn body_names(&self) -> Vec<String> {
-        self.solver
-            .scenario
-            .bodies
-            .iter()
-            .map(|b| b.name.clone())
-            .collect()
+        self.solver.scenario.bodies.iter().map(|b| b.name.clone()).collect()
     }
     /// Material names, indexed by `material_id`.
     #[getter]
     fn material_names(&self) -> Vec<String> {
-        self.solver
-            .scenario
-            .materials
-            .iter()
-            .map(|m| m.name.clone())
-            .collect()
+        self.solver.scenario.materials.iter().map(|m| m.name.clone()).collect()
     }
 
     /// Positions, (N, 3) float64, m.
@@ -652,13 +549,10 @@ impl Simulation {
         let mut flat = vec![0.0; n * 9];
         if let Some(s) = &p.s {
             for (i, t) in s[..n].iter().enumerate() {
-                flat[9 * i..9 * i + 9]
-                    .copy_from_slice(&[t.xx, t.xy, t.xz, t.xy, t.yy, t.yz, t.xz, t.yz, t.zz]);
+                flat[9 * i..9 * i + 9].copy_from_slice(&[t.xx, t.xy, t.xz, t.xy, t.yy, t.yz, t.xz, t.yz, t.zz]);
             }
         }
-        Array3::from_shape_vec((n, 3, 3), flat)
-            .expect("n 3x3 blocks")
-            .into_pyarray(py)
+        Array3::from_shape_vec((n, 3, 3), flat).expect("n 3x3 blocks").into_pyarray(py)
     }
     /// Temperature, (N,) float64, K, or None when no strength model needs it.
     #[getter]
@@ -671,19 +565,13 @@ impl Simulation {
     fn material_id<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
         let p = &self.solver.particles;
         let bodies = &self.solver.scenario.bodies;
-        (0..p.n_real)
-            .map(|i| bodies[p.body[i] as usize].material as i64)
-            .collect::<Vec<_>>()
-            .into_pyarray(py)
+        (0..p.n_real).map(|i| bodies[p.body[i] as usize].material as i64).collect::<Vec<_>>().into_pyarray(py)
     }
     /// Body index of each particle, (N,) int64, into `body_names`.
     #[getter]
     fn body_id<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
         let p = &self.solver.particles;
-        (0..p.n_real)
-            .map(|i| p.body[i] as i64)
-            .collect::<Vec<_>>()
-            .into_pyarray(py)
+        (0..p.n_real).map(|i| p.body[i] as i64).collect::<Vec<_>>().into_pyarray(py)
     }
 
     /// Linear momentum of the particles, (3,) float64, kg m/s.
@@ -717,17 +605,10 @@ impl Simulation {
     fn energy_history<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let h = &self.solver.history;
         let d = PyDict::new(py);
-        let col = |f: fn(&sph_core::diagnostics::EnergyRecord) -> f64| {
-            h.iter().map(f).collect::<Vec<f64>>().into_pyarray(py)
-        };
+        let col =
+            |f: fn(&sph_core::diagnostics::EnergyRecord) -> f64| h.iter().map(f).collect::<Vec<f64>>().into_pyarray(py);
         d.set_item("time", col(|r| r.time))?;
-        d.set_item(
-            "step",
-            h.iter()
-                .map(|r| r.step as i64)
-                .collect::<Vec<i64>>()
-                .into_pyarray(py),
-        )?;
+        d.set_item("step", h.iter().map(|r| r.step as i64).collect::<Vec<i64>>().into_pyarray(py))?;
         d.set_item("kinetic", col(|r| r.kinetic))?;
         d.set_item("internal", col(|r| r.internal))?;
         d.set_item("plastic_work", col(|r| r.plastic_work))?;
@@ -767,8 +648,7 @@ impl Simulation {
             err.as_deref(),
         );
         let solver = &self.solver;
-        py.detach(|| sph_core::output::write_run(&directory, solver, &v))
-            .map_err(|e| PyOSError::new_err(e.to_string()))
+        py.detach(|| sph_core::output::write_run(&directory, solver, &v)).map_err(|e| PyOSError::new_err(e.to_string()))
     }
 
     fn __repr__(&self) -> String {

@@ -4,7 +4,7 @@ pub mod eos;
 pub mod strength;
 
 pub use eos::{Eos, EosModel};
-pub use strength::{StrengthModel, StrengthState, StrengthKind};
+pub use strength::{StrengthKind, StrengthModel, StrengthState};
 
 /// A resolved material: its name, its equation of state, and its strength model if it has one
 /// (a material without strength is a fluid: no deviatoric stress is allocated or evolved for it).

@@ -94,8 +94,18 @@ pub struct CustomParticles {
 impl Scenario {
     /// Add a body made of explicit particles (custom geometry). Checks the material name, the
     /// array lengths and that every value is finite and every volume positive.
-    pub fn add_custom_body(&mut self, name: &str, material: &str, custom: CustomParticles) -> Result<(), crate::ConfigError> {
-        let err = |message: String| crate::ConfigError { file: self.file.clone(), line: None, key: Some(format!("body `{name}`")), message };
+    pub fn add_custom_body(
+        &mut self,
+        name: &str,
+        material: &str,
+        custom: CustomParticles,
+    ) -> Result<(), crate::ConfigError> {
+        let err = |message: String| crate::ConfigError {
+            file: self.file.clone(),
+            line: None,
+            key: Some(format!("body `{name}`")),
+            message,
+        };
         if self.bodies.iter().any(|b| b.name == name) {
             return Err(err(format!("body `{name}` is defined twice")));
         }

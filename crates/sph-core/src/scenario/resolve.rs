@@ -40,7 +40,7 @@ pub fn parse_scenario_without_bodies(text: &str, file: &str) -> Result<Scenario,
 
 fn parse(text: &str, file: &str, require_bodies: bool) -> Result<Scenario, ConfigError> {
     let ctx = Ctx { file: file.to_string(), loc: Locator::new(text), text, require_bodies };
-    let raw: ScenarioFile = toml::from_str(text).map_err(|e| ctx.from_toml(&e))?;
+    let raw: ScenarioFile = toml::from_str(text).map_err(|e| ctx.locate_toml_error(&e))?;
     ctx.resolve(raw)
 }
 
@@ -64,7 +64,7 @@ impl Ctx<'_> {
     }
 
     /// Turn a TOML/serde error into a located [`ConfigError`].
-    fn from_toml(&self, e: &toml::de::Error) -> ConfigError {
+    fn locate_toml_error(&self, e: &toml::de::Error) -> ConfigError {
         let mut message = e.message().trim().to_string();
         let span = e.span();
         let mut line = span.as_ref().map(|s| self.loc.line_of(s.start));
@@ -156,7 +156,10 @@ impl Ctx<'_> {
             return Err(self.err(&root.key("name"), "the scenario name must not be empty"));
         }
         if raw.name.contains(['/', '\\']) || raw.name == "." || raw.name == ".." {
-            return Err(self.err(&root.key("name"), "the scenario name names the output directory and must not contain path separators"));
+            return Err(self.err(
+                &root.key("name"),
+                "the scenario name names the output directory and must not contain path separators",
+            ));
         }
         let end_time = self.positive(&root.key("end_time"), raw.end_time, "end_time (s)")?;
         let sph = root.key("sph");
@@ -171,7 +174,9 @@ impl Ctx<'_> {
                 };
                 let max_ratio = match s.max_ratio {
                     Some(r) if r.is_finite() && r >= 1.0 => r,
-                    Some(r) => return Err(self.err(&p.key("max_ratio"), format!("max_ratio must be at least 1, got {r}"))),
+                    Some(r) => {
+                        return Err(self.err(&p.key("max_ratio"), format!("max_ratio must be at least 1, got {r}")))
+                    }
                     None => 4.0,
                 };
                 Smoothing { scheme: s.scheme, factor, max_ratio }
@@ -311,12 +316,20 @@ impl Ctx<'_> {
                     let n1 = r.n1.unwrap_or(12.0);
                     let n2 = r.n2.unwrap_or(4.0);
                     if !(n1 > n2 && n2 > 0.0) {
-                        return Err(self.err(&rp.key("n1"), format!("the exponents must satisfy n1 > n2 > 0, got n1 = {n1}, n2 = {n2}")));
+                        return Err(self.err(
+                            &rp.key("n1"),
+                            format!("the exponents must satisfy n1 > n2 > 0, got n1 = {n1}, n2 = {n2}"),
+                        ));
                     }
                     let strength = match r.strength {
                         Some(d) => self.positive(&rp.key("strength"), d, "strength D (m^2/s^2)")?,
                         None if max_speed > 0.0 => max_speed * max_speed,
-                        None => return Err(self.err(&rp.key("strength"), "no body moves, so the default D = v_max^2 is zero: give `strength`")),
+                        None => {
+                            return Err(self.err(
+                                &rp.key("strength"),
+                                "no body moves, so the default D = v_max^2 is zero: give `strength`",
+                            ))
+                        }
                     };
                     let spacing = match r.spacing {
                         Some(s) => self.positive(&rp.key("spacing"), s, "wall particle spacing (m)")?,
@@ -369,7 +382,10 @@ impl Ctx<'_> {
         if let Some(t) = &raw.measures.impact {
             let p = root.key("measures").key("impact");
             let find = |name: &str, key: &str| {
-                bodies.iter().position(|b| b.name == name).ok_or_else(|| self.err(&p.key(key), format!("no body named `{name}`")))
+                bodies
+                    .iter()
+                    .position(|b| b.name == name)
+                    .ok_or_else(|| self.err(&p.key(key), format!("no body named `{name}`")))
             };
             let plate = find(&t.plate, "plate")?;
             let projectile = find(&t.projectile, "projectile")?;
@@ -461,7 +477,10 @@ impl Ctx<'_> {
                 };
                 let t_melt = self.positive(&s.key("t_melt"), f.t_melt, "t_melt (K)")?;
                 if t_melt <= t_room {
-                    return Err(self.err(&s.key("t_melt"), format!("t_melt ({t_melt} K) must exceed t_room ({t_room} K); temperatures are in kelvin")));
+                    return Err(self.err(
+                        &s.key("t_melt"),
+                        format!("t_melt ({t_melt} K) must exceed t_room ({t_room} K); temperatures are in kelvin"),
+                    ));
                 }
                 Some(StrengthKind::JohnsonCook(JohnsonCook {
                     shear_modulus: self.positive(&s.key("shear_modulus"), f.shear_modulus, "shear_modulus (Pa)")?,
@@ -518,7 +537,13 @@ impl Ctx<'_> {
                 let max = self.vec3(&p.key("max"), b.max, "max (m)")?;
                 for k in 0..3 {
                     if max[k] <= min[k] {
-                        return Err(self.err(&p.key("max").index(k), format!("the box must have max > min in every direction (axis {k}: {} <= {})", max[k], min[k])));
+                        return Err(self.err(
+                            &p.key("max").index(k),
+                            format!(
+                                "the box must have max > min in every direction (axis {k}: {} <= {})",
+                                max[k], min[k]
+                            ),
+                        ));
                     }
                 }
                 Shape::Box { min, max }
@@ -554,7 +579,8 @@ fn find_key(region: &str, key: &str) -> Option<usize> {
     let mut from = 0;
     while let Some(i) = region[from..].find(key) {
         let at = from + i;
-        let before_ok = at == 0 || !region.as_bytes()[at - 1].is_ascii_alphanumeric() && region.as_bytes()[at - 1] != b'_';
+        let before_ok =
+            at == 0 || !region.as_bytes()[at - 1].is_ascii_alphanumeric() && region.as_bytes()[at - 1] != b'_';
         let after = region[at + key.len()..].trim_start();
         if before_ok && after.starts_with('=') {
             return Some(at);

@@ -67,7 +67,8 @@ impl Checkpoint {
     /// Decode, refusing other formats. `origin` names the file in the error.
     pub fn from_bytes(bytes: &[u8], origin: &str) -> Result<Checkpoint, ConfigError> {
         let err = |message: String| ConfigError { file: origin.to_string(), line: None, key: None, message };
-        let ck: Checkpoint = bincode::deserialize(bytes).map_err(|e| err(format!("not a readable sph checkpoint: {e}")))?;
+        let ck: Checkpoint =
+            bincode::deserialize(bytes).map_err(|e| err(format!("not a readable sph checkpoint: {e}")))?;
         if ck.format != CHECKPOINT_FORMAT {
             return Err(err(format!("checkpoint format {} is not the supported {}", ck.format, CHECKPOINT_FORMAT)));
         }

@@ -275,7 +275,13 @@ impl Solver {
         let init = self.initial_taylor?;
         let r = self.particles.body_ranges[b].clone();
         let w = &self.scenario.walls[0];
-        let now = taylor_extent(&self.particles.x[r.clone()], &self.particles.m[r], &w.point, &w.normal, self.scenario.bodies[b].spacing);
+        let now = taylor_extent(
+            &self.particles.x[r.clone()],
+            &self.particles.m[r],
+            &w.point,
+            &w.normal,
+            self.scenario.bodies[b].spacing,
+        );
         Some((now.length / init.length, now.footprint_radius / init.footprint_radius, now))
     }
 
@@ -330,9 +336,11 @@ impl Solver {
     /// Advance one step. On error the state is that of the failed step.
     pub fn step(&mut self) -> Result<(), SimError> {
         let started = Instant::now();
-        let evaluate_before = self.timers.neighbours + self.timers.eos_and_ghosts + self.timers.force_pass + self.timers.rates;
+        let evaluate_before =
+            self.timers.neighbours + self.timers.eos_and_ghosts + self.timers.force_pass + self.timers.rates;
         let result = self.advance();
-        let evaluate_after = self.timers.neighbours + self.timers.eos_and_ghosts + self.timers.force_pass + self.timers.rates;
+        let evaluate_after =
+            self.timers.neighbours + self.timers.eos_and_ghosts + self.timers.force_pass + self.timers.rates;
         self.timers.integrate += started.elapsed().as_secs_f64() - (evaluate_after - evaluate_before);
         result
     }
@@ -518,8 +526,17 @@ impl Solver {
         self.accounts.plastic_work += work;
     }
 
+    /// Search radius of particle `i` at a rebuild.
     fn reach(&self, i: usize) -> Real {
-        self.scenario.kernel.support() * self.particles.h[i] + self.skin
+        self.list_support() * self.particles.h[i] + self.skin
+    }
+
+    /// The kernel support widened by the smoothing-length headroom: with a variable `h` the lists
+    /// are built for `h` up to `1 + H_HEADROOM` times its value at the build, so that growing `h`
+    /// does not force a rebuild every few steps.
+    fn list_support(&self) -> Real {
+        let headroom = if self.scenario.smoothing.scheme == SmoothingScheme::Constant { 0.0 } else { H_HEADROOM };
+        self.scenario.kernel.support() * (1.0 + headroom)
     }
 
     fn rebuild_neighbours(&mut self) {
@@ -550,25 +567,27 @@ impl Solver {
             x.push(xi - wall.wall.normal * (2.0 * wall.distance(&xi)));
             h.push(self.h_build[parent as usize]);
         }
-        self.nl = neighbors::build(&x, &h, p.n_real, self.scenario.kernel.support(), self.skin);
+        self.nl = neighbors::build(&x, &h, p.n_real, self.list_support(), self.skin);
     }
 
     /// Whether a pair that can now interact may be missing from the lists. A pair missing at the
     /// build was at least `R + skin` apart; it can have come closer by at most the largest relative
     /// displacement `|d_i - d_j| <= 2 max_k |d_k - u|` for any common translation `u` (taken as
     /// the centre of the displacements' bounding box, so a body in uniform motion costs nothing),
-    /// and its cut-off can have grown by `SUPPORT * max(h - h_build)`.
+    /// and its cut-off can have grown beyond the listed radius by
+    /// `SUPPORT * max(h - (1 + headroom) h_build)`.
     fn neighbours_stale(&self) -> bool {
         let p = &self.particles;
         let n = p.n_real;
         let mut lo = Vec3::repeat(Real::INFINITY);
         let mut hi = Vec3::repeat(Real::NEG_INFINITY);
         let mut dhmax: Real = 0.0;
+        let widen = self.list_support() / self.scenario.kernel.support();
         for i in 0..n {
             let d = p.x[i] - self.x_build[i];
             lo = lo.inf(&d);
             hi = hi.sup(&d);
-            dhmax = dhmax.max(p.h[i] - self.h_build[i]);
+            dhmax = dhmax.max(p.h[i] - widen * self.h_build[i]);
         }
         let u = if self.plan.ghosts || self.plan.repulsive {
             // Walls do not move: displacements count in absolute terms.
@@ -580,7 +599,9 @@ impl Solver {
         for i in 0..n {
             rmax2 = rmax2.max((p.x[i] - self.x_build[i] - u).norm_squared());
         }
-        !(2.0 * rmax2.sqrt() + self.scenario.kernel.support() * dhmax <= self.skin)
+        let used = 2.0 * rmax2.sqrt() + self.scenario.kernel.support() * dhmax;
+        // A NaN displacement counts as stale, so the health check sees the bad state.
+        used.is_nan() || used > self.skin
     }
 
     /// Evaluate every rate at the current (predicted) state.
@@ -597,7 +618,9 @@ impl Solver {
         if self.scenario.density == DensityKind::Summation {
             let p = &self.particles;
             let rho = match self.scenario.kernel {
-                KernelKind::CubicSpline => summation_density::<CubicSpline>(&p.x, &p.m, &p.rho, &p.h, p.n_real, &self.nl),
+                KernelKind::CubicSpline => {
+                    summation_density::<CubicSpline>(&p.x, &p.m, &p.rho, &p.h, p.n_real, &self.nl)
+                }
                 KernelKind::WendlandC2 => summation_density::<WendlandC2>(&p.x, &p.m, &p.rho, &p.h, p.n_real, &self.nl),
             };
             self.particles.rho[..rho.len()].copy_from_slice(&rho);
@@ -665,7 +688,8 @@ impl Solver {
         } else {
             Vec::new()
         };
-        let visc = self.scenario.viscosity.unwrap_or(crate::scenario::Viscosity { alpha: 0.0, beta: 0.0, balsara: false });
+        let visc =
+            self.scenario.viscosity.unwrap_or(crate::scenario::Viscosity { alpha: 0.0, beta: 0.0, balsara: false });
         let inp = PassInput {
             x: &p.x,
             v: &p.v,
@@ -791,8 +815,16 @@ impl Solver {
                 }
             }
         }
-        if self.dt_initial > 0.0 && self.dt < DT_COLLAPSE * self.dt_initial && self.time < self.scenario.end_time * (1.0 - 1e-9) {
-            return Err(fail(self.dt_particle.unwrap_or(0), "time_step", self.dt, "collapsed below 1e-6 of the initial step"));
+        if self.dt_initial > 0.0
+            && self.dt < DT_COLLAPSE * self.dt_initial
+            && self.time < self.scenario.end_time * (1.0 - 1e-9)
+        {
+            return Err(fail(
+                self.dt_particle.unwrap_or(0),
+                "time_step",
+                self.dt,
+                "collapsed below 1e-6 of the initial step",
+            ));
         }
         let first = self.history.first().map_or(0.0, |r| r.total);
         let total = self.energy().total;
@@ -800,9 +832,16 @@ impl Solver {
         if (total - first) > MAX_ENERGY_GROWTH * scale {
             // Name the particle with the largest specific energy (kinetic plus internal).
             let i = (0..p.n_real)
-                .max_by(|&a, &b| (0.5 * p.v[a].norm_squared() + p.e[a]).total_cmp(&(0.5 * p.v[b].norm_squared() + p.e[b])))
+                .max_by(|&a, &b| {
+                    (0.5 * p.v[a].norm_squared() + p.e[a]).total_cmp(&(0.5 * p.v[b].norm_squared() + p.e[b]))
+                })
                 .unwrap_or(0);
-            return Err(fail(i, "total_energy", total, &format!("grew by more than {} of the initial {first:e} J", MAX_ENERGY_GROWTH)));
+            return Err(fail(
+                i,
+                "total_energy",
+                total,
+                &format!("grew by more than {} of the initial {first:e} J", MAX_ENERGY_GROWTH),
+            ));
         }
         Ok(())
     }
@@ -811,6 +850,9 @@ impl Solver {
 /// Continuity densities are kept above this fraction of the material's reference density (a
 /// particle that has flown apart from its neighbours would otherwise thin out without bound).
 pub const DENSITY_FLOOR_FRACTION: Real = 1e-4;
+
+/// Smoothing-length headroom of the neighbour lists for a variable `h` (see `list_support`).
+pub const H_HEADROOM: Real = 0.1;
 
 /// A time step below this fraction of the first one stops the run.
 pub const DT_COLLAPSE: Real = 1e-6;
@@ -833,10 +875,7 @@ fn density_growth(x: Real) -> Real {
 
 /// Shear modulus of each body's material (0 for a fluid).
 fn body_shear_moduli(sc: &Scenario) -> Vec<Real> {
-    sc.bodies
-        .iter()
-        .map(|b| sc.materials[b.material].strength.as_ref().map_or(0.0, |s| s.shear_modulus()))
-        .collect()
+    sc.bodies.iter().map(|b| sc.materials[b.material].strength.as_ref().map_or(0.0, |s| s.shear_modulus())).collect()
 }
 
 /// Density floor of each body (`DENSITY_FLOOR_FRACTION rho0`).
@@ -851,7 +890,12 @@ fn skin_length(sc: &Scenario, h0: &[Real]) -> Real {
 }
 
 /// Pick the monomorphised pass for the plan's flags `(strength, viscosity, heat, balsara)`.
-fn run_pass<K: Kernel>(flags: (bool, bool, bool, bool), inp: &PassInput<'_>, nl: &NeighbourList, out: &mut Vec<PassOut>) {
+fn run_pass<K: Kernel>(
+    flags: (bool, bool, bool, bool),
+    inp: &PassInput<'_>,
+    nl: &NeighbourList,
+    out: &mut Vec<PassOut>,
+) {
     macro_rules! pick {
         ($($s:literal $v:literal $h:literal $b:literal),*) => {
             match flags {

@@ -90,7 +90,14 @@ pub struct PassOut {
 /// Evaluate the pass for every real particle. `STRENGTH`, `VISC`, `HEAT` select the fused terms;
 /// `GRADV` computes the velocity gradient (always with strength, and for the Balsara switch);
 /// `BALSARA` scales `Pi_ij` by `(f_i + f_j)/2`.
-pub fn force_pass<K: Kernel, const STRENGTH: bool, const VISC: bool, const HEAT: bool, const GRADV: bool, const BALSARA: bool>(
+pub fn force_pass<
+    K: Kernel,
+    const STRENGTH: bool,
+    const VISC: bool,
+    const HEAT: bool,
+    const GRADV: bool,
+    const BALSARA: bool,
+>(
     inp: &PassInput<'_>,
     nl: &NeighbourList,
     out: &mut Vec<PassOut>,
@@ -102,7 +109,14 @@ pub fn force_pass<K: Kernel, const STRENGTH: bool, const VISC: bool, const HEAT:
 }
 
 #[inline(always)]
-fn pair_sum<K: Kernel, const STRENGTH: bool, const VISC: bool, const HEAT: bool, const GRADV: bool, const BALSARA: bool>(
+fn pair_sum<
+    K: Kernel,
+    const STRENGTH: bool,
+    const VISC: bool,
+    const HEAT: bool,
+    const GRADV: bool,
+    const BALSARA: bool,
+>(
     inp: &PassInput<'_>,
     nl: &NeighbourList,
     i: usize,
@@ -181,7 +195,14 @@ fn pair_sum<K: Kernel, const STRENGTH: bool, const VISC: bool, const HEAT: bool,
 
 /// Shepard-normalised summation density (paper section 3.2, PHYSICS.md):
 /// `rho_i = sum_j m_j W_ij / sum_j (m_j/rho_j) W_ij`, self term included, `W_ij = W(r, h_ij)`.
-pub fn summation_density<K: Kernel>(x: &[Vec3], m: &[Real], rho: &[Real], h: &[Real], n_real: usize, nl: &NeighbourList) -> Vec<Real> {
+pub fn summation_density<K: Kernel>(
+    x: &[Vec3],
+    m: &[Real],
+    rho: &[Real],
+    h: &[Real],
+    n_real: usize,
+    nl: &NeighbourList,
+) -> Vec<Real> {
     (0..n_real)
         .into_par_iter()
         .map(|i| {

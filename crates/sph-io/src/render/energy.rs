@@ -24,32 +24,21 @@ pub struct EnergyRow {
     pub total: f64,
 }
 
-const COLUMNS: [&str; 7] = [
-    "time_s",
-    "kinetic_J",
-    "internal_J",
-    "plastic_work_J",
-    "viscous_dissipation_J",
-    "wall_work_J",
-    "total_J",
-];
+const COLUMNS: [&str; 7] =
+    ["time_s", "kinetic_J", "internal_J", "plastic_work_J", "viscous_dissipation_J", "wall_work_J", "total_J"];
 
 /// Read `energy.csv` (columns found by their header names).
 pub fn read_energy_csv(path: &Path) -> Result<Vec<EnergyRow>> {
     let text = std::fs::read_to_string(path).map_err(Error::io(path))?;
     let mut lines = text.lines();
-    let header: Vec<&str> = lines
-        .next()
-        .unwrap_or_default()
-        .split(',')
-        .map(str::trim)
-        .collect();
+    let header: Vec<&str> = lines.next().unwrap_or_default().split(',').map(str::trim).collect();
     let idx: Vec<usize> = COLUMNS
         .iter()
         .map(|c| {
-            header.iter().position(|h| h == c).ok_or_else(|| {
-                Error::format(path, format!("line 1: no column `{c}` in the header"))
-            })
+            header
+                .iter()
+                .position(|h| h == c)
+                .ok_or_else(|| Error::format(path, format!("line 1: no column `{c}` in the header")))
         })
         .collect::<Result<_>>()?;
     let mut rows = Vec::new();
@@ -60,18 +49,9 @@ pub fn read_energy_csv(path: &Path) -> Result<Vec<EnergyRow>> {
         let cells: Vec<&str> = line.split(',').map(str::trim).collect();
         let mut v = [0.0f64; 7];
         for (k, &i) in idx.iter().enumerate() {
-            let cell = cells
-                .get(i)
-                .ok_or_else(|| Error::format(path, format!("line {}: too few columns", ln + 2)))?;
+            let cell = cells.get(i).ok_or_else(|| Error::format(path, format!("line {}: too few columns", ln + 2)))?;
             v[k] = cell.parse().map_err(|_| {
-                Error::format(
-                    path,
-                    format!(
-                        "line {}: `{cell}` in column `{}` is not a number",
-                        ln + 2,
-                        COLUMNS[k]
-                    ),
-                )
+                Error::format(path, format!("line {}: `{cell}` in column `{}` is not a number", ln + 2, COLUMNS[k]))
             })?;
         }
         rows.push(EnergyRow {
@@ -95,10 +75,7 @@ pub fn render_energy(rows: &[EnergyRow], title: &str, path: &Path, size: (u32, u
     register_fonts();
     let (w, h) = size;
     if w < 200 || h < 150 {
-        return Err(plot_err(
-            path,
-            format!("picture size {w}x{h} is too small (at least 200x150)"),
-        ));
+        return Err(plot_err(path, format!("picture size {w}x{h} is too small (at least 200x150)")));
     }
     type Get = fn(&EnergyRow) -> f64;
     let series: [(&str, Get); 6] = [
@@ -160,13 +137,8 @@ pub fn render_energy(rows: &[EnergyRow], title: &str, path: &Path, size: (u32, u
                 .map_err(e)?;
             // The legend, beside the plot so that it hides no curve.
             let y = 80 + 30 * k as i32;
-            key.draw(&PathElement::new(
-                vec![(8, y), (40, y)],
-                colour.stroke_width(width),
-            ))
-            .map_err(e)?;
-            key.draw_text(name, &(FONT, 17).into_font().color(&BLACK), (48, y - 9))
-                .map_err(e)?;
+            key.draw(&PathElement::new(vec![(8, y), (40, y)], colour.stroke_width(width))).map_err(e)?;
+            key.draw_text(name, &(FONT, 17).into_font().color(&BLACK), (48, y - 9)).map_err(e)?;
         }
         root.present().map_err(e)?;
     }

@@ -22,10 +22,7 @@ use crate::snapshot::{field_info, Snapshot, STRESS_COMPONENTS};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
-use style::{
-    category, colour_map, display_unit, nice_ticks, plot_err, register_fonts, shade, tick,
-    write_png, FONT,
-};
+use style::{category, colour_map, display_unit, nice_ticks, plot_err, register_fonts, shade, tick, write_png, FONT};
 
 /// A viewpoint.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -89,11 +86,7 @@ fn oblique_basis() -> ([f64; 3], [f64; 3], [f64; 3]) {
     let c = [el.cos() * az.cos(), el.cos() * az.sin(), el.sin()];
     let r = [-az.sin(), az.cos(), 0.0];
     // u = c x r
-    let u = [
-        c[1] * r[2] - c[2] * r[1],
-        c[2] * r[0] - c[0] * r[2],
-        c[0] * r[1] - c[1] * r[0],
-    ];
+    let u = [c[1] * r[2] - c[2] * r[1], c[2] * r[0] - c[0] * r[2], c[0] * r[1] - c[1] * r[0]];
     (c, r, u)
 }
 
@@ -132,11 +125,7 @@ impl Colouring {
 
 /// The colourings a snapshot offers (for `--field` and its error message).
 pub fn available_fields(snap: &Snapshot) -> Vec<String> {
-    let mut out = vec![
-        "material".to_string(),
-        "body".to_string(),
-        "speed".to_string(),
-    ];
+    let mut out = vec!["material".to_string(), "body".to_string(), "speed".to_string()];
     out.extend(["velocity_x", "velocity_y", "velocity_z"].map(String::from));
     for (name, col) in &snap.columns {
         if let crate::snapshot::Column::F64 { components, .. } = col {
@@ -155,10 +144,7 @@ pub fn field_values(snap: &Snapshot, name: &str) -> Result<(Vec<f64>, &'static s
     let unknown = || {
         Error::format(
             &snap.path,
-            format!(
-                "no field `{name}` in this snapshot; available: {}",
-                available_fields(snap).join(", ")
-            ),
+            format!("no field `{name}` in this snapshot; available: {}", available_fields(snap).join(", ")),
         )
     };
     let component = |ds: &str, k: usize| -> Option<Vec<f64>> {
@@ -167,30 +153,18 @@ pub fn field_values(snap: &Snapshot, name: &str) -> Result<(Vec<f64>, &'static s
     };
     if name == "speed" {
         let (v, _) = snap.f64("velocity").ok_or_else(unknown)?;
-        return Ok((
-            v.chunks_exact(3)
-                .map(|r| (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt())
-                .collect(),
-            "m/s",
-        ));
+        return Ok((v.chunks_exact(3).map(|r| (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt()).collect(), "m/s"));
     }
     if let Some(axis) = name.strip_prefix("velocity_") {
-        let k = ["x", "y", "z"]
-            .iter()
-            .position(|a| *a == axis)
-            .ok_or_else(unknown)?;
+        let k = ["x", "y", "z"].iter().position(|a| *a == axis).ok_or_else(unknown)?;
         return Ok((component("velocity", k).ok_or_else(unknown)?, "m/s"));
     }
     if let Some(comp) = name.strip_prefix("deviatoric_stress_") {
-        let k = STRESS_COMPONENTS
-            .iter()
-            .position(|a| *a == comp)
-            .ok_or_else(unknown)?;
+        let k = STRESS_COMPONENTS.iter().position(|a| *a == comp).ok_or_else(unknown)?;
         return Ok((component("deviatoric_stress", k).ok_or_else(unknown)?, "Pa"));
     }
-    let info = field_info(name)
-        .filter(|f| f.components == 1 && f.kind == crate::snapshot::Kind::F64)
-        .ok_or_else(unknown)?;
+    let info =
+        field_info(name).filter(|f| f.components == 1 && f.kind == crate::snapshot::Kind::F64).ok_or_else(unknown)?;
     let (d, _) = snap.f64(name).ok_or_else(unknown)?;
     Ok((d.to_vec(), info.units))
 }
@@ -207,10 +181,7 @@ pub struct Bounds {
 impl Bounds {
     /// The box around every finite particle position of the snapshots.
     pub fn of(snaps: &[&Snapshot]) -> Bounds {
-        let mut b = Bounds {
-            min: [f64::INFINITY; 3],
-            max: [f64::NEG_INFINITY; 3],
-        };
+        let mut b = Bounds { min: [f64::INFINITY; 3], max: [f64::NEG_INFINITY; 3] };
         for s in snaps {
             for p in s.positions() {
                 if p.iter().all(|v| v.is_finite()) {
@@ -222,10 +193,7 @@ impl Bounds {
             }
         }
         if !b.min[0].is_finite() {
-            b = Bounds {
-                min: [0.0; 3],
-                max: [1e-3; 3],
-            };
+            b = Bounds { min: [0.0; 3], max: [1e-3; 3] };
         }
         b
     }
@@ -260,13 +228,7 @@ pub struct Picture {
 impl Picture {
     /// A picture of the given view and colouring at 1200 x 900 pixels.
     pub fn new(view: View, colouring: Colouring) -> Picture {
-        Picture {
-            view,
-            colouring,
-            size: (1200, 900),
-            range: None,
-            bounds: None,
-        }
+        Picture { view, colouring, size: (1200, 900), range: None, bounds: None }
     }
 }
 
@@ -298,10 +260,7 @@ pub fn render_snapshot(snap: &Snapshot, pic: &Picture, path: &Path) -> Result<()
     register_fonts();
     let (w, h) = pic.size;
     if w < 200 || h < 150 {
-        return Err(plot_err(
-            path,
-            format!("picture size {w}x{h} is too small (at least 200x150)"),
-        ));
+        return Err(plot_err(path, format!("picture size {w}x{h} is too small (at least 200x150)")));
     }
     // Colours of the particles first: an unknown field fails before anything is drawn.
     let positions = snap.positions();
@@ -313,24 +272,15 @@ pub fn render_snapshot(snap: &Snapshot, pic: &Picture, path: &Path) -> Result<()
             material.iter().map(|&m| category(m as usize)).collect(),
             Key::Categories(used(material, &snap.material_names)),
         ),
-        Colouring::Body => (
-            body.iter().map(|&b| category(b as usize)).collect(),
-            Key::Categories(used(body, &snap.body_names)),
-        ),
+        Colouring::Body => {
+            (body.iter().map(|&b| category(b as usize)).collect(), Key::Categories(used(body, &snap.body_names)))
+        }
         Colouring::Field(name) => {
             let (values, units) = field_values(snap, name)?;
             let (lo, hi) = pic.range.unwrap_or_else(|| value_range(&values));
             let span = if hi > lo { hi - lo } else { 1.0 };
             let c = values.iter().map(|v| colour_map((v - lo) / span)).collect();
-            (
-                c,
-                Key::Bar {
-                    name: name.clone(),
-                    units,
-                    lo,
-                    hi,
-                },
-            )
+            (c, Key::Bar { name: name.clone(), units, lo, hi })
         }
     };
     // Screen coordinates, depth and disc size of each particle.
@@ -341,25 +291,14 @@ pub fn render_snapshot(snap: &Snapshot, pic: &Picture, path: &Path) -> Result<()
         .filter(|&i| positions[i].iter().all(|v| v.is_finite()))
         .map(|i| {
             let (u, v, d) = pic.view.project(positions[i]);
-            let vol = mass
-                .get(i)
-                .zip(rho.get(i))
-                .map(|(m, r)| m / r)
-                .filter(|v| v.is_finite() && *v > 0.0);
-            let diameter = vol
-                .map(f64::cbrt)
-                .unwrap_or_else(|| hl.get(i).copied().unwrap_or(0.0) / 1.25);
+            let vol = mass.get(i).zip(rho.get(i)).map(|(m, r)| m / r).filter(|v| v.is_finite() && *v > 0.0);
+            let diameter = vol.map(f64::cbrt).unwrap_or_else(|| hl.get(i).copied().unwrap_or(0.0) / 1.25);
             (u, v, d, diameter, colours.get(i).copied().unwrap_or(BLACK))
         })
         .collect();
     items.sort_by(|a, b| a.2.total_cmp(&b.2));
     let bounds = pic.bounds.unwrap_or_else(|| Bounds::of(&[snap]));
-    let (mut u0, mut u1, mut v0, mut v1) = (
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-    );
+    let (mut u0, mut u1, mut v0, mut v1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
     for c in bounds.corners() {
         let (u, v, _) = pic.view.project(c);
         u0 = u0.min(u);
@@ -370,11 +309,7 @@ pub fn render_snapshot(snap: &Snapshot, pic: &Picture, path: &Path) -> Result<()
     let dmax = items.iter().map(|it| it.3).fold(0.0, f64::max);
     let pad = 0.04 * (u1 - u0).max(v1 - v0).max(1e-9) + dmax;
     let (u0, u1, v0, v1) = (u0 - pad, u1 + pad, v0 - pad, v1 + pad);
-    let (dlo, dhi) = items
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), it| {
-            (a.min(it.2), b.max(it.2))
-        });
+    let (dlo, dhi) = items.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), it| (a.min(it.2), b.max(it.2)));
 
     let mut buf = vec![255u8; (w * h * 3) as usize];
     {
@@ -391,11 +326,7 @@ pub fn render_snapshot(snap: &Snapshot, pic: &Picture, path: &Path) -> Result<()
             pic.colouring.name()
         );
         title
-            .draw_text(
-                &title_text,
-                &(FONT, 24).into_font().style(FontStyle::Bold).color(&BLACK),
-                (16, 14),
-            )
+            .draw_text(&title_text, &(FONT, 24).into_font().style(FontStyle::Bold).color(&BLACK), (16, 14))
             .map_err(&e)?;
         let side = 190u32.min(w / 3);
         let (plot, key_area) = body_area.split_horizontally(w - side);
@@ -418,10 +349,7 @@ pub fn render_snapshot(snap: &Snapshot, pic: &Picture, path: &Path) -> Result<()
             .margin(16)
             .x_label_area_size(xl)
             .y_label_area_size(yl)
-            .build_cartesian_2d(
-                (cu - hu) * mm..(cu + hu) * mm,
-                (cv - hv) * mm..(cv + hv) * mm,
-            )
+            .build_cartesian_2d((cu - hu) * mm..(cu + hu) * mm, (cv - hv) * mm..(cv + hv) * mm)
             .map_err(&e)?;
         if axes {
             let (xd, yd) = match pic.view {
@@ -503,12 +431,7 @@ fn fmt_us(t: f64) -> String {
 
 enum Key {
     Categories(Vec<(usize, String)>),
-    Bar {
-        name: String,
-        units: &'static str,
-        lo: f64,
-        hi: f64,
-    },
+    Bar { name: String, units: &'static str, lo: f64, hi: f64 },
 }
 
 /// The categories present, with their names.
@@ -516,10 +439,7 @@ fn used(ids: &[u32], names: &[String]) -> Vec<(usize, String)> {
     let mut present: Vec<usize> = ids.iter().map(|&k| k as usize).collect();
     present.sort_unstable();
     present.dedup();
-    present
-        .into_iter()
-        .map(|k| (k, names.get(k).cloned().unwrap_or_else(|| format!("#{k}"))))
-        .collect()
+    present.into_iter().map(|k| (k, names.get(k).cloned().unwrap_or_else(|| format!("#{k}")))).collect()
 }
 
 fn draw_key(area: &Area<'_>, key: &Key, path: &Path) -> Result<()> {
@@ -529,60 +449,28 @@ fn draw_key(area: &Area<'_>, key: &Key, path: &Path) -> Result<()> {
         Key::Categories(items) => {
             let mut y = 30;
             for (k, name) in items {
-                area.draw(&Rectangle::new(
-                    [(10, y), (30, y + 20)],
-                    category(*k).filled(),
-                ))
-                .map_err(&e)?;
-                area.draw_text(name, &(FONT, 18).into_font().color(&BLACK), (38, y + 1))
-                    .map_err(&e)?;
+                area.draw(&Rectangle::new([(10, y), (30, y + 20)], category(*k).filled())).map_err(&e)?;
+                area.draw_text(name, &(FONT, 18).into_font().color(&BLACK), (38, y + 1)).map_err(&e)?;
                 y += 30;
             }
         }
-        Key::Bar {
-            name,
-            units,
-            lo,
-            hi,
-        } => {
+        Key::Bar { name, units, lo, hi } => {
             let (factor, unit) = display_unit(units, lo.abs().max(hi.abs()));
-            let label = if unit.is_empty() {
-                name.clone()
-            } else {
-                format!("{name} ({unit})")
-            };
-            area.draw_text(&label, &(FONT, 16).into_font().color(&BLACK), (8, 8))
-                .map_err(&e)?;
+            let label = if unit.is_empty() { name.clone() } else { format!("{name} ({unit})") };
+            area.draw_text(&label, &(FONT, 16).into_font().color(&BLACK), (8, 8)).map_err(&e)?;
             let (top, bottom) = (40i32, h as i32 - 70);
             let (x0, x1) = (12i32, 40i32);
             let steps = (bottom - top).max(1);
             for k in 0..steps {
                 let f = 1.0 - k as f64 / steps as f64;
-                area.draw(&Rectangle::new(
-                    [(x0, top + k), (x1, top + k + 1)],
-                    colour_map(f).filled(),
-                ))
-                .map_err(&e)?;
+                area.draw(&Rectangle::new([(x0, top + k), (x1, top + k + 1)], colour_map(f).filled())).map_err(&e)?;
             }
-            area.draw(&Rectangle::new(
-                [(x0, top), (x1, bottom)],
-                BLACK.stroke_width(1),
-            ))
-            .map_err(&e)?;
+            area.draw(&Rectangle::new([(x0, top), (x1, bottom)], BLACK.stroke_width(1))).map_err(&e)?;
             for v in nice_ticks(lo / factor, hi / factor, 6) {
                 let f = (v * factor - lo) / (hi - lo);
                 let y = bottom - ((bottom - top) as f64 * f).round() as i32;
-                area.draw(&PathElement::new(
-                    vec![(x1, y), (x1 + 6, y)],
-                    BLACK.stroke_width(1),
-                ))
-                .map_err(&e)?;
-                area.draw_text(
-                    &tick(v),
-                    &(FONT, 15).into_font().color(&BLACK),
-                    (x1 + 10, y - 8),
-                )
-                .map_err(&e)?;
+                area.draw(&PathElement::new(vec![(x1, y), (x1 + 6, y)], BLACK.stroke_width(1))).map_err(&e)?;
+                area.draw_text(&tick(v), &(FONT, 15).into_font().color(&BLACK), (x1 + 10, y - 8)).map_err(&e)?;
             }
         }
     }
@@ -599,18 +487,10 @@ fn draw_triad(area: &Area<'_>, path: &Path) -> Result<()> {
         let mut p = [0.0; 3];
         p[k] = 1.0;
         let (u, v, _) = View::Oblique.project(p);
-        let tip = (
-            origin.0 + (len * u).round() as i32,
-            origin.1 - (len * v).round() as i32,
-        );
-        area.draw(&PathElement::new(vec![origin, tip], BLACK.stroke_width(2)))
-            .map_err(&e)?;
-        let lab = (
-            origin.0 + (1.3 * len * u).round() as i32 - 4,
-            origin.1 - (1.3 * len * v).round() as i32 - 8,
-        );
-        area.draw_text(name, &(FONT, 16).into_font().color(&BLACK), lab)
-            .map_err(&e)?;
+        let tip = (origin.0 + (len * u).round() as i32, origin.1 - (len * v).round() as i32);
+        area.draw(&PathElement::new(vec![origin, tip], BLACK.stroke_width(2))).map_err(&e)?;
+        let lab = (origin.0 + (1.3 * len * u).round() as i32 - 4, origin.1 - (1.3 * len * v).round() as i32 - 8);
+        area.draw_text(name, &(FONT, 16).into_font().color(&BLACK), lab).map_err(&e)?;
     }
     Ok(())
 }

@@ -23,11 +23,7 @@ pub(crate) fn register_fonts() {
 
 /// Colour of a value in `[0, 1]` on the viridis map.
 pub(crate) fn colour_map(f: f64) -> RGBColor {
-    let f = if f.is_finite() {
-        f.clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
+    let f = if f.is_finite() { f.clamp(0.0, 1.0) } else { 0.0 };
     ViridisRGB.get_color(f as f32)
 }
 
@@ -100,11 +96,7 @@ pub(crate) fn nice_ticks(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     }
     let raw = (hi - lo) / n.max(1) as f64;
     let mag = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 5.0, 10.0]
-        .iter()
-        .map(|m| m * mag)
-        .find(|s| *s >= raw)
-        .unwrap_or(10.0 * mag);
+    let step = [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * mag).find(|s| *s >= raw).unwrap_or(10.0 * mag);
     let mut out = Vec::new();
     let mut k = (lo / step).ceil();
     while k * step <= hi + 1e-9 * step {
@@ -123,9 +115,7 @@ pub(crate) fn write_png(path: &Path, rgb: &[u8], (w, h): (u32, u32)) -> Result<(
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
         let mut writer = enc.write_header().map_err(|e| plot_err(path, e))?;
-        writer
-            .write_image_data(rgb)
-            .map_err(|e| plot_err(path, e))?;
+        writer.write_image_data(rgb).map_err(|e| plot_err(path, e))?;
         writer.finish().map_err(|e| plot_err(path, e))?;
     }
     sph_core::output::write_atomic(path, &bytes)?;
@@ -134,10 +124,7 @@ pub(crate) fn write_png(path: &Path, rgb: &[u8], (w, h): (u32, u32)) -> Result<(
 
 /// A drawing error for `path`.
 pub(crate) fn plot_err(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Plot {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    }
+    Error::Plot { path: path.display().to_string(), message: e.to_string() }
 }
 
 #[cfg(test)]
@@ -163,15 +150,10 @@ mod tests {
 
     #[test]
     fn ticks_are_round_and_inside() {
-        assert_eq!(
-            nice_ticks(0.0, 1.0, 5),
-            vec![0.0, 0.2, 0.4, 0.6000000000000001, 0.8, 1.0]
-        );
+        assert_eq!(nice_ticks(0.0, 1.0, 5), vec![0.0, 0.2, 0.4, 0.6000000000000001, 0.8, 1.0]);
         let t = nice_ticks(-2.09, 1.465, 5);
         assert_eq!(t, vec![-2.0, -1.0, 0.0, 1.0]);
-        assert!(nice_ticks(7.3, 7.9, 4)
-            .iter()
-            .all(|v| (7.3..=7.9).contains(v)));
+        assert!(nice_ticks(7.3, 7.9, 4).iter().all(|v| (7.3..=7.9).contains(v)));
     }
 
     #[test]

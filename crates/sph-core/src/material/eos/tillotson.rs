@@ -98,11 +98,7 @@ impl Tillotson {
             let span = self.e_cv - self.e_iv;
             let we = (e - self.e_iv) / span;
             let wc = (self.e_cv - e) / span;
-            (
-                we * pe + wc * pc,
-                we * dpe_r + wc * dpc_r,
-                we * dpe_e + wc * dpc_e + (pe - pc) / span,
-            )
+            (we * pe + wc * pc, we * dpe_r + wc * dpc_r, we * dpe_e + wc * dpc_e + (pe - pc) / span)
         }
     }
 }
