@@ -45,7 +45,7 @@ fn iron_case_7_matches_the_experiment() {
         file: "scenarios/taylor/case07_iron.toml",
         length: (0.780, 0.064),
         radius: (1.80, 0.10),
-        ours: (0.7480, 1.7353),
+        ours: (0.7476, 1.7587),
     });
 }
 
@@ -55,6 +55,6 @@ fn copper_case_14_matches_the_experiment() {
         file: "scenarios/taylor/case14_copper.toml",
         length: (0.638, 0.058),
         radius: (1.78, 0.10),
-        ours: (0.6796, 1.8284),
+        ours: (0.6788, 1.8445),
     });
 }

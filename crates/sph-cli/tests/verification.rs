@@ -1,51 +1,755 @@
-use sph_core::scenario::parse_scenario;
-use sph_core::solver::Solver;
+//! Verification against exact answers (docs/verification.md).
+//!
+//! Each test loads a scenario of `scenarios/verification/` with
+//! [`sph_core::scenario::parse_scenario_file`], runs it with [`sph_core::solver::Solver`], measures
+//! the quantity the exact solution predicts, prints the measured error (visible with
+//! `cargo test --test verification -- --nocapture`) and asserts the tolerance of the case. The
+//! exact answers are computed here from the constants the scenario file itself gives (densities,
+//! Hugoniot constants, moduli, velocities), so a file and its test cannot drift apart silently.
+//!
+//! Geometry. The solver's walls are planes with free-slip mirror ghosts, and it makes no ghost of
+//! a ghost: where two walls meet there is no corner image, and the particles along the corner line
+//! are pulled into the corner and through the walls (docs/verification.md, "Why not a square
+//! column"). The one-dimensional-strain cases therefore use a *plane-strain slab*: two particles
+//! thick between two parallel ghost walls (x), wide with free surfaces (y), the waves running along
+//! z. Only the centre of the slab is measured, a band the release from the free y faces has not
+//! reached at the last measured time; every test checks that geometric condition before it
+//! measures. Two cases are `#[ignore]`d because the solver does not meet them yet (the elastic
+//! column on the wall and the Sod tube); docs/verification.md gives the measured numbers and the
+//! causes. `cargo test --test verification -- --ignored` runs them.
 
-#[test]
-fn scratch_corner() {
-    for factor in [1.5] {
-        let text = format!(r#"
-name = "g"
-end_time = 1e-9
-[sph]
-smoothing = {{ scheme = "constant", factor = {factor} }}
-time_step = {{ scheme = "constant", dt = 1e-9 }}
-[[material]]
-name = "gas"
-eos = {{ type = "ideal_gas", gamma = 1.4, rho0 = 1.0 }}
-[[body]]
-name = "b"
-material = "gas"
-shape = {{ type = "box", min = [0.0, 0.0, 0.0], max = [4.0, 4.0, 20.0] }}
-spacing = 1.0
-internal_energy = 2.5
-[[wall]]
-type = "rigid_plane"
-point = [0.0, 0.0, 0.0]
-normal = [1.0, 0.0, 0.0]
-[[wall]]
-type = "rigid_plane"
-point = [4.0, 0.0, 0.0]
-normal = [-1.0, 0.0, 0.0]
-[[wall]]
-type = "rigid_plane"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 1.0, 0.0]
-[[wall]]
-type = "rigid_plane"
-point = [0.0, 4.0, 0.0]
-normal = [0.0, -1.0, 0.0]
-"#);
-        let sc = parse_scenario(&text, "g.toml").unwrap();
-        let mut s = Solver::new(sc);
-        println!("factor {factor}: ghosts {}", s.particles.n_ghost());
-        s.step().unwrap();
-        let p = &s.particles;
-        for i in 0..p.n_real {
-            let x = p.x[i];
-            if (x.z - 10.5).abs() < 0.01 {
-                println!("  x {:.2} y {:.2} a {:.4e} {:.4e} {:.4e}", x.x, x.y, p.v[i].x / 1e-9, p.v[i].y / 1e-9, p.v[i].z / 1e-9);
-            }
+use sph_core::material::{Eos, EosModel, StrengthKind, StrengthModel};
+use sph_core::math::Vec3;
+use sph_core::scenario::{parse_scenario_file, Shape};
+use sph_core::solver::Solver;
+use std::path::PathBuf;
+
+// ---------------------------------------------------------------------------------------------
+// Running a scenario and sampling it
+
+fn scenario_path(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/verification").join(name)
+}
+
+fn load(name: &str) -> Solver {
+    let path = scenario_path(name);
+    let scenario = parse_scenario_file(&path).unwrap_or_else(|e| panic!("{e}"));
+    Solver::new(scenario)
+}
+
+/// The real particles' state at one time.
+struct Snap {
+    t: f64,
+    x: Vec<Vec3>,
+    v: Vec<Vec3>,
+    p: Vec<f64>,
+    rho: Vec<f64>,
+}
+
+fn snap(s: &Solver) -> Snap {
+    let p = &s.particles;
+    let n = p.n_real;
+    Snap { t: s.time, x: p.x[..n].to_vec(), v: p.v[..n].to_vec(), p: p.p[..n].to_vec(), rho: p.rho[..n].to_vec() }
+}
+
+/// Run to the end, taking a snapshot at the first step at or past each of `times`, and calling
+/// `each` after every step.
+fn run_with(s: &mut Solver, times: &[f64], mut each: impl FnMut(&Solver)) -> Vec<Snap> {
+    let mut out = Vec::new();
+    let mut k = 0;
+    s.run(|s| {
+        each(s);
+        while k < times.len() && s.time >= times[k] * (1.0 - 1e-9) {
+            out.push(snap(s));
+            k += 1;
+        }
+        true
+    })
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(out.len(), times.len(), "the run ended before the last sampling time");
+    out
+}
+
+/// Mean state of one lattice layer (the particles that started at the same z) of a selection.
+#[derive(Clone, Copy, Debug, Default)]
+struct Layer {
+    z: f64,
+    vz: f64,
+    p: f64,
+    rho: f64,
+    n: usize,
+}
+
+/// Layer index of every particle from its initial z (`dx` the body's spacing), and the count.
+fn layer_index(z0: &[f64], dx: f64) -> (Vec<usize>, usize) {
+    let zmin = z0.iter().cloned().fold(f64::INFINITY, f64::min);
+    let idx: Vec<usize> = z0.iter().map(|z| ((z - zmin) / dx).round() as usize).collect();
+    let n = idx.iter().max().map_or(0, |m| m + 1);
+    (idx, n)
+}
+
+/// Layer means over the selected particles `sel` (indices into the snapshot; `idx[k]` the layer
+/// of `sel[k]`). Empty layers are dropped.
+fn layer_means(sn: &Snap, sel: &[usize], idx: &[usize], n_layers: usize) -> Vec<Layer> {
+    let mut l = vec![Layer::default(); n_layers];
+    for (k, &i) in sel.iter().enumerate() {
+        let e = &mut l[idx[k]];
+        e.z += sn.x[i].z;
+        e.vz += sn.v[i].z;
+        e.p += sn.p[i];
+        e.rho += sn.rho[i];
+        e.n += 1;
+    }
+    l.into_iter()
+        .filter(|e| e.n > 0)
+        .map(|e| {
+            let n = e.n as f64;
+            Layer { z: e.z / n, vz: e.vz / n, p: e.p / n, rho: e.rho / n, n: e.n }
+        })
+        .collect()
+}
+
+/// Where `f` crosses `level` scanning `pts` (ordered in z) from the last point backwards: the
+/// first crossing met, linearly interpolated between the two points either side.
+fn crossing_from_end(pts: &[(f64, f64)], level: f64) -> Option<f64> {
+    for k in (1..pts.len()).rev() {
+        let (za, fa) = pts[k - 1];
+        let (zb, fb) = pts[k];
+        if (fa - level) * (fb - level) <= 0.0 && fa != fb {
+            return Some(za + (zb - za) * (level - fa) / (fb - fa));
         }
     }
+    None
+}
+
+/// Least-squares slope of `y` against `x`.
+fn slope(x: &[f64], y: &[f64]) -> f64 {
+    let n = x.len() as f64;
+    let mx = x.iter().sum::<f64>() / n;
+    let my = y.iter().sum::<f64>() / n;
+    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let sxx: f64 = x.iter().map(|a| (a - mx) * (a - mx)).sum();
+    sxy / sxx
+}
+
+fn box_of(shape: &Shape) -> (Vec3, Vec3) {
+    match shape {
+        Shape::Box { min, max } => (*min, *max),
+        other => panic!("expected a box body, got {other:?}"),
+    }
+}
+
+/// One line of the report: name, exact, measured, relative error, tolerance; asserts later.
+struct Check {
+    what: String,
+    exact: f64,
+    measured: f64,
+    unit: &'static str,
+    /// Relative tolerance, or absolute in units of `h` when `per_h` is set.
+    tol: f64,
+    per_h: Option<f64>,
+}
+
+impl Check {
+    fn rel(what: &str, exact: f64, measured: f64, unit: &'static str, tol: f64) -> Check {
+        Check { what: what.into(), exact, measured, unit, tol, per_h: None }
+    }
+    fn in_h(what: &str, exact: f64, measured: f64, h: f64, tol: f64) -> Check {
+        Check { what: what.into(), exact, measured, unit: "m", tol, per_h: Some(h) }
+    }
+    fn error(&self) -> f64 {
+        match self.per_h {
+            Some(h) => (self.measured - self.exact) / h,
+            None => (self.measured - self.exact) / self.exact,
+        }
+    }
+    fn ok(&self) -> bool {
+        self.error().abs() <= self.tol
+    }
+}
+
+/// Print every check, then assert them all (so a failure still shows the full report).
+fn report(case: &str, checks: &[Check]) {
+    for c in checks {
+        let (err, tol) = match c.per_h {
+            Some(_) => (format!("{:+.3} h", c.error()), format!("{} h", c.tol)),
+            None => (format!("{:+.3}%", 100.0 * c.error()), format!("{}%", 100.0 * c.tol)),
+        };
+        println!(
+            "VERIFY {case} | {} | exact {:.6e} {} | ours {:.6e} {} | error {err} | tolerance {tol} | {}",
+            c.what,
+            c.exact,
+            c.unit,
+            c.measured,
+            c.unit,
+            if c.ok() { "ok" } else { "FAIL" }
+        );
+    }
+    let failed: Vec<&str> = checks.iter().filter(|c| !c.ok()).map(|c| c.what.as_str()).collect();
+    assert!(failed.is_empty(), "{case}: outside tolerance: {failed:?}");
+}
+
+// ---------------------------------------------------------------------------------------------
+// 1. Symmetric flyer-plate impact
+
+/// Plateau pressure and shock speed of a symmetric flyer-plate impact.
+///
+/// Scenario layout (checked): body 0 the flyer moving at `+v` along z, body 1 the target at rest,
+/// same material (Mie-Grueneisen, no strength), a plane-strain slab as in the module docs.
+/// Exact answer: `up = v/2`, `Us = c0 + s up`, `p = rho0 Us up`.
+///
+/// Measurement, in the centre band `|y| < 4 dx` of the target:
+/// - shock position at each of 6 output times (`3/8 .. 8/8` of `end_time`): the z where the layer
+///   mean of `v_z` crosses `up/2`, scanning from the undisturbed end; `Us` is the least-squares
+///   slope of position against time;
+/// - plateau pressure at `end_time`: the mean pressure of the band's particles whose layer lies at
+///   least `3 h` ahead of the contact and at least `8 h` behind the shock position. With the
+///   default viscosity (alpha = beta = 1) the SPH shock trails a decaying oscillation attached to
+///   the front (+10% at 3 h behind the half-height point, -8% at 5.5 h, +2% at 8 h, below 1.5%
+///   beyond 10 h, at 2 km/s); `8 h` keeps the mean clear of its first two lobes.
+fn flyer_plate(file: &str) -> Vec<Check> {
+    let mut s = load(file);
+    let sc = &s.scenario;
+    assert_eq!(sc.bodies.len(), 2, "{file}: flyer and target");
+    assert!(sc.materials.iter().all(|m| m.strength.is_none()), "{file}: hydrodynamic case");
+    let (rho0, c0, slope_s) = match &sc.materials[sc.bodies[1].material].eos {
+        EosModel::MieGruneisen(m) => (m.rho0, m.c0, m.s),
+        _ => panic!("{file}: Mie-Grueneisen target"),
+    };
+    assert_eq!(sc.bodies[0].material, sc.bodies[1].material, "{file}: symmetric impact");
+    let v = sc.bodies[0].velocity.z;
+    assert!(sc.bodies[1].velocity.norm() == 0.0 && v > 0.0, "{file}: flyer moving +z onto a target at rest");
+    let up = 0.5 * v;
+    let us = c0 + slope_s * up;
+    let p_exact = rho0 * us * up;
+
+    let dx = sc.bodies[1].spacing;
+    let h = sc.smoothing.factor * dx;
+    let tend = sc.end_time;
+    let band = 4.0 * dx;
+    // The lateral release from the free y faces runs at the sound speed of the shocked state: the
+    // band plus the kernel support must stay clear of it.
+    let (tmin, tmax) = box_of(&sc.bodies[1].shape);
+    let half_width = 0.5 * (tmax.y - tmin.y);
+    let rho_h = rho0 * us / (us - up);
+    let (p_h, c_h) = sc.materials[sc.bodies[1].material].eos.eval(rho_h, 0.5 * up * up);
+    assert!((p_h - p_exact).abs() < 1e-9 * p_exact, "{file}: the EOS reproduces its own Hugoniot");
+    assert!(half_width - c_h * tend - 2.0 * h > band, "{file}: the slab is too narrow for end_time");
+    assert!(tmax.z - tmin.z > us * tend + 4.0 * h, "{file}: the target is too short for end_time");
+
+    let tr = s.particles.body_ranges[1].clone();
+    let sel: Vec<usize> = tr.clone().filter(|&i| s.particles.x[i].y.abs() < band).collect();
+    let z0: Vec<f64> = sel.iter().map(|&i| s.particles.x[i].z).collect();
+    let (idx, n_layers) = layer_index(&z0, dx);
+    let times: Vec<f64> = (3..=8).map(|k| tend * k as f64 / 8.0).collect();
+    let snaps = run_with(&mut s, &times, |_| {});
+
+    let mut t = Vec::new();
+    let mut zs = Vec::new();
+    for sn in &snaps {
+        let l = layer_means(sn, &sel, &idx, n_layers);
+        let pts: Vec<(f64, f64)> = l.iter().map(|e| (e.z, e.vz)).collect();
+        let z = crossing_from_end(&pts, 0.5 * up).expect("a shock in the target");
+        t.push(sn.t);
+        zs.push(z);
+    }
+    let us_sph = slope(&t, &zs);
+
+    let last = snaps.last().expect("snapshots");
+    let l = layer_means(last, &sel, &idx, n_layers);
+    let z_shock = *zs.last().expect("positions");
+    let z_contact = l[0].z; // the target's first layer, next to the contact
+    let plateau: Vec<&Layer> = l.iter().filter(|e| e.z > z_contact + 3.0 * h && e.z < z_shock - 8.0 * h).collect();
+    assert!(plateau.len() >= 8, "{file}: only {} plateau layers; run longer", plateau.len());
+    let w: f64 = plateau.iter().map(|e| e.n as f64).sum();
+    let p_sph = plateau.iter().map(|e| e.p * e.n as f64).sum::<f64>() / w;
+    let up_sph = plateau.iter().map(|e| e.vz * e.n as f64).sum::<f64>() / w;
+    println!(
+        "{file}: {} particles, {} steps; plateau over {} layers from z = {:.3} to {:.3} mm, shock at {:.3} mm, contact {:.3} mm",
+        s.n_particles(),
+        s.step,
+        plateau.len(),
+        plateau[0].z * 1e3,
+        plateau[plateau.len() - 1].z * 1e3,
+        z_shock * 1e3,
+        z_contact * 1e3
+    );
+    vec![
+        Check::rel("plateau pressure", p_exact, p_sph, "Pa", 0.02),
+        Check::rel("shock speed", us, us_sph, "m/s", 0.02),
+        Check::rel("particle velocity (extra)", up, up_sph, "m/s", 0.02),
+    ]
+}
+
+#[test]
+fn flyer_plate_aluminium_1_km_s() {
+    report("flyer_al_1kms", &flyer_plate("flyer_al_1kms.toml"));
+}
+
+#[test]
+fn flyer_plate_aluminium_2_km_s() {
+    report("flyer_al_2kms", &flyer_plate("flyer_al_2kms.toml"));
+}
+
+#[test]
+fn flyer_plate_aluminium_4_km_s() {
+    report("flyer_al_4kms", &flyer_plate("flyer_al_4kms.toml"));
+}
+
+#[test]
+fn flyer_plate_aluminium_6_km_s() {
+    report("flyer_al_6kms", &flyer_plate("flyer_al_6kms.toml"));
+}
+
+#[test]
+fn flyer_plate_copper_500_m_s() {
+    report("flyer_cu_500ms", &flyer_plate("flyer_cu_500ms.toml"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// 2. Longitudinal elastic wave speed
+
+/// Longitudinal modulus data of an elastic (Mie-Grueneisen + strength) material: `(rho0, K, G)`
+/// with the bulk modulus at the reference state `K = rho0 c0^2`.
+fn elastic_constants(sc: &sph_core::scenario::Scenario, body: usize) -> (f64, f64, f64) {
+    let mat = &sc.materials[sc.bodies[body].material];
+    let (rho0, c0) = match &mat.eos {
+        EosModel::MieGruneisen(m) => (m.rho0, m.c0),
+        _ => panic!("Mie-Grueneisen material expected"),
+    };
+    let g = mat.strength.as_ref().expect("a material with strength").shear_modulus();
+    (rho0, rho0 * c0 * c0, g)
+}
+
+/// Smoothed derivative of a sampled signal: `(f(t + w) - f(t - w)) / 2w` at every sample at
+/// least `w` from both ends (linear interpolation between samples).
+fn smoothed_rate(rec: &[(f64, f64)], w: f64) -> Vec<(f64, f64)> {
+    let at = |t: f64| -> f64 {
+        let k = rec.partition_point(|r| r.0 < t).clamp(1, rec.len() - 1);
+        let (ta, fa) = rec[k - 1];
+        let (tb, fb) = rec[k];
+        fa + (fb - fa) * (t - ta) / (tb - ta)
+    };
+    let (t0, t1) = (rec[0].0, rec[rec.len() - 1].0);
+    rec.iter()
+        .filter(|r| r.0 - w >= t0 && r.0 + w <= t1)
+        .map(|r| (r.0, (at(r.0 + w) - at(r.0 - w)) / (2.0 * w)))
+        .collect()
+}
+
+/// Speed of the longitudinal elastic wave in one-dimensional strain.
+///
+/// Scenario layout (checked): body 0 a flyer moving at `+v` along z onto body 1, a target at rest,
+/// same material (Mie-Grueneisen with strength, elastic throughout), the plane-strain slab of the
+/// module docs. Exact: the front runs into the target at `c_L = sqrt((K + 4G/3)/rho0)`,
+/// `K = rho0 c0^2` (the Mie-Grueneisen bulk modulus at the reference state), with the particle
+/// velocity `v/2` behind it (equal impedances).
+///
+/// Measurement, in the centre band `|y| < 4 dx` of the target: the front position at each of 6
+/// output times (`3/8 .. 8/8` of `end_time`), where the layer mean of `v_z` crosses `v/4` (half
+/// the jump), scanning from the undisturbed end; the speed is the least-squares slope.
+fn elastic_wave(file: &str) -> Vec<Check> {
+    let mut s = load(file);
+    let sc = &s.scenario;
+    assert_eq!(sc.bodies.len(), 2, "{file}: flyer and target");
+    assert_eq!(sc.bodies[0].material, sc.bodies[1].material, "{file}: one material");
+    let (rho0, k, g) = elastic_constants(sc, 1);
+    let cl = ((k + 4.0 * g / 3.0) / rho0).sqrt();
+    let v = sc.bodies[0].velocity.z;
+    assert!(sc.bodies[1].velocity.norm() == 0.0 && v > 0.0, "{file}: flyer moving +z onto a target at rest");
+    // Elastic throughout: the 1D-strain von Mises stress 2 G eps = 2 G (v/2)/c_L stays below yield.
+    if let Some(StrengthKind::ElasticPerfectlyPlastic(m)) = &sc.materials[sc.bodies[1].material].strength {
+        assert!(2.0 * g * 0.5 * v / cl < 0.1 * m.yield_stress, "{file}: must stay elastic");
+    } else {
+        panic!("{file}: elastic-perfectly-plastic strength expected");
+    }
+    let dx = sc.bodies[1].spacing;
+    let h = sc.smoothing.factor * dx;
+    let tend = sc.end_time;
+    let band = 4.0 * dx;
+    let (tmin, tmax) = box_of(&sc.bodies[1].shape);
+    assert!(0.5 * (tmax.y - tmin.y) - cl * tend - 2.0 * h > band, "{file}: the slab is too narrow for end_time");
+    assert!(tmax.z - tmin.z > cl * tend + 4.0 * h, "{file}: the target is too short for end_time");
+
+    let sel: Vec<usize> = s.particles.body_ranges[1].clone().filter(|&i| s.particles.x[i].y.abs() < band).collect();
+    let z0: Vec<f64> = sel.iter().map(|&i| s.particles.x[i].z).collect();
+    let (idx, n_layers) = layer_index(&z0, dx);
+    let times: Vec<f64> = (3..=8).map(|k| tend * k as f64 / 8.0).collect();
+    let snaps = run_with(&mut s, &times, |_| {});
+    let mut t = Vec::new();
+    let mut zs = Vec::new();
+    for sn in &snaps {
+        let l = layer_means(sn, &sel, &idx, n_layers);
+        let pts: Vec<(f64, f64)> = l.iter().map(|e| (e.z, e.vz)).collect();
+        zs.push(crossing_from_end(&pts, 0.25 * v).expect("a front in the target"));
+        t.push(sn.t);
+    }
+    let c_sph = slope(&t, &zs);
+    println!(
+        "{file}: {} particles, {} steps; front at {:.3} mm at t = {:.4} us",
+        s.n_particles(),
+        s.step,
+        zs.last().expect("positions") * 1e3,
+        t.last().expect("times") * 1e6
+    );
+    vec![Check::rel("longitudinal wave speed in 1D strain", cl, c_sph, "m/s", 0.02)]
+}
+
+#[test]
+fn elastic_wave_speed_in_one_dimensional_strain() {
+    report("elastic_wave_1d_strain", &elastic_wave("elastic_wave_1d_strain.toml"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// 3. Elastic column hitting the rigid wall
+
+/// Elastic column hitting a rigid wall in 1D strain.
+///
+/// Scenario layout (checked): one body moving at `-v0` along z onto the wall `z = 0`, the
+/// plane-strain slab of the module docs. Exact: contact time `2 L / c_L`,
+/// `c_L = sqrt((K + 4G/3)/rho0)`, rebound at `+v0`.
+///
+/// Measurement on the centre band `|y| < 4 dx`, whose momentum only the wall changes (the
+/// release from the free y faces does not reach it before `end_time`, checked): its mean velocity
+/// `v(t)` after every step; the wall's deceleration `a(t) = dv/dt`, smoothed over
+/// `+-0.02 (2L/c_L)`; the plateau `a0`, the least-squares slope of `v(t)` over the middle half of
+/// the contact; the contact time, from `t = 0` (the column touches the wall at the start) to the
+/// time `a(t)` falls through `a0/2` after the plateau (the half-height width of the force pulse);
+/// the rebound speed, `v` at `end_time`, after the force has gone back to zero (checked).
+fn column_on_wall(file: &str) -> Vec<Check> {
+    let mut s = load(file);
+    let sc = &s.scenario;
+    assert_eq!(sc.bodies.len(), 1, "{file}: one column");
+    let (rho0, k, g) = elastic_constants(sc, 0);
+    let cl = ((k + 4.0 * g / 3.0) / rho0).sqrt();
+    let v0 = -sc.bodies[0].velocity.z;
+    assert!(v0 > 0.0, "{file}: the column moves towards the wall z = 0");
+    let (bmin, bmax) = box_of(&sc.bodies[0].shape);
+    assert!(bmin.z == 0.0, "{file}: the column starts on the wall");
+    let length = bmax.z - bmin.z;
+    let tc = 2.0 * length / cl;
+    let dx = sc.bodies[0].spacing;
+    let h = sc.smoothing.factor * dx;
+    let band = 4.0 * dx;
+    let tend = sc.end_time;
+    assert!(tend > 1.2 * tc, "{file}: end_time must leave time after the rebound");
+    assert!(0.5 * (bmax.y - bmin.y) - cl * tend - 2.0 * h > band, "{file}: the slab is too narrow for end_time");
+
+    let sel: Vec<usize> = (0..s.n_particles()).filter(|&i| s.particles.x[i].y.abs() < band).collect();
+    let mut rec: Vec<(f64, f64)> = vec![(0.0, -v0)];
+    run_with(&mut s, &[], |s| {
+        let v = sel.iter().map(|&i| s.particles.v[i].z).sum::<f64>() / sel.len() as f64;
+        rec.push((s.time, v));
+    });
+    let mid: Vec<&(f64, f64)> = rec.iter().filter(|r| r.0 > 0.25 * tc && r.0 < 0.75 * tc).collect();
+    let a0 = slope(&mid.iter().map(|r| r.0).collect::<Vec<_>>(), &mid.iter().map(|r| r.1).collect::<Vec<_>>());
+    let force = smoothed_rate(&rec, 0.02 * tc);
+    let k_end = force.iter().rposition(|f| f.1 > 0.5 * a0).expect("a force pulse");
+    assert!(k_end + 1 < force.len(), "{file}: the force never fell below half its plateau");
+    let (fa, fb) = (force[k_end], force[k_end + 1]);
+    let t_contact = fa.0 + (fb.0 - fa.0) * (0.5 * a0 - fa.1) / (fb.1 - fa.1);
+    let v_end = rec.last().expect("steps").1;
+    let late: Vec<&(f64, f64)> = force.iter().filter(|f| f.0 > t_contact + 0.1 * tc).collect();
+    let pull = late.iter().map(|f| -f.1).fold(0.0, f64::max);
+    // Where the band's kinetic energy went: the centre-of-mass part and the vibration.
+    let p = &s.particles;
+    let m: f64 = sel.iter().map(|&i| p.m[i]).sum();
+    let vc = sel.iter().map(|&i| p.m[i] * p.v[i]).fold(Vec3::zeros(), |a, b| a + b) / m;
+    let ke_vib: f64 = sel.iter().map(|&i| 0.5 * p.m[i] * (p.v[i] - vc).norm_squared()).sum();
+    let ke0 = 0.5 * m * v0 * v0;
+    println!(
+        "{file}: {} particles, {} steps; plateau deceleration {:.4e} m/s^2 (1D: c_L v0 / L = {:.4e}); after the pulse the wall pulls with up to {:.2} a0; band kinetic energy at the end: centre of mass {:.3}, vibration {:.3} of the initial",
+        s.n_particles(),
+        s.step,
+        a0,
+        cl * v0 / length,
+        pull / a0,
+        0.5 * m * vc.norm_squared() / ke0,
+        ke_vib / ke0
+    );
+    let checks =
+        vec![Check::rel("contact time", tc, t_contact, "s", 0.03), Check::rel("rebound speed", v0, v_end, "m/s", 0.02)];
+    report(file, &checks);
+    assert!(!late.is_empty() && pull < 0.01 * a0, "{file}: the wall still pulls on the column after the contact");
+    checks
+}
+
+/// Fails with the solver as it is: a mirror-ghost wall transmits tension, so the column sticks.
+#[test]
+#[ignore = "known solver limitation: mirror-ghost walls transmit tension and hold the column (docs/verification.md)"]
+fn elastic_column_on_rigid_wall() {
+    column_on_wall("elastic_column_wall.toml");
+}
+
+// ---------------------------------------------------------------------------------------------
+// 4. Sod shock tube
+
+/// A primitive ideal-gas state.
+#[derive(Clone, Copy, Debug)]
+struct Gas {
+    rho: f64,
+    u: f64,
+    p: f64,
+}
+
+/// Exact solution of the Riemann problem for an ideal gas (Toro 2009, "Riemann Solvers and
+/// Numerical Methods for Fluid Dynamics", ch. 4): the star pressure by Newton iteration on the
+/// pressure function `f(p) = f_L(p) + f_R(p) + u_R - u_L` (Toro's eqs. 4.5-4.7, starting from the
+/// two-rarefaction guess), then the wave pattern, sampled at `xi = x/t` (Toro's section 4.5).
+struct Riemann {
+    gamma: f64,
+    left: Gas,
+    right: Gas,
+    p_star: f64,
+    u_star: f64,
+}
+
+impl Riemann {
+    fn new(gamma: f64, left: Gas, right: Gas) -> Riemann {
+        let g = gamma;
+        // f_K(p) and its derivative: shock branch (p > p_K) or rarefaction branch (Toro 4.6, 4.7).
+        let f = |p: f64, s: Gas| -> (f64, f64) {
+            let c = (g * s.p / s.rho).sqrt();
+            if p > s.p {
+                let a = 2.0 / ((g + 1.0) * s.rho);
+                let b = (g - 1.0) / (g + 1.0) * s.p;
+                let q = (a / (p + b)).sqrt();
+                ((p - s.p) * q, q * (1.0 - 0.5 * (p - s.p) / (b + p)))
+            } else {
+                let r = p / s.p;
+                (
+                    2.0 * c / (g - 1.0) * (r.powf((g - 1.0) / (2.0 * g)) - 1.0),
+                    r.powf(-(g + 1.0) / (2.0 * g)) / (s.rho * c),
+                )
+            }
+        };
+        let (cl, cr) = ((g * left.p / left.rho).sqrt(), (g * right.p / right.rho).sqrt());
+        let z = (g - 1.0) / (2.0 * g);
+        // Two-rarefaction approximation as the initial guess (Toro 4.46).
+        let mut p = ((cl + cr - 0.5 * (g - 1.0) * (right.u - left.u)) / (cl / left.p.powf(z) + cr / right.p.powf(z)))
+            .powf(1.0 / z);
+        for _ in 0..100 {
+            let (fl, dl) = f(p, left);
+            let (fr, dr) = f(p, right);
+            let next = (p - (fl + fr + right.u - left.u) / (dl + dr)).max(1e-12 * p);
+            let change = 2.0 * (next - p).abs() / (next + p);
+            p = next;
+            if change < 1e-14 {
+                break;
+            }
+        }
+        let u = 0.5 * (left.u + right.u) + 0.5 * (f(p, right).0 - f(p, left).0);
+        Riemann { gamma, left, right, p_star: p, u_star: u }
+    }
+
+    fn sound(&self, s: Gas) -> f64 {
+        (self.gamma * s.p / s.rho).sqrt()
+    }
+
+    /// Density on the star side of the wave facing state `s` (shock or rarefaction).
+    fn star_density(&self, s: Gas) -> f64 {
+        let g = self.gamma;
+        let r = self.p_star / s.p;
+        if self.p_star > s.p {
+            let k = (g - 1.0) / (g + 1.0);
+            s.rho * (r + k) / (k * r + 1.0)
+        } else {
+            s.rho * r.powf(1.0 / g)
+        }
+    }
+
+    /// The wave positions at time `t` for a left rarefaction and a right shock (Sod):
+    /// `(rarefaction head, rarefaction tail, contact, shock)`.
+    fn fronts(&self, t: f64) -> (f64, f64, f64, f64) {
+        let g = self.gamma;
+        assert!(self.p_star <= self.left.p && self.p_star > self.right.p, "a left rarefaction and a right shock");
+        let cl = self.sound(self.left);
+        let c_star_l = cl * (self.p_star / self.left.p).powf((g - 1.0) / (2.0 * g));
+        let cr = self.sound(self.right);
+        let shock =
+            self.right.u + cr * ((g + 1.0) / (2.0 * g) * self.p_star / self.right.p + (g - 1.0) / (2.0 * g)).sqrt();
+        ((self.left.u - cl) * t, (self.u_star - c_star_l) * t, self.u_star * t, shock * t)
+    }
+
+    /// The exact state at `xi = x/t` (Sod's wave pattern).
+    fn sample(&self, xi: f64) -> Gas {
+        let g = self.gamma;
+        let (head, tail, contact, shock) = self.fronts(1.0);
+        if xi < head {
+            self.left
+        } else if xi < tail {
+            // Inside the left rarefaction fan (Toro 4.56).
+            let cl = self.sound(self.left);
+            let c = 2.0 / (g + 1.0) * (cl + 0.5 * (g - 1.0) * (self.left.u - xi));
+            let rho = self.left.rho * (c / cl).powf(2.0 / (g - 1.0));
+            let u = 2.0 / (g + 1.0) * (cl + 0.5 * (g - 1.0) * self.left.u + xi);
+            Gas { rho, u, p: self.left.p * (c / cl).powf(2.0 * g / (g - 1.0)) }
+        } else if xi < contact {
+            Gas { rho: self.star_density(self.left), u: self.u_star, p: self.p_star }
+        } else if xi < shock {
+            Gas { rho: self.star_density(self.right), u: self.u_star, p: self.p_star }
+        } else {
+            self.right
+        }
+    }
+}
+
+/// The classic Sod values (Toro 2009, Table 4.3, test 1: p* = 0.30313, u* = 0.92745): a check of
+/// the exact solver itself.
+#[test]
+fn exact_riemann_solver_reproduces_toro_test_1() {
+    let r = Riemann::new(1.4, Gas { rho: 1.0, u: 0.0, p: 1.0 }, Gas { rho: 0.125, u: 0.0, p: 0.1 });
+    assert!((r.p_star - 0.30313).abs() < 1e-5, "p* = {}", r.p_star);
+    assert!((r.u_star - 0.92745).abs() < 1e-5, "u* = {}", r.u_star);
+    assert!((r.star_density(r.left) - 0.42632).abs() < 1e-5);
+    assert!((r.star_density(r.right) - 0.26557).abs() < 1e-5);
+    // Continuity of the sampled solution across the rarefaction edges.
+    let (head, tail, _, _) = r.fronts(1.0);
+    assert!((r.sample(head + 1e-12).rho - 1.0).abs() < 1e-9);
+    assert!((r.sample(tail - 1e-12).rho - r.star_density(r.left)).abs() < 1e-9);
+}
+
+/// Sod shock tube.
+///
+/// Scenario layout (checked): body 0 the left gas (z < 0), body 1 the right gas (z > 0), ideal
+/// gases with the same `gamma`, at rest, the states set by the materials' `rho0` and the bodies'
+/// `internal_energy`; the plane-strain slab of the module docs. The exact solution is computed
+/// here from those values.
+///
+/// Measurement at `end_time`, in the centre band `|y| < 4 dx_left` (checked to be clear of the
+/// lateral expansion): layer means of z and density, in order along z;
+/// - fronts: the shock and the contact are where the profile crosses the mean of the densities
+///   either side; the rarefaction head where it crosses `rho_L - 5% (rho_L - rho_3)`, minus the
+///   exact distance from the head to that level. Errors in units of the smoothing length `h` of
+///   the gas the front runs into (the left gas for the head, the right gas for the contact and
+///   the shock);
+/// - density: the largest relative error of a layer mean against the exact density at its
+///   position, over the layers farther than `3 h` from every front (head, tail, contact, shock)
+///   and outside the reach of the waves from the tube's ends.
+fn sod(file: &str) -> Vec<Check> {
+    let mut s = load(file);
+    let sc = &s.scenario;
+    assert!(sc.bodies.len() >= 2, "{file}: left and right gas (then lateral buffers)");
+    let gas = |b: usize| match &sc.materials[sc.bodies[b].material].eos {
+        EosModel::IdealGas(g) => (g.gamma, g.rho0),
+        _ => panic!("{file}: ideal gas expected"),
+    };
+    let ((gl, rho_l), (gr, rho_r)) = (gas(0), gas(1));
+    assert_eq!(gl, gr, "{file}: one gas");
+    assert!(sc.bodies.iter().all(|b| b.velocity.norm() == 0.0), "{file}: both at rest");
+    let state = |b: usize, rho: f64| Gas { rho, u: 0.0, p: (gl - 1.0) * rho * sc.bodies[b].internal_energy };
+    let exact = Riemann::new(gl, state(0, rho_l), state(1, rho_r));
+    let (lmin, lmax) = box_of(&sc.bodies[0].shape);
+    let (rmin, rmax) = box_of(&sc.bodies[1].shape);
+    assert!(lmax.z == 0.0 && rmin.z == 0.0, "{file}: diaphragm at z = 0");
+    let tend = sc.end_time;
+    let (head, tail, contact, shock) = exact.fronts(tend);
+    assert!(lmin.z < 1.2 * head && rmax.z > 1.2 * shock, "{file}: the tube ends are reached by end_time");
+    let (dxl, dxr) = (sc.bodies[0].spacing, sc.bodies[1].spacing);
+    let (hl, hr) = (sc.smoothing.factor * dxl, sc.smoothing.factor * dxr);
+    let band = 4.0 * dxl;
+    let c_max = [
+        exact.left,
+        exact.right,
+        exact.sample(0.5 * (contact + shock) / tend),
+        exact.sample(0.5 * (tail + contact) / tend),
+    ]
+    .iter()
+    .map(|g| exact.sound(*g))
+    .fold(0.0, f64::max);
+    for (a, b) in [(lmin, lmax), (rmin, rmax)] {
+        assert!(0.5 * (b.y - a.y) - c_max * tend - 2.0 * hr > band, "{file}: the slab is too narrow for end_time");
+    }
+
+    let n = s.n_particles();
+    // The left and right gas of the centre band (other bodies, buffers around them, are not measured).
+    let sel: Vec<usize> = (0..n).filter(|&i| s.particles.body[i] < 2 && s.particles.x[i].y.abs() < band).collect();
+    // Layers: by body and initial z, numbered along z across both bodies.
+    let z0: Vec<f64> = sel.iter().map(|&i| s.particles.x[i].z).collect();
+    let body: Vec<usize> = sel.iter().map(|&i| s.particles.body[i] as usize).collect();
+    let z_of =
+        |which: usize| -> Vec<f64> { z0.iter().zip(&body).filter(|(_, b)| **b == which).map(|(z, _)| *z).collect() };
+    let (idx_l, nl) = layer_index(&z_of(0), dxl);
+    let (idx_r, nr) = layer_index(&z_of(1), dxr);
+    let (mut il, mut ir) = (idx_l.into_iter(), idx_r.into_iter());
+    let idx: Vec<usize> =
+        body.iter().map(|b| if *b == 0 { il.next().unwrap() } else { nl + ir.next().unwrap() }).collect();
+    let snaps = run_with(&mut s, &[tend], |_| {});
+    let l = layer_means(&snaps[0], &sel, &idx, nl + nr);
+    assert_eq!(l.len(), nl + nr);
+    let t = snaps[0].t;
+
+    let pts: Vec<(f64, f64)> = l.iter().map(|e| (e.z, e.rho)).collect();
+    // Crossing nearest to an expected position (the profile is monotone near each front).
+    let crossing_near = |level: f64, near: f64| -> f64 {
+        let mut best: Option<f64> = None;
+        for w in pts.windows(2) {
+            let ((za, fa), (zb, fb)) = (w[0], w[1]);
+            if (fa - level) * (fb - level) <= 0.0 && fa != fb {
+                let z = za + (zb - za) * (level - fa) / (fb - fa);
+                if best.is_none_or(|b| (z - near).abs() < (b - near).abs()) {
+                    best = Some(z);
+                }
+            }
+        }
+        best.expect("a crossing")
+    };
+    let rho2 = exact.star_density(exact.right);
+    let rho3 = exact.star_density(exact.left);
+    let shock_sph = crossing_near(0.5 * (rho2 + exact.right.rho), shock);
+    let contact_sph = crossing_near(0.5 * (rho2 + rho3), contact);
+    let level = exact.left.rho - 0.05 * (exact.left.rho - rho3);
+    // Exact position of that level inside the fan, by bisection on xi.
+    let (mut a, mut b) = (head / t, tail / t);
+    for _ in 0..100 {
+        let m = 0.5 * (a + b);
+        if exact.sample(m).rho > level {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    let head_offset = 0.5 * (a + b) * t - head;
+    let head_sph = crossing_near(level, head + head_offset) - head_offset;
+
+    let fronts = [(head, hl), (tail, hl), (contact, hr), (shock, hr)];
+    // The exact solution is that of an infinite tube: leave out what the waves from the tube's
+    // ends (at most the sound speeds of the end states) have reached.
+    let (z_lo, z_hi) =
+        (lmin.z + exact.sound(exact.left) * t + 3.0 * hl, rmax.z - exact.sound(exact.right) * t - 3.0 * hr);
+    let away: Vec<&Layer> = l
+        .iter()
+        .filter(|e| e.z > z_lo && e.z < z_hi && fronts.iter().all(|(zf, hf)| (e.z - zf).abs() > 3.0 * hf))
+        .collect();
+    let (mut worst, mut worst_z, mut worst_exact) = (0.0f64, 0.0, 0.0);
+    for e in &away {
+        let r = exact.sample(e.z / t).rho;
+        let err = (e.rho - r) / r;
+        if err.abs() > worst.abs() {
+            (worst, worst_z, worst_exact) = (err, e.z, r);
+        }
+    }
+    println!(
+        "{file}: {} particles, {} steps; {} of {} layers away from the fronts; worst density error at z = {:.4} m (exact {:.5})",
+        s.n_particles(),
+        s.step,
+        away.len(),
+        l.len(),
+        worst_z,
+        worst_exact
+    );
+    vec![
+        Check::rel("density, worst layer away from fronts", worst_exact, worst_exact * (1.0 + worst), "kg/m^3", 0.03),
+        Check::in_h("rarefaction head position", head, head_sph, hl, 1.5),
+        Check::in_h("contact position", contact, contact_sph, hr, 1.5),
+        Check::in_h("shock position", shock, shock_sph, hr, 1.5),
+    ]
+}
+
+/// Fails with the solver as it is: at the 8:1 density contrast of the contact the light gas's
+/// continuity density collapses within a few steps and the run stops (docs/verification.md).
+#[test]
+#[ignore = "known solver limitation: the light side of a density contrast collapses (docs/verification.md)"]
+fn sod_shock_tube() {
+    report("sod_shock_tube", &sod("sod_shock_tube.toml"));
 }

@@ -106,7 +106,8 @@ pub fn repulsive_law(rep: &Repulsive, r: Real) -> (Real, Real) {
 }
 
 /// Choose the ghost rows: every real particle whose distance from a ghost wall is below its search
-/// radius `reach(i)` gets one ghost per such wall.
+/// radius `reach(i)` gets one ghost per such wall (so that a real particle at the wall sees the
+/// complete mirrored layer).
 pub fn select_ghosts(walls: &[WallState], p: &Particles, reach: impl Fn(usize) -> Real) -> Vec<(u32, u16)> {
     let mut out = Vec::new();
     for (w, wall) in walls.iter().enumerate() {
@@ -115,7 +116,9 @@ pub fn select_ghosts(walls: &[WallState], p: &Particles, reach: impl Fn(usize) -
         }
         for i in 0..p.n_real {
             let d = wall.distance(&p.x[i]);
-            if d >= 0.0 && 2.0 * d < reach(i) {
+            // The ghost sits at 2d from its parent but only d + d' from a real particle at d' from
+            // the wall; every real particle at the wall must see the whole ghost layer.
+            if d >= 0.0 && d < reach(i) {
                 out.push((i as u32, w as u16));
             }
         }
@@ -149,11 +152,10 @@ pub fn refresh_ghosts(walls: &[WallState], p: &mut Particles) {
     p.ghost_of = ghosts;
 }
 
-/// Repulsive accelerations and potential energy for all real particles (zero where no wall has
-/// repulsive particles within `r0`).
-pub fn repulsive_pass(walls: &[WallState], x: &[Vec3]) -> (Vec<Vec3>, Real) {
-    let res: Vec<(Vec3, Real)> = x
-        .par_iter()
+/// Repulsive acceleration and potential energy per unit mass of every real particle (zero where
+/// no wall has repulsive particles within `r0`).
+pub fn repulsive_pass(walls: &[WallState], x: &[Vec3]) -> Vec<(Vec3, Real)> {
+    x.par_iter()
         .map(|xi| {
             let mut a = Vec3::zeros();
             let mut u = 0.0;
@@ -164,9 +166,7 @@ pub fn repulsive_pass(walls: &[WallState], x: &[Vec3]) -> (Vec<Vec3>, Real) {
             }
             (a, u)
         })
-        .collect();
-    let u = res.iter().map(|r| r.1).sum();
-    (res.into_iter().map(|r| r.0).collect(), u)
+        .collect()
 }
 
 /// `S` reflected by the wall (exposed for tests).

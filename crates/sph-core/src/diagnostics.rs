@@ -2,7 +2,8 @@
 //!
 //! Accounts: kinetic `sum 1/2 m v^2`, internal `sum m e`, plastic work (paper Eq. 4, accumulated),
 //! artificial-viscosity dissipation (the viscous part of `de/dt`, accumulated), and wall work (the
-//! energy handed to the rigid wall by the ghost and repulsive forces, accumulated). Plastic work and
+//! energy handed to the rigid wall: the work of the ghost forces, accumulated, plus the potential
+//! energy of the repulsive particles, `sum m U(r)`, exact). Plastic work and
 //! viscous dissipation are shares of the internal energy, not additions to it; the conserved total
 //! is `kinetic + internal + wall work`.
 

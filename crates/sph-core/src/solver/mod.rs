@@ -89,7 +89,10 @@ pub struct Solver {
     balsara: Vec<Real>,
     pass_out: Vec<PassOut>,
     viscous_power: Real,
+    /// Power of the ghost neighbours on the real particles (W).
     wall_power: Real,
+    /// Potential energy of the repulsive wall particles (J), `sum m U(r)`.
+    repulsive_potential: Real,
     /// Simulated time (s).
     pub time: Real,
     /// Steps taken.
@@ -204,6 +207,7 @@ impl Solver {
             pass_out: Vec::new(),
             viscous_power: 0.0,
             wall_power: 0.0,
+            repulsive_potential: 0.0,
             time: 0.0,
             step: 0,
             dt: 0.0,
@@ -245,6 +249,8 @@ impl Solver {
         let kinetic: Real = (0..n).map(|i| 0.5 * p.m[i] * p.v[i].norm_squared()).sum();
         let internal: Real = (0..n).map(|i| p.m[i] * p.e[i]).sum();
         let a = &self.accounts;
+        // Ghost work is accumulated; the repulsive particles' share is their potential, exact.
+        let wall_work = a.wall_work + self.repulsive_potential;
         EnergyRecord {
             time: self.time,
             step: self.step,
@@ -252,8 +258,8 @@ impl Solver {
             internal,
             plastic_work: a.plastic_work,
             viscous_dissipation: a.viscous_dissipation,
-            wall_work: a.wall_work,
-            total: kinetic + internal + a.wall_work,
+            wall_work,
+            total: kinetic + internal + wall_work,
         }
     }
 
@@ -716,22 +722,19 @@ impl Solver {
 
     fn finish_rates(&mut self) {
         let n = self.particles.n_real;
-        let (rep_a, _u) = if self.plan.repulsive {
-            boundary::repulsive_pass(&self.walls, &self.particles.x[..n])
-        } else {
-            (Vec::new(), 0.0)
-        };
+        let rep = if self.plan.repulsive { boundary::repulsive_pass(&self.walls, &self.particles.x[..n]) } else { Vec::new() };
         let p = &self.particles;
         let mut pairs: u64 = 0;
         let mut visc_power = 0.0;
         let mut wall_power = 0.0;
+        let mut potential = 0.0;
         for i in 0..n {
             let o = &self.pass_out[i];
             pairs += o.pairs as u64;
             let mut a = o.a;
-            if !rep_a.is_empty() {
-                a += rep_a[i];
-                wall_power += p.m[i] * p.v[i].dot(&rep_a[i]);
+            if let Some((ar, u)) = rep.get(i) {
+                a += ar;
+                potential += p.m[i] * u;
             }
             self.a[i] = a;
             self.drho[i] = o.drho;
@@ -774,6 +777,7 @@ impl Solver {
         self.pair_interactions += pairs;
         self.viscous_power = visc_power;
         self.wall_power = wall_power;
+        self.repulsive_potential = potential;
     }
 
     fn health_check(&self) -> Result<(), SimError> {
