@@ -11,7 +11,7 @@ cargo fmt --all -- --check
 echo "== cargo clippy"
 cargo clippy --release --all-targets -- -D warnings
 echo "== cargo test (release)"
-cargo test --release
+cargo test --release -- --nocapture
 cargo build --release -p sph-cli
 
 echo "== HDF5 snapshots read back with h5py"

@@ -32,7 +32,9 @@ fn coarse_normal_impact_is_stable_and_roughly_right() {
     let m = &s["measures"];
     println!(
         "coarse normal impact: {} particles, {} steps, drift {:+.2e}, measures {m}",
-        s["particles"], s["steps"], s["energy"]["relative_drift"].as_f64().unwrap_or(f64::NAN)
+        s["particles"],
+        s["steps"],
+        s["energy"]["relative_drift"].as_f64().unwrap_or(f64::NAN)
     );
     assert!((s["end_time"].as_f64().unwrap() - 20e-6).abs() < 1e-12);
     assert!(s["energy"]["relative_drift"].as_f64().unwrap().abs() < 0.03);
@@ -58,7 +60,8 @@ fn coarse_grazing_impact_reflects_most_of_the_sphere() {
     let m = &s["measures"];
     println!(
         "coarse 15-degree impact: {} steps, drift {:+.2e}, measures {m}",
-        s["steps"], s["energy"]["relative_drift"].as_f64().unwrap_or(f64::NAN)
+        s["steps"],
+        s["energy"]["relative_drift"].as_f64().unwrap_or(f64::NAN)
     );
     assert!(s["energy"]["relative_drift"].as_f64().unwrap().abs() < 0.03);
     assert!(

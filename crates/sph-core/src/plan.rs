@@ -223,7 +223,7 @@ impl Plan {
             Stage::Ghosts => {
                 "mirror rows: x, v (free slip), m, rho, p, e, h, S_g = R S R (Libersky et al. 1993)".into()
             }
-            Stage::SummationDensity => "rho = sum m W / sum (m/rho) W, Shepard-normalised".into(),
+            Stage::SummationDensity => "rho = sum m W / sum V W, Shepard-normalised, V = 1/sum W".into(),
             Stage::SmoothingLengthMl => "h = kappa (m/rho)^(1/3) (Monaghan & Lattanzio 1985)".into(),
             Stage::Eos => "p, c per body (Mie-Grueneisen / Tillotson / ideal gas)".into(),
             Stage::ForcePass => format!(

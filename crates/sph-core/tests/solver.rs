@@ -138,3 +138,38 @@ fn ghosts_mirror_their_parents() {
         assert_eq!((p.m[g], p.rho[g], p.e[g], p.h[g], p.p[g]), (p.m[i], p.rho[i], p.e[i], p.h[i], p.p[i]));
     }
 }
+
+/// Summation density responds to compression: a box squeezed uniformly (v = -k x) gains density
+/// like the continuity density does, and starts exactly at rho0.
+#[test]
+fn summation_density_follows_a_uniform_compression() {
+    use sph_core::math::Vec3;
+    use sph_core::scenario::{parse_scenario_without_bodies, CustomParticles};
+    let mut densities = Vec::new();
+    for density in ["continuity", "summation"] {
+        let text = format!(
+            "name = \"squeeze\"\nend_time = 0.3e-6\n[sph]\ndensity = \"{density}\"\nviscosity = {{ alpha = 0.0, beta = 0.0 }}\n[[material]]\nname = \"al\"\neos = {{ type = \"mie_gruneisen\", rho0 = 2790.0, c0 = 5350.0, s = 1.34, gamma0 = 2.0 }}\n"
+        );
+        let mut sc = parse_scenario_without_bodies(&text, "squeeze.toml").unwrap();
+        let dx = 0.5e-3;
+        let mut x = Vec::new();
+        for i in 0..10 {
+            for j in 0..10 {
+                for k in 0..10 {
+                    x.push(Vec3::new(i as f64 - 4.5, j as f64 - 4.5, k as f64 - 4.5) * dx);
+                }
+            }
+        }
+        let v: Vec<Vec3> = x.iter().map(|p| -p * 2.0e4).collect(); // 3 k t = 1.8 % before the release from the faces arrives
+        let n = x.len();
+        sc.add_custom_body("cube", "al", CustomParticles { x, v, volume: vec![dx * dx * dx; n] }).unwrap();
+        let mut s = Solver::new(sc);
+        let centre = (0..n).min_by(|&a, &b| s.particles.x[a].norm().total_cmp(&s.particles.x[b].norm())).unwrap();
+        assert!((s.particles.rho[centre] - 2790.0).abs() < 1e-9, "{density} starts at {}", s.particles.rho[centre]);
+        s.run(|_| true).unwrap();
+        densities.push(s.particles.rho[centre]);
+    }
+    let (cont, sum) = (densities[0], densities[1]);
+    assert!(cont > 2790.0 * 1.005, "continuity density {cont}");
+    assert!(((sum - 2790.0) / (cont - 2790.0) - 1.0).abs() < 0.1, "summation {sum} vs continuity {cont}");
+}

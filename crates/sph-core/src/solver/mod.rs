@@ -27,7 +27,7 @@ use crate::neighbors::{self, NeighbourList};
 use crate::particles::Particles;
 use crate::plan::Plan;
 use crate::scenario::{DensityKind, Scenario, SmoothingScheme, TimeStep};
-use pass::{force_pass, summation_density, PassInput, PassOut};
+use pass::{force_pass, number_density, summation_density, PassInput, PassOut};
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -87,6 +87,8 @@ pub struct Solver {
     divv: Vec<Real>,
     /// Balsara factor of each real particle, from the previous evaluation.
     balsara: Vec<Real>,
+    /// Summation density: initial volume times initial number density of each real particle.
+    volume0_number0: Vec<Real>,
     pass_out: Vec<PassOut>,
     viscous_power: Real,
     /// Power of the ghost neighbours on the real particles (W).
@@ -204,6 +206,7 @@ impl Solver {
             edot_eff: vec![0.0; n],
             divv: vec![0.0; n],
             balsara: vec![1.0; n],
+            volume0_number0: Vec::new(),
             pass_out: Vec::new(),
             viscous_power: 0.0,
             wall_power: 0.0,
@@ -622,12 +625,19 @@ impl Solver {
             boundary::refresh_ghosts(&self.walls, &mut self.particles);
         }
         if self.scenario.density == DensityKind::Summation {
+            if self.volume0_number0.is_empty() {
+                self.volume0_number0 = self.initial_volume_number();
+            }
             let p = &self.particles;
+            let mat = self.point_materials();
+            let v0n0 = &self.volume0_number0;
             let rho = match self.scenario.kernel {
                 KernelKind::CubicSpline => {
-                    summation_density::<CubicSpline>(&p.x, &p.m, &p.rho, &p.h, p.n_real, &self.nl)
+                    summation_density::<CubicSpline>(&p.x, &p.m, &p.h, p.n_real, &p.ghost_of, &mat, v0n0, &self.nl)
                 }
-                KernelKind::WendlandC2 => summation_density::<WendlandC2>(&p.x, &p.m, &p.rho, &p.h, p.n_real, &self.nl),
+                KernelKind::WendlandC2 => {
+                    summation_density::<WendlandC2>(&p.x, &p.m, &p.h, p.n_real, &p.ghost_of, &mat, v0n0, &self.nl)
+                }
             };
             self.particles.rho[..rho.len()].copy_from_slice(&rho);
             if self.scenario.smoothing.scheme == SmoothingScheme::MonaghanLattanzio {
@@ -651,6 +661,23 @@ impl Solver {
         self.timers.force_pass += (t3 - t2).as_secs_f64();
         self.finish_rates();
         self.timers.rates += t3.elapsed().as_secs_f64();
+    }
+
+    /// Material index of each real row.
+    fn point_materials(&self) -> Vec<u32> {
+        let p = &self.particles;
+        p.body[..p.n_real].iter().map(|&b| self.scenario.bodies[b as usize].material as u32).collect()
+    }
+
+    /// `V0 n0` of every real particle at the start: lattice volume times number density.
+    fn initial_volume_number(&self) -> Vec<Real> {
+        let p = &self.particles;
+        let mat = self.point_materials();
+        let n0 = match self.scenario.kernel {
+            KernelKind::CubicSpline => number_density::<CubicSpline>(&p.x, &p.h, p.n_real, &p.ghost_of, &mat, &self.nl),
+            KernelKind::WendlandC2 => number_density::<WendlandC2>(&p.x, &p.h, p.n_real, &p.ghost_of, &mat, &self.nl),
+        };
+        (0..p.n_real).map(|i| p.m[i] / p.rho[i] * n0[i]).collect()
     }
 
     fn eos(&mut self) {
@@ -722,7 +749,11 @@ impl Solver {
 
     fn finish_rates(&mut self) {
         let n = self.particles.n_real;
-        let rep = if self.plan.repulsive { boundary::repulsive_pass(&self.walls, &self.particles.x[..n]) } else { Vec::new() };
+        let rep = if self.plan.repulsive {
+            boundary::repulsive_pass(&self.walls, &self.particles.x[..n])
+        } else {
+            Vec::new()
+        };
         let p = &self.particles;
         let mut pairs: u64 = 0;
         let mut visc_power = 0.0;
