@@ -11,8 +11,7 @@ cargo fmt --all -- --check
 echo "== cargo clippy"
 cargo clippy --release --all-targets -- -D warnings
 echo "== cargo test (release)"
-cargo test --release -- --nocapture
-cargo build --release -p sph-cli
+cargo test --release -- --nocapture   # also builds target/release/sph, used below
 
 echo "== HDF5 snapshots read back with h5py"
 python3 -m venv target/venv-h5

@@ -44,7 +44,15 @@ fn sph() -> Command {
 
 fn start(scenario: &Path, out: &Path) -> Child {
     sph()
-        .args(["run", scenario.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet", "--checkpoint-every", "4e-6"])
+        .args([
+            "run",
+            scenario.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+            "--checkpoint-every",
+            "4e-6",
+        ])
         .spawn()
         .unwrap()
 }
@@ -80,7 +88,8 @@ fn killed_or_interrupted_runs_resume_to_the_same_bits() {
     let scenario = base.join("bar.toml");
     std::fs::write(&scenario, BAR).unwrap();
     let whole = base.join("whole");
-    let st = sph().args(["run", scenario.to_str().unwrap(), "--out", whole.to_str().unwrap(), "--quiet"]).output().unwrap();
+    let st =
+        sph().args(["run", scenario.to_str().unwrap(), "--out", whole.to_str().unwrap(), "--quiet"]).output().unwrap();
     assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
 
     // SIGKILL: no chance to clean up; every named file left behind must still be whole.
@@ -99,13 +108,14 @@ fn killed_or_interrupted_runs_resume_to_the_same_bits() {
     let mut child = start(&scenario, &interrupted);
     assert!(wait_for_checkpoint(&interrupted, &mut child), "the run ended before the interrupt");
     let pid = child.id().to_string();
-    assert!(Command::new("kill").args(["-INT", &pid]).status().unwrap().success());
+    assert!(Command::new("sh").args(["-c", &format!("kill -INT {pid}")]).status().unwrap().success());
     let out = child.wait_with_output().unwrap();
     assert_eq!(out.status.code(), Some(130), "{}", String::from_utf8_lossy(&out.stderr));
     let s: serde_json::Value = serde_json::from_str(&read(interrupted.join("summary.json"))).unwrap();
     assert_eq!(s["status"], "interrupted");
     // An interrupted run's directory is not replaced by a plain re-run.
-    let again = sph().args(["run", scenario.to_str().unwrap(), "--out", interrupted.to_str().unwrap(), "-q"]).output().unwrap();
+    let again =
+        sph().args(["run", scenario.to_str().unwrap(), "--out", interrupted.to_str().unwrap(), "-q"]).output().unwrap();
     assert_eq!(again.status.code(), Some(2));
     resume(&interrupted);
 
