@@ -113,3 +113,78 @@ fn missing_required_key_is_named() {
     assert!(e.message.contains("missing field `spacing`"), "{e}");
     assert!(e.key.as_deref().is_some_and(|k| k.ends_with("spacing")), "{e}");
 }
+
+/// A corpus of malformed scenarios: each must be refused with its key named and a line, and the
+/// message must say what is wrong. (Replacements in the small bar-on-wall scenario.)
+#[test]
+fn corpus_of_malformed_scenarios() {
+    let cases: &[(&str, &str, &str, &str)] = &[
+        ("name = \"small_bar\"", "name = \"\"", "name", "empty"),
+        ("name = \"small_bar\"", "name = \"a/b\"", "name", "path separators"),
+        ("end_time = 2e-6", "end_time = 0.0", "end_time", "positive"),
+        ("end_time = 2e-6", "end_time = \"soon\"", "end_time", "invalid type"),
+        ("end_time = 2e-6", "end_tme = 2e-6", "end_tme", "did you mean `end_time`"),
+        ("[sph]", "[sph]\nkernel = \"gaussian\"", "sph.kernel", "gaussian"),
+        ("[sph]", "[sph]\ndensity = \"sumation\"", "sph.density", "did you mean `summation`"),
+        ("[sph]", "[sph]\nsmoothing = { scheme = \"benz\", factor = -1.0 }", "sph.smoothing.factor", "positive"),
+        ("[sph]", "[sph]\nsmoothing = { scheme = \"benz\", max_ratio = 0.5 }", "sph.smoothing.max_ratio", "at least 1"),
+        ("[sph]", "[sph]\nviscosity = { alpha = -1.0, beta = 1.0 }", "sph.viscosity.alpha", "zero or positive"),
+        ("[sph]", "[sph]\ntime_step = { scheme = \"constant\", dt = 0.0 }", "sph.time_step.dt", "positive"),
+        ("[sph]", "[sph]\ntime_step = { scheme = \"constant\" }", "dt", "missing field `dt`"),
+        ("[sph]", "[sph]\nheat = { g1 = 0.1 }", "g2", "missing field `g2`"),
+        ("[sph]", "[sph]\nneighbour_skin = 5.0", "sph.neighbour_skin", "[0, 2]"),
+        ("[sph]", "[sph]\nmax_particles = -3", "sph.max_particles", "invalid"),
+        ("c0 = 3630.0", "c0 = 0.0", "material[0].eos.c0", "positive"),
+        ("s = 1.8", "s = -1.8", "material[0].eos.s", "zero or positive"),
+        ("type = \"mie_gruneisen\"", "type = \"mie_gruneissen\"", "material[0].eos", "did you mean `mie_gruneisen`"),
+        ("cv = 452.0", "cv = 0.0", "material[0].strength.cv", "positive"),
+        ("a = 175e6", "a = -175e6", "material[0].strength.a", "zero or positive"),
+        ("m = 0.55", "m = 0.0", "material[0].strength.m", "positive"),
+        ("n = 0.32, ", "", "n", "missing field `n`"),
+        (", min_pressure = -600e6 }", " }\ntensile_failure = true", "material[0].tensile_failure", "min_pressure"),
+        ("radius = 1.5e-3", "radius = 1e-9", "body[0].shape", "no particle"),
+        ("length = 5e-3", "length = -5e-3", "body[0].shape.length", "positive"),
+        ("axis = [0.0, 0.0, 1.0], radius", "axis = [0.0, 0.0, 0.0], radius", "body[0].shape.axis", "non-zero"),
+        ("type = \"cylinder\"", "type = \"cone\"", "body[0].shape", "cone"),
+        ("velocity = [0.0, 0.0, -300.0]", "velocity = [0.0, -300.0]", "body[0].velocity", "invalid length"),
+        (
+            "velocity = [0.0, 0.0, -300.0]",
+            "velocity = [0.0, 0.0, -300.0]\ninternal_energy = -1.0",
+            "body[0].internal_energy",
+            "zero or positive",
+        ),
+        (
+            "velocity = [0.0, 0.0, -300.0]",
+            "velocity = [0.0, 0.0, -300.0]\nrotation = { axis = [0.0, 0.0, 0.0], degrees = 10.0 }",
+            "body[0].rotation.axis",
+            "non-zero",
+        ),
+        ("type = \"rigid_plane\"", "type = \"rigid_sphere\"", "wall[0].type", "rigid_sphere"),
+        (
+            "repulsive = { r0 = 0.25e-3 }",
+            "repulsive = { r0 = 0.25e-3, n1 = 2, n2 = 4 }",
+            "wall[0].repulsive.n1",
+            "n1 > n2",
+        ),
+        ("repulsive = { r0 = 0.25e-3 }", "ghosts = false", "wall[0]", "does nothing"),
+        ("taylor = { body = \"bar\" }", "taylor = { body = \"rod\" }", "measures.taylor.body", "no body named `rod`"),
+        (
+            "taylor = { body = \"bar\" }",
+            "impact = { plate = \"bar\", projectile = \"bar\" }",
+            "measures.impact.plate",
+            "box",
+        ),
+    ];
+    assert!(cases.len() >= 30);
+    let good = common::bar_on_wall("");
+    for (from, to, key, words) in cases {
+        assert!(good.contains(from), "setup: `{from}` not in the scenario");
+        let bad = good.replacen(from, to, 1);
+        let e = parse_scenario(&bad, "corpus.toml").expect_err(&format!("`{to}` should be refused"));
+        let text = e.to_string();
+        assert!(e.key.as_deref().is_some_and(|k| k.contains(key)), "`{to}`: key {:?} should name {key}: {text}", e.key);
+        assert!(e.line.is_some(), "`{to}`: no line: {text}");
+        assert!(text.contains(words), "`{to}`: message lacks `{words}`: {text}");
+        assert!(text.starts_with("corpus.toml:"), "{text}");
+    }
+}
