@@ -10,7 +10,7 @@
 //!   `D ((r0/r)^n1 - (r0/r)^n2) x/r^2`, a force derived from the potential
 //!   `U(r) = D ((r0/r)^n1/n1 - (r0/r)^n2/n2 + 1/n2 - 1/n1)`.
 
-use crate::math::{Mat3, Real, Sym3, Vec3};
+use crate::math::{Mat3, Real, Vec3};
 use crate::particles::Particles;
 use crate::scenario::{Repulsive, Wall};
 use kiddo::immutable::float::kdtree::ImmutableKdTree;
@@ -169,14 +169,10 @@ pub fn repulsive_pass(walls: &[WallState], x: &[Vec3]) -> Vec<(Vec3, Real)> {
         .collect()
 }
 
-/// `S` reflected by the wall (exposed for tests).
-pub fn reflect_stress(s: &Sym3, r: &Mat3) -> Sym3 {
-    s.congruence(r)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::math::Sym3;
 
     #[test]
     fn repulsive_force_is_minus_gradient_of_potential() {
@@ -195,7 +191,7 @@ mod tests {
         let n = Vec3::z();
         let r = Mat3::identity() - 2.0 * n * n.transpose();
         let s = Sym3 { xx: 1.0, yy: 2.0, zz: -3.0, xy: 0.5, xz: 0.7, yz: -0.2 };
-        let g = reflect_stress(&s, &r);
+        let g = s.congruence(&r);
         assert_eq!((g.xx, g.yy, g.zz, g.xy), (1.0, 2.0, -3.0, 0.5));
         assert_eq!((g.xz, g.yz), (-0.7, 0.2));
     }

@@ -87,17 +87,4 @@ impl Particles {
         }
         self.ghost_of = ghosts;
     }
-
-    /// Approximate heap bytes held by the columns.
-    pub fn heap_bytes(&self) -> usize {
-        let n = self.x.capacity();
-        let mut b = n * (2 * 24 + 6 * 8) + self.body.capacity() * 4 + self.ghost_of.capacity() * 8;
-        if let Some(s) = &self.s {
-            b += s.capacity() * 48;
-        }
-        for c in [&self.eps_p, &self.sigma_eff, &self.temperature].into_iter().flatten() {
-            b += c.capacity() * 8;
-        }
-        b
-    }
 }

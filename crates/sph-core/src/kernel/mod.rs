@@ -70,13 +70,6 @@ impl KernelKind {
             KernelKind::WendlandC2 => WendlandC2::NAME,
         }
     }
-    /// Kernel value, dispatched at run time (for diagnostics and tests, not for pair loops).
-    pub fn w(self, r: Real, h: Real) -> Real {
-        match self {
-            KernelKind::CubicSpline => CubicSpline::w(r, h),
-            KernelKind::WendlandC2 => WendlandC2::w(r, h),
-        }
-    }
 }
 
 #[cfg(test)]

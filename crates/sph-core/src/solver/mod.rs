@@ -621,10 +621,13 @@ impl Solver {
         }
         self.timers.neighbours += t0.elapsed().as_secs_f64();
         let ghosts = self.plan.ghosts;
-        if ghosts {
+        let summation = self.scenario.density == DensityKind::Summation;
+        if ghosts && summation {
+            // The summation needs the ghosts' current positions; everything else is copied once,
+            // after the EOS, below.
             boundary::refresh_ghosts(&self.walls, &mut self.particles);
         }
-        if self.scenario.density == DensityKind::Summation {
+        if summation {
             if self.volume0_number0.is_empty() {
                 self.volume0_number0 = self.initial_volume_number();
             }

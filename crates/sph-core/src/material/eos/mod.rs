@@ -68,15 +68,6 @@ impl EosModel {
             EosModel::IdealGas(g) => g.min_pressure,
         }
     }
-
-    /// A bulk sound speed scale (m/s), used for floors and defaults.
-    pub fn reference_sound_speed(&self) -> Real {
-        match self {
-            EosModel::MieGruneisen(m) => m.c0,
-            EosModel::Tillotson(t) => (t.big_a / t.rho0).sqrt(),
-            EosModel::IdealGas(_) => 0.0,
-        }
-    }
 }
 
 impl Eos for EosModel {
