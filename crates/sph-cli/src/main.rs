@@ -4,6 +4,7 @@
 
 mod render;
 mod run;
+mod study;
 
 use clap::{Parser, Subcommand};
 use sph_core::scenario::{parse_scenario_file, Scenario};
@@ -57,6 +58,9 @@ enum Command {
     },
     /// Draw PNG pictures of a run: top, side and 3D views of its snapshots and its energy history.
     Render(render::RenderArgs),
+    /// Run a study (cases, sweeps) and write a Markdown and CSV table of measures, errors, energy
+    /// drift, steps, pair interactions and wall time, with PNG plots (docs/accuracy-cost.md).
+    Study(study::StudyArgs),
 }
 
 fn main() -> ExitCode {
@@ -66,6 +70,7 @@ fn main() -> ExitCode {
             run::run(run::RunOptions { file, out, force, quiet, threads, checkpoint_every, resume })
         }
         Command::Render(args) => render::render(args),
+        Command::Study(args) => study::study(args),
         Command::Check { file } => match load(&file) {
             Ok(sc) => {
                 let n: usize = sc.bodies.iter().map(|b| b.shape.lattice(b.spacing, b.rotation.as_ref()).len()).sum();

@@ -38,6 +38,13 @@ pub fn parse_scenario_without_bodies(text: &str, file: &str) -> Result<Scenario,
     parse(text, file, false)
 }
 
+/// Deserialise any TOML text strictly with the scenario parser's located errors (file, line, key,
+/// and a "did you mean" suggestion for a misspelt key); used for study files.
+pub fn deserialize_located<T: serde::de::DeserializeOwned>(text: &str, file: &str) -> Result<T, ConfigError> {
+    let ctx = Ctx { file: file.to_string(), loc: Locator::new(text), text, require_bodies: false };
+    toml::from_str(text).map_err(|e| ctx.locate_toml_error(&e))
+}
+
 fn parse(text: &str, file: &str, require_bodies: bool) -> Result<Scenario, ConfigError> {
     let ctx = Ctx { file: file.to_string(), loc: Locator::new(text), text, require_bodies };
     let raw: ScenarioFile = toml::from_str(text).map_err(|e| ctx.locate_toml_error(&e))?;

@@ -14,8 +14,10 @@
 
 mod energy;
 mod style;
+mod xy;
 
 pub use energy::{read_energy_csv, render_energy, EnergyRow};
+pub use xy::{render_xy, XyChart, XySeries};
 
 use crate::error::{Error, Result};
 use crate::snapshot::{field_info, Snapshot, STRESS_COMPONENTS};
