@@ -303,7 +303,7 @@ impl<'a> Table<'a> {
             s.push_str(&format!("| source | {} |\n|---|{}\n", heads.join(" | "), "---|".repeat(c.columns.len())));
             for row in &c.rows {
                 let cells: Vec<String> =
-                    c.columns.iter().map(|k| row.values.get(k).map_or("-".into(), |v| num(*v))).collect();
+                    c.columns.iter().map(|k| row.values.get(k).map_or("-".into(), |v| v.to_string())).collect();
                 s.push_str(&format!("| {} | {} |\n", row.source, cells.join(" | ")));
             }
             if let Some(r) = self.results.iter().find(|r| format!("{}/{}", r.group, r.label) == c.case) {
@@ -352,6 +352,8 @@ pub fn num(v: f64) -> String {
     let a = v.abs();
     if v == 0.0 {
         "0".into()
+    } else if v.fract() == 0.0 && a < 1e6 {
+        format!("{v:.0}")
     } else if !(1e-3..1e6).contains(&a) {
         format!("{v:.3e}")
     } else if a >= 1000.0 {
@@ -450,6 +452,7 @@ mod tests {
         assert_eq!(num(0.74763), "0.7476");
         assert_eq!(num(30.81), "30.81");
         assert_eq!(num(1.5e-5), "1.500e-5");
+        assert_eq!(num(7.0), "7");
         assert_eq!(cell("error_x", Some(-0.0412)), "-4.1 %");
         assert_eq!(cell("neighbour_fraction", Some(0.25)), "25.0 %");
     }
