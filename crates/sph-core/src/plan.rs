@@ -2,14 +2,15 @@
 //! reads the resolved scenario and switches effects on only when the scene calls for them: a scene
 //! without strength runs no strength stage and allocates no deviatoric stress; a scene without a
 //! wall makes no ghost or repulsive particles; no artificial heat unless asked; a fixed `h` runs no
-//! `h` update. `sph plan FILE.toml` prints it.
+//! `h` update; no artificial stress tensor unless `[sph] artificial_stress` is given.
+//! `sph plan FILE.toml` prints it.
 //!
 //! Stages are a closed set (an enum), so the step loop is a plain `match`; the pair loops inside
 //! the stages are monomorphised over the kernel and the fused terms (see `solver::pass`).
 
 use crate::kernel::KernelKind;
 use crate::particles::Fields;
-use crate::scenario::{DensityKind, Scenario, SmoothingScheme, TimeStep};
+use crate::scenario::{ArtificialStress, DensityKind, Scenario, SmoothingScheme, TimeStep};
 use std::fmt;
 
 /// One stage of a time step.
@@ -31,6 +32,8 @@ pub enum Stage {
     SmoothingLengthMl,
     /// Pressure and sound speed.
     Eos,
+    /// Artificial stress tensors `R_i` from the principal stresses (opt-in).
+    ArtificialStress,
     /// The fused neighbour pass.
     ForcePass,
     /// Repulsive wall particles.
@@ -61,6 +64,7 @@ impl Stage {
             Stage::SummationDensity => "summation_density",
             Stage::SmoothingLengthMl => "smoothing_length",
             Stage::Eos => "eos",
+            Stage::ArtificialStress => "artificial_stress",
             Stage::ForcePass => "force_pass",
             Stage::RepulsiveWall => "repulsive_wall",
             Stage::StressRate => "stress_rate",
@@ -90,6 +94,8 @@ pub struct Plan {
     pub heat: bool,
     /// Balsara shear limiter on the viscosity.
     pub balsara: bool,
+    /// Monaghan / Gray-Monaghan-Swift artificial stress, when on.
+    pub artificial_stress: Option<ArtificialStress>,
     /// Mirror ghosts on.
     pub ghosts: bool,
     /// Repulsive wall particles on.
@@ -125,6 +131,9 @@ impl Plan {
             stages.push(Stage::SmoothingLengthMl);
         }
         stages.push(Stage::Eos);
+        if sc.artificial_stress.is_some() {
+            stages.push(Stage::ArtificialStress);
+        }
         stages.push(Stage::ForcePass);
         if repulsive {
             stages.push(Stage::RepulsiveWall);
@@ -149,6 +158,7 @@ impl Plan {
             viscosity: sc.viscosity.is_some(),
             heat: sc.heat.is_some(),
             balsara: sc.viscosity.is_some_and(|v| v.balsara),
+            artificial_stress: sc.artificial_stress,
             ghosts,
             repulsive,
             density: sc.density,
@@ -176,6 +186,9 @@ impl Plan {
         if self.fields.temperature {
             f.push("temperature");
         }
+        if self.artificial_stress.is_some() {
+            f.push("artificial_stress (transient)");
+        }
         if self.ghosts {
             f.push("ghost rows");
         }
@@ -202,6 +215,12 @@ impl Plan {
         if self.heat {
             t.push(("artificial heat H_i", "Monaghan 1995; paper Eq. 2b"));
         }
+        if self.artificial_stress.is_some() {
+            t.push((
+                "artificial stress m_j f_ij^n (R_i + R_j) grad W and its work in de/dt",
+                "Monaghan 2000; Gray, Monaghan & Swift 2001",
+            ));
+        }
         if self.ghosts {
             t.push(("mirror ghost neighbours", "Libersky et al. 1993"));
         }
@@ -226,6 +245,13 @@ impl Plan {
             Stage::SummationDensity => "rho = sum m W / sum V W, Shepard-normalised, V = 1/sum W".into(),
             Stage::SmoothingLengthMl => "h = kappa (m/rho)^(1/3) (Monaghan & Lattanzio 1985)".into(),
             Stage::Eos => "p, c per body (Mie-Grueneisen / Tillotson / ideal gas)".into(),
+            Stage::ArtificialStress => {
+                let a = self.artificial_stress.unwrap_or(ArtificialStress { epsilon: 0.0, exponent: 0.0 });
+                format!(
+                    "R_i in the principal frame of sigma = -p I + S: R'_aa = -{} sigma'_aa/rho^2 where sigma'_aa > 0; f_ij = W(r)/W(dp), n = {} (Monaghan 2000; Gray, Monaghan & Swift 2001)",
+                    a.epsilon, a.exponent
+                )
+            }
             Stage::ForcePass => format!(
                 "{} kernel; terms: {}",
                 self.kernel.name(),

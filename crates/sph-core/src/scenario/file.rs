@@ -60,6 +60,10 @@ pub struct SphFile {
     /// Monaghan (1995) artificial heat; absent = not simulated.
     #[serde(default)]
     pub heat: Option<HeatFile>,
+    /// Monaghan (2000) / Gray, Monaghan & Swift (2001) artificial stress against the tensile
+    /// instability; absent = not simulated.
+    #[serde(default)]
+    pub artificial_stress: Option<ArtificialStressFile>,
     /// Verlet skin of the neighbour lists as a fraction of the support radius (default 0.15).
     #[serde(default)]
     pub neighbour_skin: Option<Real>,
@@ -156,6 +160,18 @@ pub struct HeatFile {
     pub g1: Real,
     /// Quadratic coefficient (typical 1.0).
     pub g2: Real,
+}
+
+/// `[sph.artificial_stress]`: artificial stress coefficients.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArtificialStressFile {
+    /// Fraction `epsilon` of the tensile principal stress (default 0.3); must be positive.
+    #[serde(default)]
+    pub epsilon: Option<Real>,
+    /// Exponent `n` of `f_ij = W(r_ij)/W(dp)` (default 4); must be at least 1.
+    #[serde(default)]
+    pub exponent: Option<Real>,
 }
 
 /// `[[material]]`.
@@ -359,6 +375,9 @@ pub struct CylinderFile {
     pub radius: Real,
     /// m.
     pub length: Real,
+    /// Radius of a coaxial hole (m, default 0: a solid cylinder); makes a tube or an annular disc.
+    #[serde(default)]
+    pub inner_radius: Option<Real>,
 }
 
 /// Sphere.

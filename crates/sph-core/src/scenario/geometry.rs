@@ -1,4 +1,4 @@
-//! Geometry generators: cylinder, sphere and box filled with a cubic lattice of spacing `dx`.
+//! Geometry generators: cylinder (optionally with a coaxial hole: tube, annular disc), sphere and box filled with a cubic lattice of spacing `dx`.
 //!
 //! The lattice is offset by half a spacing from the shape's reference point (points at
 //! `(i + 1/2) dx`), so a box whose sides are multiples of `dx` is filled exactly and a cylinder or
@@ -22,6 +22,8 @@ pub enum Shape {
         radius: Real,
         /// Length (m).
         length: Real,
+        /// Radius of a coaxial hole (m); 0 for a solid cylinder, else a tube or annular disc.
+        inner_radius: Real,
     },
     /// Sphere.
     Sphere {
@@ -44,7 +46,9 @@ impl Shape {
     pub fn volume(&self) -> Real {
         use std::f64::consts::PI;
         match self {
-            Shape::Cylinder { radius, length, .. } => PI * radius * radius * length,
+            Shape::Cylinder { radius, length, inner_radius, .. } => {
+                PI * (radius * radius - inner_radius * inner_radius) * length
+            }
             Shape::Sphere { radius, .. } => 4.0 / 3.0 * PI * radius.powi(3),
             Shape::Box { min, max } => (max - min).iter().product(),
         }
@@ -62,7 +66,7 @@ impl Shape {
     /// Lattice points filling the shape, rotated by `rotation` about the reference point.
     pub fn lattice(&self, dx: Real, rotation: Option<&Rotation3<Real>>) -> Vec<Vec3> {
         let pts = match self {
-            Shape::Cylinder { base, axis, radius, length } => {
+            Shape::Cylinder { base, axis, radius, length, inner_radius } => {
                 let e3 = *axis;
                 let trial = if e3.x.abs() < 0.9 { Vec3::x() } else { Vec3::y() };
                 let e1 = (trial - e3 * trial.dot(&e3)).normalize();
@@ -76,7 +80,8 @@ impl Shape {
                         let a = (i as Real + 0.5) * dx;
                         for j in -nr..nr {
                             let b = (j as Real + 0.5) * dx;
-                            if a * a + b * b <= radius * radius {
+                            let rr = a * a + b * b;
+                            if rr <= radius * radius && rr >= inner_radius * inner_radius {
                                 out.push(base + e1 * a + e2 * b + e3 * c);
                             }
                         }
@@ -143,15 +148,44 @@ mod tests {
 
     #[test]
     fn taylor_bar_has_about_4400_particles() {
-        let s = Shape::Cylinder { base: Vec3::zeros(), axis: Vec3::z(), radius: 3.8e-3, length: 25.46e-3 };
+        let s = Shape::Cylinder {
+            base: Vec3::zeros(),
+            axis: Vec3::z(),
+            radius: 3.8e-3,
+            length: 25.46e-3,
+            inner_radius: 0.0,
+        };
         let n = s.lattice(0.64e-3, None).len();
         let expected = s.volume() / 0.64e-3_f64.powi(3);
         assert!((n as Real - expected).abs() / expected < 0.05, "{n} vs {expected}");
     }
 
     #[test]
+    fn annulus_has_its_hole_and_its_volume() {
+        let (ri, ro, dx) = (0.03, 0.04, 1e-3);
+        let s =
+            Shape::Cylinder { base: Vec3::zeros(), axis: Vec3::z(), radius: ro, length: 3.0 * dx, inner_radius: ri };
+        let p = s.lattice(dx, None);
+        for q in &p {
+            let r = (q.x * q.x + q.y * q.y).sqrt();
+            assert!(r >= ri && r <= ro, "point at radius {r} outside the annulus");
+        }
+        let expected = s.volume() / dx.powi(3);
+        assert!((p.len() as Real - expected).abs() / expected < 0.02, "{} vs {expected}", p.len());
+        let solid =
+            Shape::Cylinder { base: Vec3::zeros(), axis: Vec3::z(), radius: ro, length: 3.0 * dx, inner_radius: 0.0 };
+        assert!(solid.lattice(dx, None).len() > p.len());
+    }
+
+    #[test]
     fn rotation_keeps_distances_to_reference_point() {
-        let s = Shape::Cylinder { base: Vec3::new(1.0, 2.0, 3.0), axis: Vec3::z(), radius: 0.5, length: 2.0 };
+        let s = Shape::Cylinder {
+            base: Vec3::new(1.0, 2.0, 3.0),
+            axis: Vec3::z(),
+            radius: 0.5,
+            length: 2.0,
+            inner_radius: 0.0,
+        };
         let r = rotation(Vec3::new(1.0, 1.0, 0.0), 37.0);
         let a = s.lattice(0.1, None);
         let b = s.lattice(0.1, Some(&r));

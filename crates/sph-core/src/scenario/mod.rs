@@ -49,6 +49,15 @@ pub struct Heat {
     pub g2: Real,
 }
 
+/// Monaghan (2000) / Gray, Monaghan & Swift (2001) artificial stress coefficients.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ArtificialStress {
+    /// Fraction of the tensile principal stress, `epsilon > 0` (typical 0.3).
+    pub epsilon: Real,
+    /// Exponent `n >= 1` of `f_ij = W(r_ij, h_ij)/W(dp, h_ij)` (typical 4).
+    pub exponent: Real,
+}
+
 /// Time-step control.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum TimeStep {
@@ -208,6 +217,8 @@ pub struct Scenario {
     pub time_step: TimeStep,
     /// Artificial heat; `None` unless asked for.
     pub heat: Option<Heat>,
+    /// Artificial stress; `None` unless asked for.
+    pub artificial_stress: Option<ArtificialStress>,
     /// Verlet skin as a fraction of the support radius.
     pub skin_fraction: Real,
     /// Step limit.

@@ -217,6 +217,27 @@ impl Ctx<'_> {
                 })
             }
         };
+        let artificial_stress = match &raw.sph.artificial_stress {
+            None => None,
+            Some(a) => {
+                let p = sph.key("artificial_stress");
+                let epsilon = match a.epsilon {
+                    Some(e) => self.positive(&p.key("epsilon"), e, "artificial stress epsilon")?,
+                    None => 0.3,
+                };
+                let exponent = match a.exponent {
+                    Some(n) if n.is_finite() && n >= 1.0 => n,
+                    Some(n) => {
+                        return Err(self.err(
+                            &p.key("exponent"),
+                            format!("the artificial stress exponent must be at least 1, got {n}"),
+                        ))
+                    }
+                    None => 4.0,
+                };
+                Some(ArtificialStress { epsilon, exponent })
+            }
+        };
         let skin_fraction = match raw.sph.neighbour_skin {
             Some(s) if s.is_finite() && (0.0..=2.0).contains(&s) => s,
             Some(s) => {
@@ -408,6 +429,7 @@ impl Ctx<'_> {
             viscosity,
             time_step,
             heat,
+            artificial_stress,
             skin_fraction,
             max_steps: raw.sph.max_steps,
             materials,
@@ -527,6 +549,19 @@ impl Ctx<'_> {
                 axis: self.direction(&p.key("axis"), c.axis, "axis")?,
                 radius: self.positive(&p.key("radius"), c.radius, "radius (m)")?,
                 length: self.positive(&p.key("length"), c.length, "length (m)")?,
+                inner_radius: match c.inner_radius {
+                    None => 0.0,
+                    Some(ri) => {
+                        let ri = self.non_negative(&p.key("inner_radius"), ri, "inner_radius (m)")?;
+                        if ri >= c.radius {
+                            return Err(self.err(
+                                &p.key("inner_radius"),
+                                format!("inner_radius ({ri} m) must be smaller than radius ({} m)", c.radius),
+                            ));
+                        }
+                        ri
+                    }
+                },
             },
             ShapeFile::Sphere(c) => Shape::Sphere {
                 center: self.vec3(&p.key("center"), c.center, "center (m)")?,

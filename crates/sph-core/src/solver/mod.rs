@@ -27,7 +27,7 @@ use crate::neighbors::{self, NeighbourList};
 use crate::particles::Particles;
 use crate::plan::Plan;
 use crate::scenario::{DensityKind, Scenario, SmoothingScheme, TimeStep};
-use pass::{force_pass, number_density, summation_density, PassInput, PassOut};
+use pass::{artificial_stress_tensor, force_pass, number_density, summation_density, PassInput, PassOut};
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -724,6 +724,31 @@ impl Solver {
         } else {
             Vec::new()
         };
+        // Artificial stress: R of every row (ghost rows from their mirrored stress, so that
+        // R_g = M R M follows) and the initial spacing of each row's body. Only when asked for.
+        let (art, spacing, art_exponent): (Vec<Sym3>, Vec<Real>, Real) = match &self.scenario.artificial_stress {
+            Some(a) => {
+                let s_rows = p.s.as_deref();
+                let art = (0..n_all)
+                    .into_par_iter()
+                    .map(|k| {
+                        let sigma = match s_rows {
+                            Some(s) => s[k] - Sym3::isotropic(p.p[k]),
+                            None => Sym3::isotropic(-p.p[k]),
+                        };
+                        artificial_stress_tensor(&sigma, p.rho[k], a.epsilon)
+                    })
+                    .collect();
+                let spacing = (0..n_all)
+                    .map(|k| {
+                        let i = if k < p.n_real { k } else { p.ghost_of[k - p.n_real].0 as usize };
+                        self.scenario.bodies[p.body[i] as usize].spacing
+                    })
+                    .collect();
+                (art, spacing, a.exponent)
+            }
+            None => (Vec::new(), Vec::new(), 0.0),
+        };
         let visc =
             self.scenario.viscosity.unwrap_or(crate::scenario::Viscosity { alpha: 0.0, beta: 0.0, balsara: false });
         let inp = PassInput {
@@ -739,11 +764,20 @@ impl Solver {
             e: &p.e,
             q: &q,
             balsara: &balsara,
+            art: &art,
+            spacing: &spacing,
+            art_exponent,
             n_real: p.n_real,
             alpha: visc.alpha,
             beta: visc.beta,
         };
-        let flags = (self.plan.strength, self.plan.viscosity, self.plan.heat, self.plan.balsara);
+        let flags = (
+            self.plan.strength,
+            self.plan.viscosity,
+            self.plan.heat,
+            self.plan.balsara,
+            self.plan.artificial_stress.is_some(),
+        );
         match self.scenario.kernel {
             KernelKind::CubicSpline => run_pass::<CubicSpline>(flags, &inp, &self.nl, &mut self.pass_out),
             KernelKind::WendlandC2 => run_pass::<WendlandC2>(flags, &inp, &self.nl, &mut self.pass_out),
@@ -927,9 +961,10 @@ fn skin_length(sc: &Scenario, h0: &[Real]) -> Real {
     sc.skin_fraction * sc.kernel.support() * h_min
 }
 
-/// Pick the monomorphised pass for the plan's flags `(strength, viscosity, heat, balsara)`.
+/// Pick the monomorphised pass for the plan's flags
+/// `(strength, viscosity, heat, balsara, artificial stress)`.
 fn run_pass<K: Kernel>(
-    flags: (bool, bool, bool, bool),
+    flags: (bool, bool, bool, bool, bool),
     inp: &PassInput<'_>,
     nl: &NeighbourList,
     out: &mut Vec<PassOut>,
@@ -937,7 +972,10 @@ fn run_pass<K: Kernel>(
     macro_rules! pick {
         ($($s:literal $v:literal $h:literal $b:literal),*) => {
             match flags {
-                $(($s, $v, $h, $b) => force_pass::<K, $s, $v, $h, { $s || $b }, $b>(inp, nl, out),)*
+                $(
+                    ($s, $v, $h, $b, false) => force_pass::<K, $s, $v, $h, { $s || $b }, $b, false>(inp, nl, out),
+                    ($s, $v, $h, $b, true) => force_pass::<K, $s, $v, $h, { $s || $b }, $b, true>(inp, nl, out),
+                )*
             }
         };
     }

@@ -23,7 +23,21 @@
 //!   the diffusivity `q_i = g1 h_i c_i + g2 h_i^2 |div v_i|` in compression (`div v_i < 0`), else 0.
 //!   This is the dimensionally consistent reading (q in m^2/s makes `H` a rate of specific energy);
 //!   the form `g1 h c |div v| + g2 h^2 (div v)^2` of PHYSICS.md has the units of a viscous pressure
-//!   over density and, taken as a diffusivity, is unstable by orders of magnitude.
+//!   over density and, taken as a diffusivity, is unstable by orders of magnitude;
+//! - artificial stress against the tensile instability (Monaghan 2000, J. Comput. Phys. 159, 290;
+//!   Gray, Monaghan & Swift 2001, Comput. Methods Appl. Mech. Engrg. 190, 6641, their Eqs. for
+//!   solids), opt-in: `dv_i/dt += sum_j m_j f_ij^n (R_i + R_j) grad_i W_ij` with
+//!   `f_ij = W(r_ij, h_ij) / W(dp_ij, h_ij)`, `dp_ij` the mean initial particle spacing of the
+//!   pair, and `R_i` the artificial stress of [`artificial_stress_tensor`]. `R` is a negative
+//!   (compressive) correction where the material is in tension, and `f^n` makes it strongest for
+//!   pairs closer than the initial spacing: it opposes the clumping of particles under tension.
+//!   Its work is put into the energy equation,
+//!   `de_i/dt += -1/2 sum_j m_j f_ij^n v_ij . (R_i + R_j) grad_i W_ij`, the same symmetric form as
+//!   the pressure work, so `sum m_i (v_i . dv_i/dt + de_i/dt)` cancels pair by pair and the total
+//!   `KE + IE` stays conserved to time-integration error: the solver's energy-drift health check
+//!   then measures the same quantity with the term as without it, and no separate account is
+//!   needed (the work done by the artificial stress ends up in the internal energy, as the
+//!   viscous heating does). Gray et al. write the same term in their energy equation.
 
 use crate::kernel::Kernel;
 use crate::math::{Mat3, Real, Sym3, Vec3};
@@ -56,6 +70,13 @@ pub struct PassInput<'a> {
     pub q: &'a [Real],
     /// Balsara (1995) shear-limiter factor `f_i` (Balsara only, else empty).
     pub balsara: &'a [Real],
+    /// Artificial stress `R_i` (the units of `sigma/rho^2`, m^5/(kg s^2); artificial stress only,
+    /// else empty).
+    pub art: &'a [Sym3],
+    /// Initial particle spacing `dp` of each row (m; artificial stress only, else empty).
+    pub spacing: &'a [Real],
+    /// Exponent `n` of `f_ij^n` (artificial stress only).
+    pub art_exponent: Real,
     /// Number of real rows; `j >= n_real` is a ghost.
     pub n_real: usize,
     /// Viscosity coefficients `(alpha, beta)`.
@@ -89,7 +110,7 @@ pub struct PassOut {
 
 /// Evaluate the pass for every real particle. `STRENGTH`, `VISC`, `HEAT` select the fused terms;
 /// `GRADV` computes the velocity gradient (always with strength, and for the Balsara switch);
-/// `BALSARA` scales `Pi_ij` by `(f_i + f_j)/2`.
+/// `BALSARA` scales `Pi_ij` by `(f_i + f_j)/2`; `ART` adds the artificial stress.
 pub fn force_pass<
     K: Kernel,
     const STRENGTH: bool,
@@ -97,6 +118,7 @@ pub fn force_pass<
     const HEAT: bool,
     const GRADV: bool,
     const BALSARA: bool,
+    const ART: bool,
 >(
     inp: &PassInput<'_>,
     nl: &NeighbourList,
@@ -104,7 +126,7 @@ pub fn force_pass<
 ) {
     (0..inp.n_real)
         .into_par_iter()
-        .map(|i| pair_sum::<K, STRENGTH, VISC, HEAT, GRADV, BALSARA>(inp, nl, i))
+        .map(|i| pair_sum::<K, STRENGTH, VISC, HEAT, GRADV, BALSARA, ART>(inp, nl, i))
         .collect_into_vec(out);
 }
 
@@ -116,6 +138,7 @@ fn pair_sum<
     const HEAT: bool,
     const GRADV: bool,
     const BALSARA: bool,
+    const ART: bool,
 >(
     inp: &PassInput<'_>,
     nl: &NeighbourList,
@@ -130,6 +153,8 @@ fn pair_sum<
     let sri = if STRENGTH { inp.sigma_rho2[i] } else { Sym3::ZERO };
     let si = if STRENGTH { inp.s[i] } else { Sym3::ZERO };
     let (ei, qi) = if HEAT { (inp.e[i], inp.q[i]) } else { (0.0, 0.0) };
+    let (ri, dpi) = if ART { (inp.art[i], inp.spacing[i]) } else { (Sym3::ZERO, 0.0) };
+    let n_int = inp.art_exponent.fract() == 0.0 && inp.art_exponent <= 16.0;
     let mut o = PassOut::default();
     for &j in nl.row(i) {
         let j = j as usize;
@@ -159,12 +184,20 @@ fn pair_sum<
                 }
             }
         }
-        let da = if STRENGTH {
+        let mut da = if STRENGTH {
             (sri + inp.sigma_rho2[j]).mul_vec(&gw) * mj - gw * (mj * pi_ij)
         } else {
             gw * (-mj * (pri + inp.p_rho2[j] + pi_ij))
         };
-        let de_pair = 0.5 * mj * (pri + inp.p_rho2[j] + pi_ij) * vdotg;
+        let mut de_pair = 0.5 * mj * (pri + inp.p_rho2[j] + pi_ij) * vdotg;
+        if ART {
+            // Artificial stress (Monaghan 2000; Gray, Monaghan & Swift 2001) and its work.
+            let f = K::w(r, hij) / K::w(0.5 * (dpi + inp.spacing[j]), hij);
+            let fn_ = if n_int { f.powi(inp.art_exponent as i32) } else { f.powf(inp.art_exponent) };
+            let t = (ri + inp.art[j]).mul_vec(&gw) * (mj * fn_);
+            da += t;
+            de_pair -= 0.5 * dv.dot(&t);
+        }
         let mut de_wall = de_pair;
         o.a += da;
         o.drho += mj * vdotg;
@@ -191,6 +224,33 @@ fn pair_sum<
         }
     }
     o
+}
+
+/// The artificial stress tensor of one particle (Gray, Monaghan & Swift 2001, section 3;
+/// Monaghan 2000): in the principal frame of the total stress `sigma = -p I + S`,
+/// `R'_aa = -epsilon sigma'_aa / rho^2` for a tensile principal stress (`sigma'_aa > 0`) and 0
+/// otherwise, rotated back to the global frame, `R = Q R' Q^T`. The result is in units of
+/// `sigma/rho^2`. A stress whose Gershgorin bound shows no positive eigenvalue (every compressed
+/// particle) returns zero without the eigen-decomposition. Pure function of its inputs, so the
+/// result does not depend on the thread that computes it.
+pub fn artificial_stress_tensor(sigma: &Sym3, rho: Real, epsilon: Real) -> Sym3 {
+    let bound = (sigma.xx + sigma.xy.abs() + sigma.xz.abs())
+        .max(sigma.yy + sigma.xy.abs() + sigma.yz.abs())
+        .max(sigma.zz + sigma.xz.abs() + sigma.yz.abs());
+    if bound <= 0.0 {
+        return Sym3::ZERO;
+    }
+    let eig = nalgebra::SymmetricEigen::new(sigma.to_mat());
+    let scale = -epsilon / (rho * rho);
+    let mut r = Mat3::zeros();
+    for k in 0..3 {
+        let lam = eig.eigenvalues[k];
+        if lam > 0.0 {
+            let q = eig.eigenvectors.column(k);
+            r += (q * q.transpose()) * (scale * lam);
+        }
+    }
+    Sym3::sym_part(&r)
 }
 
 /// Number density `n_i = sum_j W_ij` (self term included) of the real rows, over neighbours of the
@@ -266,4 +326,41 @@ pub fn summation_density<K: Kernel>(
             mass / same_material_sum::<K>(x, h, n_real, ghost_of, material, nl, i, &volume)
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::geometry::rotation;
+
+    /// Uniaxial tension along any direction `n` gives `R = -eps sigma n n^T / rho^2`; a
+    /// compressed state and a hydrostatic compression give zero; mixed states keep only the
+    /// tensile principal part.
+    #[test]
+    fn artificial_stress_keeps_only_the_tensile_principal_part() {
+        let (eps, rho) = (0.3, 1000.0);
+        let rot = rotation(Vec3::new(1.0, 2.0, -0.5), 33.0);
+        let m = rot.matrix();
+        let n = m.column(0).into_owned();
+        let sigma = Sym3::sym_part(&(n * n.transpose() * 2e6));
+        let r = artificial_stress_tensor(&sigma, rho, eps);
+        let expect = sigma * (-eps / (rho * rho));
+        for (a, b) in [
+            (r.xx, expect.xx),
+            (r.yy, expect.yy),
+            (r.zz, expect.zz),
+            (r.xy, expect.xy),
+            (r.xz, expect.xz),
+            (r.yz, expect.yz),
+        ] {
+            assert!((a - b).abs() < 1e-9 * expect.xx.abs().max(1e-12), "{r:?} vs {expect:?}");
+        }
+        assert_eq!(artificial_stress_tensor(&Sym3::isotropic(-1e6), rho, eps), Sym3::ZERO);
+        // Principal stresses (+3, -1, -5) MPa in a rotated frame: R = -eps 3e6 n0 n0^T / rho^2.
+        let d = Mat3::from_diagonal(&Vec3::new(3e6, -1e6, -5e6));
+        let sigma = Sym3::sym_part(&(m * d * m.transpose()));
+        let r = artificial_stress_tensor(&sigma, rho, eps);
+        let expect = Sym3::sym_part(&(n * n.transpose() * (-eps * 3e6 / (rho * rho))));
+        assert!((r - expect).ddot(&(r - expect)).sqrt() < 1e-9 * expect.ddot(&expect).sqrt(), "{r:?} vs {expect:?}");
+    }
 }
