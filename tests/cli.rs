@@ -144,8 +144,17 @@ fn check_and_plan_describe_the_scene() {
     let st = sph().args(["plan", d.join("fluid.toml").to_str().unwrap()]).output().unwrap();
     assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
     let plan = String::from_utf8_lossy(&st.stdout);
-    for word in ["stress_rate", "radial_return", "ghosts", "repulsive_wall", "deviatoric_stress"] {
+    for word in ["stress_rate", "radial_return", "ghosts", "repulsive_wall", "deviatoric_stress", "artificial"] {
         assert!(!plan.contains(word), "a fluid without a wall should not have {word}:\n{plan}");
+    }
+    // The rubber rings ask for the artificial stress: its stage, its transient field and its
+    // pass term with the citation are listed.
+    let f = repo().join("scenarios/verification/rubber_rings.toml");
+    let st = sph().args(["plan", f.to_str().unwrap()]).output().unwrap();
+    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+    let plan = String::from_utf8_lossy(&st.stdout);
+    for word in ["artificial_stress (transient)", "artificial_stress ", "Gray, Monaghan & Swift 2001", "n = 4"] {
+        assert!(plan.contains(word), "the rings' plan lacks {word}:\n{plan}");
     }
 }
 

@@ -18,6 +18,7 @@ fn linear_momentum_is_conserved_without_a_wall() {
         "",
         "density = \"summation\"\nsmoothing = { scheme = \"monaghan_lattanzio\", factor = 1.3 }",
         "kernel = \"wendland_c2\"\nsmoothing = { scheme = \"benz\", factor = 1.5 }\nheat = { g1 = 0.1, g2 = 1.0 }\nviscosity = { alpha = 2.5, beta = 2.5, balsara = true }",
+        "artificial_stress = { epsilon = 0.3, exponent = 4 }",
     ] {
         let mut s = solver(&common::collision(extra));
         let p0 = s.momentum();
@@ -61,6 +62,7 @@ fn one_and_two_threads_give_identical_bits() {
         common::bar_on_wall(""),
         common::bar_on_wall("density = \"summation\"\nsmoothing = { scheme = \"monaghan_lattanzio\", factor = 1.2 }\nheat = { g1 = 0.1, g2 = 1.0 }"),
         common::collision("smoothing = { scheme = \"benz\", factor = 1.5 }\nviscosity = { alpha = 1.0, beta = 1.0, balsara = true }"),
+        common::bar_on_wall("artificial_stress = { epsilon = 0.3, exponent = 4 }"),
     ] {
         let a = run_on_threads(&text, 1);
         let b = run_on_threads(&text, 2);
@@ -109,10 +111,13 @@ velocity = [0.0, 0.0, -10.0]
         Stage::SmoothingLengthBenz,
         Stage::SmoothingLengthMl,
         Stage::SummationDensity,
+        Stage::ArtificialStress,
     ] {
         assert!(!s.plan.stages.contains(&st), "{st:?} should not run");
     }
     assert!(!s.plan.heat);
+    assert!(s.plan.artificial_stress.is_none());
+    assert!(!s.plan.field_names().iter().any(|f| f.contains("artificial")));
 
     let wall = solver(&common::bar_on_wall("smoothing = { scheme = \"benz\", factor = 1.2 }"));
     assert!(wall.particles.s.is_some() && wall.particles.temperature.is_some());
@@ -121,6 +126,26 @@ velocity = [0.0, 0.0, -10.0]
     {
         assert!(wall.plan.stages.contains(&st), "{st:?} should run");
     }
+}
+
+/// Artificial stress is planned only when asked for, and its work keeps the total energy
+/// conserved: a tension-loaded impact (the bar rebounding from the wall) drifts no more with the
+/// term than without it.
+#[test]
+fn artificial_stress_is_planned_and_conserves_energy() {
+    let mut with = solver(&common::bar_on_wall("artificial_stress = { epsilon = 0.3, exponent = 4 }"));
+    assert!(with.plan.stages.contains(&Stage::ArtificialStress));
+    assert_eq!(with.plan.artificial_stress.map(|a| (a.epsilon, a.exponent)), Some((0.3, 4.0)));
+    assert!(with.plan.to_string().contains("artificial_stress"));
+    let mut without = solver(&common::bar_on_wall(""));
+    with.run(|_| true).expect("stable");
+    without.run(|_| true).expect("stable");
+    let (dw, d0) = (with.energy_drift().abs(), without.energy_drift().abs());
+    assert!(dw < 5e-3, "energy drift with artificial stress {dw:e} (without {d0:e})");
+    // The term does act: the states differ.
+    let n = with.n_particles();
+    let diff: f64 = (0..n).map(|i| (with.particles.v[i] - without.particles.v[i]).norm()).sum();
+    assert!(diff > 0.0, "artificial stress changed nothing");
 }
 
 /// Mirror ghosts copy their parents' state with the normal velocity reversed.

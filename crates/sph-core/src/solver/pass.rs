@@ -25,7 +25,7 @@
 //!   the form `g1 h c |div v| + g2 h^2 (div v)^2` of PHYSICS.md has the units of a viscous pressure
 //!   over density and, taken as a diffusivity, is unstable by orders of magnitude;
 //! - artificial stress against the tensile instability (Monaghan 2000, J. Comput. Phys. 159, 290;
-//!   Gray, Monaghan & Swift 2001, Comput. Methods Appl. Mech. Engrg. 190, 6641, their Eqs. for
+//!   Gray, Monaghan & Swift 2001, Comput. Methods Appl. Mech. Engrg. 190, 6641, the form for
 //!   solids), opt-in: `dv_i/dt += sum_j m_j f_ij^n (R_i + R_j) grad_i W_ij` with
 //!   `f_ij = W(r_ij, h_ij) / W(dp_ij, h_ij)`, `dp_ij` the mean initial particle spacing of the
 //!   pair, and `R_i` the artificial stress of [`artificial_stress_tensor`]. `R` is a negative
@@ -37,7 +37,9 @@
 //!   `KE + IE` stays conserved to time-integration error: the solver's energy-drift health check
 //!   then measures the same quantity with the term as without it, and no separate account is
 //!   needed (the work done by the artificial stress ends up in the internal energy, as the
-//!   viscous heating does). Gray et al. write the same term in their energy equation.
+//!   viscous heating does). The alternative, a separate energy account integrated from the
+//!   power of the term, would add a field to the energy record and a trapezoid-rule error to the
+//!   balance (the repulsive-wall account had that trouble, docs/verification.md issue 5).
 
 use crate::kernel::Kernel;
 use crate::math::{Mat3, Real, Sym3, Vec3};
@@ -226,7 +228,7 @@ fn pair_sum<
     o
 }
 
-/// The artificial stress tensor of one particle (Gray, Monaghan & Swift 2001, section 3;
+/// The artificial stress tensor of one particle (Gray, Monaghan & Swift 2001;
 /// Monaghan 2000): in the principal frame of the total stress `sigma = -p I + S`,
 /// `R'_aa = -epsilon sigma'_aa / rho^2` for a tensile principal stress (`sigma'_aa > 0`) and 0
 /// otherwise, rotated back to the global frame, `R = Q R' Q^T`. The result is in units of
