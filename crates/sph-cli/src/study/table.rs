@@ -245,8 +245,7 @@ impl<'a> Table<'a> {
             let cols = self.columns(&g.name);
             s.push_str(&format!("### {}\n\n", g.name));
             if !g.reference.is_empty() {
-                let refs: Vec<String> =
-                    g.reference.iter().map(|(k, v)| format!("{} = {}", label(k), num(*v))).collect();
+                let refs: Vec<String> = g.reference.iter().map(|(k, v)| format!("{} = {v}", label(k))).collect();
                 s.push_str(&format!(
                     "Errors are relative to the {}: {}.\n",
                     g.reference_name.as_deref().unwrap_or("reference"),
