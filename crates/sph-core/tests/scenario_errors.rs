@@ -101,6 +101,34 @@ fn a_spacing_that_would_make_too_many_particles_is_refused_before_allocating() {
 }
 
 #[test]
+fn a_shape_far_too_thin_for_its_spacing_is_refused_before_allocating() {
+    // The volume estimate (1e-12 m^3 / 1e-12) is one particle, but the lattice has at least one
+    // layer per direction: 1 x 1e4 x 1e4 particles.
+    let thin = "shape = { type = \"box\", min = [0.0, 0.0, 0.0], max = [1e-12, 1.0, 1.0] }\nspacing = 1e-4";
+    let from = "shape = { type = \"cylinder\", base = [0.0, 0.0, 0.0], axis = [0.0, 0.0, 1.0], radius = 1.5e-3, length = 5e-3 }\nspacing = 0.5e-3";
+    let e = error_for(from, thin);
+    assert_eq!(e.key.as_deref(), Some("body[0].spacing"), "{e}");
+    assert!(e.message.contains("particles"), "{e}");
+}
+
+#[test]
+fn a_repulsive_patch_with_too_many_particles_is_refused() {
+    let e = error_for("repulsive = { r0 = 0.25e-3 }", "repulsive = { r0 = 0.25e-3, spacing = 1e-8 }");
+    assert_eq!(e.key.as_deref(), Some("wall[0].repulsive.spacing"), "{e}");
+    assert!(e.message.contains("repulsive particles"), "{e}");
+}
+
+#[test]
+fn a_direction_with_huge_or_tiny_components_is_normalised() {
+    for normal in ["[0.0, 1e200, 1e300]", "[0.0, 0.0, 5e-324]"] {
+        let text = common::bar_on_wall("").replacen("normal = [0.0, 0.0, 1.0]", &format!("normal = {normal}"), 1);
+        let sc = parse_scenario(&text, "t.toml").unwrap_or_else(|e| panic!("{normal}: {e}"));
+        let n = sc.walls[0].normal;
+        assert!((n.norm() - 1.0).abs() < 1e-12 && n.z > 0.99, "{normal}: {n:?}");
+    }
+}
+
+#[test]
 fn a_wall_through_a_body_is_refused() {
     let e = error_for("point = [0.0, 0.0, 0.0]", "point = [0.0, 0.0, 2e-3]");
     assert_eq!(e.key.as_deref(), Some("wall[0].point"));
@@ -147,6 +175,8 @@ fn corpus_of_malformed_scenarios() {
         ("axis = [0.0, 0.0, 1.0], radius", "axis = [0.0, 0.0, 0.0], radius", "body[0].shape.axis", "non-zero"),
         ("type = \"cylinder\"", "type = \"cone\"", "body[0].shape", "cone"),
         ("velocity = [0.0, 0.0, -300.0]", "velocity = [0.0, -300.0]", "body[0].velocity", "invalid length"),
+        ("velocity = [0.0, 0.0, -300.0]", "velocity = [0.0, 0.0, -300.0, 1.0]", "body[0].velocity", "invalid length"),
+        ("normal = [0.0, 0.0, 1.0]", "normal = [0.0, 0.0, 1.0, 0.0]", "wall[0].normal", "invalid length"),
         (
             "velocity = [0.0, 0.0, -300.0]",
             "velocity = [0.0, 0.0, -300.0]\ninternal_energy = -1.0",

@@ -7,6 +7,18 @@ use crate::kernel::KernelKind;
 use crate::math::Real;
 use serde::Deserialize;
 
+/// A 3-vector: exactly three numbers. (serde's `[T; 3]` stops after three elements, and the TOML
+/// deserializer does not complain about the rest, so `[1.0, 2.0, 3.0, 4.0]` would pass.)
+fn vec3<'de, D: serde::Deserializer<'de>>(d: D) -> Result<[Real; 3], D::Error> {
+    let v = Vec::<Real>::deserialize(d)?;
+    <[Real; 3]>::try_from(v.as_slice())
+        .map_err(|_| serde::de::Error::invalid_length(v.len(), &"an array of 3 numbers [x, y, z]"))
+}
+
+fn opt_vec3<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<[Real; 3]>, D::Error> {
+    vec3(d).map(Some)
+}
+
 /// The whole scenario file.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -315,7 +327,7 @@ pub struct BodyFile {
     /// Lattice spacing (m).
     pub spacing: Real,
     /// Initial velocity (m/s).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "opt_vec3")]
     pub velocity: Option<[Real; 3]>,
     /// Initial specific internal energy (J/kg, default 0).
     #[serde(default)]
@@ -330,6 +342,7 @@ pub struct BodyFile {
 #[serde(deny_unknown_fields)]
 pub struct RotationFile {
     /// Axis (need not be unit).
+    #[serde(deserialize_with = "vec3")]
     pub axis: [Real; 3],
     /// Angle in degrees (right-handed).
     pub degrees: Real,
@@ -352,8 +365,10 @@ pub enum ShapeFile {
 #[serde(deny_unknown_fields)]
 pub struct CylinderFile {
     /// Centre of the base face (m).
+    #[serde(deserialize_with = "vec3")]
     pub base: [Real; 3],
     /// Axis direction (need not be unit).
+    #[serde(deserialize_with = "vec3")]
     pub axis: [Real; 3],
     /// m.
     pub radius: Real,
@@ -366,6 +381,7 @@ pub struct CylinderFile {
 #[serde(deny_unknown_fields)]
 pub struct SphereFile {
     /// m.
+    #[serde(deserialize_with = "vec3")]
     pub center: [Real; 3],
     /// m.
     pub radius: Real,
@@ -376,8 +392,10 @@ pub struct SphereFile {
 #[serde(deny_unknown_fields)]
 pub struct BoxFile {
     /// m.
+    #[serde(deserialize_with = "vec3")]
     pub min: [Real; 3],
     /// m.
+    #[serde(deserialize_with = "vec3")]
     pub max: [Real; 3],
 }
 
@@ -389,8 +407,10 @@ pub struct WallFile {
     #[serde(rename = "type")]
     pub kind: WallKind,
     /// A point of the plane (m).
+    #[serde(deserialize_with = "vec3")]
     pub point: [Real; 3],
     /// Normal pointing into the material side.
+    #[serde(deserialize_with = "vec3")]
     pub normal: [Real; 3],
     /// Libersky mirror ghost particles (default true).
     #[serde(default)]

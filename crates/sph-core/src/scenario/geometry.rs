@@ -50,6 +50,35 @@ impl Shape {
         }
     }
 
+    /// The size of [`Shape::lattice`] at spacing `dx`, worked out without generating it:
+    /// `(particles, cells)`, an estimate of the particle count (exact for a box, which counts at
+    /// least one layer in each direction however thin) and the number of lattice cells the
+    /// generator visits (the bounding lattice of a cylinder or sphere). Floats that saturate to
+    /// infinity instead of overflowing, so a caller can refuse a huge lattice before allocating it
+    /// or looping over it.
+    pub fn lattice_size(&self, dx: Real) -> (Real, Real) {
+        use std::f64::consts::PI;
+        // `(x / dx).round().max(1)`, as in `lattice`.
+        let layers = |x: Real| (x / dx).round().max(1.0);
+        match self {
+            Shape::Cylinder { radius, length, .. } => {
+                let q = radius / dx;
+                let nz = layers(*length);
+                let side = 2.0 * (q.ceil() + 1.0);
+                (nz * PI * q * q, nz * side * side)
+            }
+            Shape::Sphere { radius, .. } => {
+                let q = radius / dx;
+                let side = 2.0 * (q.ceil() + 1.0);
+                (4.0 / 3.0 * PI * q * q * q, side * side * side)
+            }
+            Shape::Box { min, max } => {
+                let n: Real = (max - min).iter().map(|e| layers(*e)).product();
+                (n, n)
+            }
+        }
+    }
+
     /// The point rotations turn about.
     pub fn reference_point(&self) -> Vec3 {
         match self {

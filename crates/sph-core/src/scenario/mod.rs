@@ -11,7 +11,7 @@ mod resolve;
 
 pub use file::{DensityKind, SmoothingScheme};
 pub use geometry::Shape;
-pub use resolve::{parse_scenario, parse_scenario_file, parse_scenario_without_bodies};
+pub use resolve::{parse_scenario, parse_scenario_file, parse_scenario_with_ceiling, parse_scenario_without_bodies};
 
 use crate::kernel::KernelKind;
 use crate::material::Material;

@@ -29,17 +29,24 @@ pub fn parse_scenario_file(path: &std::path::Path) -> Result<Scenario, ConfigErr
 
 /// Resolve a scenario from its TOML text; `file` names it in error messages.
 pub fn parse_scenario(text: &str, file: &str) -> Result<Scenario, ConfigError> {
-    parse(text, file, true)
+    parse(text, file, true, None)
+}
+
+/// Like [`parse_scenario`], with a hard ceiling on the particle count that the scenario's own
+/// `sph.max_particles` cannot raise: for untrusted input (the fuzz target uses it so that a
+/// legitimately huge scene is refused instead of allocated).
+pub fn parse_scenario_with_ceiling(text: &str, file: &str, ceiling: u64) -> Result<Scenario, ConfigError> {
+    parse(text, file, true, Some(ceiling))
 }
 
 /// Like [`parse_scenario`], but a scenario without `[[body]]` is accepted: its bodies are added
 /// afterwards with [`Scenario::add_custom_body`].
 pub fn parse_scenario_without_bodies(text: &str, file: &str) -> Result<Scenario, ConfigError> {
-    parse(text, file, false)
+    parse(text, file, false, None)
 }
 
-fn parse(text: &str, file: &str, require_bodies: bool) -> Result<Scenario, ConfigError> {
-    let ctx = Ctx { file: file.to_string(), loc: Locator::new(text), text, require_bodies };
+fn parse(text: &str, file: &str, require_bodies: bool, ceiling: Option<u64>) -> Result<Scenario, ConfigError> {
+    let ctx = Ctx { file: file.to_string(), loc: Locator::new(text), text, require_bodies, ceiling };
     let raw: ScenarioFile = toml::from_str(text).map_err(|e| ctx.locate_toml_error(&e))?;
     ctx.resolve(raw)
 }
@@ -49,6 +56,7 @@ struct Ctx<'a> {
     loc: Locator,
     text: &'a str,
     require_bodies: bool,
+    ceiling: Option<u64>,
 }
 
 type R<T> = Result<T, ConfigError>;
@@ -69,6 +77,18 @@ impl Ctx<'_> {
         let span = e.span();
         let mut line = span.as_ref().map(|s| self.loc.line_of(s.start));
         let mut key = span.as_ref().and_then(|s| self.loc.path_at(s.start));
+        if message.is_empty() {
+            // Some syntax errors come without a message (a control character in a comment, say):
+            // say what stands at the error.
+            let found = span.as_ref().and_then(|s| self.text.get(s.start..)).and_then(|t| t.chars().next());
+            message = match found {
+                Some(c) if c.is_control() && c != '\n' => {
+                    format!("invalid TOML: control character U+{:04X} is not allowed here", c as u32)
+                }
+                Some(c) => format!("invalid TOML at `{}`", c.escape_debug()),
+                None => "invalid TOML at the end of the text".into(),
+            };
+        }
         if let Some(unknown) = between(&message, "unknown field `", "`") {
             // Point at the misspelt key itself, and suggest the closest expected one.
             if let Some(s) = &span {
@@ -133,8 +153,13 @@ impl Ctx<'_> {
 
     fn direction(&self, path: &KeyPath, v: [Real; 3], what: &str) -> R<Vec3> {
         let d = self.vec3(path, v, what)?;
-        if d.norm() > 0.0 {
+        // Far from 1, scaled by the largest component first: the norm of [1e200, 1e200, 0]
+        // overflows (normalising would give a zero vector), that of [1e-200, 0, 0] underflows.
+        let scale = d.amax();
+        if (1e-100..1e100).contains(&d.norm()) {
             Ok(d.normalize())
+        } else if scale > 0.0 {
+            Ok((d / scale).normalize())
         } else {
             Err(self.err(path, format!("{what} must be a non-zero vector")))
         }
@@ -242,7 +267,13 @@ impl Ctx<'_> {
         if raw.body.is_empty() && self.require_bodies {
             return Err(self.err(&root, "the scenario defines no [[body]]"));
         }
-        let max_particles = raw.sph.max_particles.unwrap_or(DEFAULT_MAX_PARTICLES);
+        let asked = raw.sph.max_particles.unwrap_or(DEFAULT_MAX_PARTICLES);
+        let max_particles = self.ceiling.map_or(asked, |c| asked.min(c));
+        let raise_hint = if max_particles < asked {
+            "; this reader caps the count and sph.max_particles cannot raise it"
+        } else {
+            "; raise sph.max_particles if you mean it"
+        };
         let mut bodies = Vec::new();
         let mut total_estimate = 0.0;
         for (i, b) in raw.body.iter().enumerate() {
@@ -259,13 +290,25 @@ impl Ctx<'_> {
             };
             let spacing = self.positive(&p.key("spacing"), b.spacing, "spacing (m)")?;
             let shape = self.shape(&p.key("shape"), &b.shape)?;
-            let estimate = shape.volume() / spacing.powi(3);
+            // Refused before the lattice is generated: the particle estimate (NaN or infinite when
+            // the numbers overflow, hence `exceeds`) and the cells the generator
+            // visits, which a thin box, disc, needle or tiny sphere makes far more than its
+            // particles.
+            let (estimate, cells) = shape.lattice_size(spacing);
             total_estimate += estimate;
-            if total_estimate > max_particles as Real {
+            if exceeds(total_estimate, max_particles as Real) {
                 return Err(self.err(
                     &p.key("spacing"),
                     format!(
-                        "this spacing would make about {estimate:.3e} particles (more than the limit of {max_particles}; raise sph.max_particles if you mean it)"
+                        "this spacing would make about {estimate:.3e} particles (more than the limit of {max_particles}{raise_hint})"
+                    ),
+                ));
+            }
+            if exceeds(cells, 4.0 * max_particles as Real + 4096.0) {
+                return Err(self.err(
+                    &p.key("spacing"),
+                    format!(
+                        "the shape is very thin for this spacing: filling it would visit about {cells:.3e} lattice cells (more than 4 times the particle limit of {max_particles}); choose a spacing closer to the shape's smallest size"
                     ),
                 ));
             }
@@ -304,6 +347,13 @@ impl Ctx<'_> {
         // Walls.
         let max_speed = bodies.iter().map(|b| b.velocity.norm()).fold(0.0, Real::max);
         let mut walls = Vec::new();
+        // Each body's lattice, made once for all the walls (bounded by the checks above).
+        let lattices: Vec<Vec<Vec3>> = if raw.wall.is_empty() {
+            Vec::new()
+        } else {
+            bodies.iter().map(|b| b.shape.lattice(b.spacing, b.rotation.as_ref())).collect()
+        };
+        let mut wall_points = 0.0;
         for (i, w) in raw.wall.iter().enumerate() {
             let p = root.key("wall").index(i);
             let point = self.vec3(&p.key("point"), w.point, "wall point (m)")?;
@@ -339,6 +389,32 @@ impl Ctx<'_> {
                         Some(s) => self.positive(&rp.key("half_width"), s, "half_width (m)")?,
                         None => 0.0, // resolved from the bodies when the solver is built
                     };
+                    // The patch the solver lays out: (2k + 1)^2 points, k = ceil(half_width / spacing),
+                    // a zero half_width covering the bodies' projections on the plane.
+                    let reach = if half_width > 0.0 {
+                        half_width
+                    } else {
+                        let far = lattices
+                            .iter()
+                            .flatten()
+                            .map(|x| {
+                                let d = x - point;
+                                (d - normal * d.dot(&normal)).norm()
+                            })
+                            .fold(0.0, Real::max);
+                        2.0 * far + 2.0 * spacing
+                    };
+                    let side = 2.0 * (reach / spacing).ceil() + 1.0;
+                    wall_points += side * side;
+                    if exceeds(total_estimate + wall_points, max_particles as Real) {
+                        return Err(self.err(
+                            &rp.key("spacing"),
+                            format!(
+                                "this wall would lay out about {:.3e} repulsive particles at spacing {spacing} m (the spacing defaults to r0) over a half-width of {reach:.3e} m: with the bodies, more than the limit of {max_particles}{raise_hint}",
+                                side * side
+                            ),
+                        ));
+                    }
                     Some(Repulsive { r0, n1, n2, strength, spacing, half_width })
                 }
             };
@@ -347,8 +423,7 @@ impl Ctx<'_> {
                 return Err(self.err(&p, "a wall needs ghosts = true or a [wall.repulsive] table, or it does nothing"));
             }
             // A wall must not cut through a body: every lattice point on the material side.
-            for b in &bodies {
-                let pts = b.shape.lattice(b.spacing, b.rotation.as_ref());
+            for (b, pts) in bodies.iter().zip(&lattices) {
                 let d_min = pts.iter().map(|x| (x - point).dot(&normal)).fold(Real::INFINITY, Real::min);
                 if d_min < 0.0 {
                     return Err(self.err(&p.key("point"), format!(
@@ -550,6 +625,11 @@ impl Ctx<'_> {
             }
         })
     }
+}
+
+/// `x > limit`, and true for a NaN `x` (an estimate whose arithmetic overflowed).
+fn exceeds(x: Real, limit: Real) -> bool {
+    x.is_nan() || x > limit
 }
 
 fn between(s: &str, start: &str, end: &str) -> Option<String> {
