@@ -656,6 +656,11 @@ fn closest(word: &str, candidates: &[String]) -> Option<String> {
 
 /// Offset of `key` written as a TOML key (followed by `=`) inside `region`.
 fn find_key(region: &str, key: &str) -> Option<usize> {
+    if key.is_empty() {
+        // `'' = 1`: an empty key cannot be searched for (`find("")` matches everywhere and the
+        // loop below would never advance).
+        return None;
+    }
     let mut from = 0;
     while let Some(i) = region[from..].find(key) {
         let at = from + i;
