@@ -41,6 +41,9 @@ impl fmt::Display for KeyPath {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         for (n, s) in self.0.iter().enumerate() {
             match s {
+                // An empty key (`'' = 1`) is shown quoted, as TOML writes it.
+                Seg::Key(k) if k.is_empty() && n == 0 => write!(f, "\"\"")?,
+                Seg::Key(k) if k.is_empty() => write!(f, ".\"\"")?,
                 Seg::Key(k) if n == 0 => write!(f, "{k}")?,
                 Seg::Key(k) => write!(f, ".{k}")?,
                 Seg::Index(i) => write!(f, "[{i}]")?,

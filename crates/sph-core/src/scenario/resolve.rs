@@ -410,7 +410,7 @@ impl Ctx<'_> {
                         return Err(self.err(
                             &rp.key("spacing"),
                             format!(
-                                "this wall would lay out about {:.3e} repulsive particles at spacing {spacing} m (the spacing defaults to r0) over a half-width of {reach:.3e} m: with the bodies, more than the limit of {max_particles}{raise_hint}",
+                                "this wall would lay out about {:.3e} repulsive particles at spacing {spacing:e} m (the spacing defaults to r0) over a half-width of {reach:.3e} m: with the bodies, more than the limit of {max_particles}{raise_hint}",
                                 side * side
                             ),
                         ));
