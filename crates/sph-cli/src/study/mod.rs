@@ -285,7 +285,12 @@ fn draw(t: &Table, p: &spec::PlotFile, path: &Path) -> anyhow::Result<()> {
             if p.references {
                 if let Some(v) = g.reference.get(y) {
                     let what = g.reference_name.as_deref().unwrap_or("reference");
-                    references.push((format!("{}: {what}", g.name), *v));
+                    let name = if groups.len() == 1 {
+                        format!("{what}, {}", label(y))
+                    } else {
+                        format!("{}: {what}, {}", g.name, label(y))
+                    };
+                    references.push((name, *v));
                 }
             }
         }
