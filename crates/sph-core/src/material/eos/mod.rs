@@ -9,8 +9,8 @@ mod mie_gruneisen;
 mod tillotson;
 
 pub use ideal_gas::IdealGas;
-pub use mie_gruneisen::MieGruneisen;
-pub use tillotson::Tillotson;
+pub use mie_gruneisen::{MieGruneisen, ETA_CAP_FRACTION};
+pub use tillotson::{Tillotson, C_FLOOR_FRACTION, Z_MAX};
 
 use crate::math::Real;
 

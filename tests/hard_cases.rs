@@ -1,0 +1,339 @@
+//! Hard cases stay numerically stable: vaporisation, the Mie-Grueneisen compression limit, spall, a
+//! particle with no neighbours, particles a kilometre away, and two bodies touching at t = 0.
+//!
+//! Each case runs one of `scenarios/hard/*.toml` (coarse, a few seconds each in release) in
+//! process, step by step, and asserts after every step that every value (x, v, rho, e, p, c, h
+//! and S) is finite, and at the end that
+//! - total linear momentum is conserved: `|P - P0| <= MOMENTUM_TOL * sum_i m_i |v_i|(0)` (the
+//!   pair forces are antisymmetric; with the free-slip ghost walls of the slab cases only the
+//!   components along the walls are conserved, and those are the ones checked there);
+//! - the relative energy drift `Solver::energy_drift()` stays within the bound stated per case;
+//! - the physics the case is about happened (its own assertions).
+//!
+//! `cargo test --release -p sph-cli --test hard_cases -- --nocapture` prints one `HARD` line per
+//! case with the figures; docs/verification.md ("Hard cases") lists them.
+
+use sph_core::material::{Eos, EosModel, StrengthModel};
+use sph_core::scenario::parse_scenario_file;
+use sph_core::solver::Solver;
+use std::path::Path;
+use std::time::Instant;
+
+/// Momentum tolerance relative to the initial `sum m |v|`: round-off of a few thousand steps.
+const MOMENTUM_TOL: f64 = 1e-10;
+
+fn solver(file: &str) -> Solver {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(file);
+    Solver::new(parse_scenario_file(&path).unwrap_or_else(|e| panic!("{e}")))
+}
+
+/// Panic naming the particle and the quantity if any value of the real particles is not finite.
+fn assert_all_finite(s: &Solver) {
+    let p = &s.particles;
+    for i in 0..p.n_real {
+        let vals = [
+            ("x", p.x[i].norm()),
+            ("v", p.v[i].norm()),
+            ("rho", p.rho[i]),
+            ("e", p.e[i]),
+            ("p", p.p[i]),
+            ("c", p.c[i]),
+            ("h", p.h[i]),
+        ];
+        for (q, v) in vals {
+            assert!(v.is_finite(), "step {}: particle {i} (body {}): {q} = {v}", s.step, p.body[i]);
+        }
+        assert!(p.rho[i] > 0.0 && p.h[i] > 0.0 && p.c[i] > 0.0, "step {}: particle {i}: rho, h or c <= 0", s.step);
+        if let Some(sd) = &p.s {
+            assert!(sd[i].is_finite(), "step {}: particle {i}: S not finite", s.step);
+        }
+    }
+}
+
+fn momentum_scale(s: &Solver) -> f64 {
+    let p = &s.particles;
+    (0..p.n_real).map(|i| p.m[i] * p.v[i].norm()).sum()
+}
+
+/// Run to the end, checking every value after every step and calling `each` after each step.
+/// Returns the wall-clock seconds.
+fn run_checked(s: &mut Solver, mut each: impl FnMut(&Solver)) -> f64 {
+    let t0 = Instant::now();
+    assert_all_finite(s);
+    while !s.finished() {
+        s.step().unwrap_or_else(|e| panic!("{e}"));
+        assert_all_finite(s);
+        each(s);
+    }
+    t0.elapsed().as_secs_f64()
+}
+
+/// Momentum change relative to the initial `sum m |v|`, over the components in `axes`.
+fn momentum_error(s: &Solver, p0: sph_core::math::Vec3, scale: f64, axes: &[usize]) -> f64 {
+    let dp = s.momentum() - p0;
+    axes.iter().map(|&k| dp[k] * dp[k]).sum::<f64>().sqrt() / scale
+}
+
+fn report(case: &str, s: &Solver, wall: f64, dp: f64, extra: &str) {
+    println!(
+        "HARD {case} | {} particles, {} steps, t = {:.3e} s | momentum error {dp:.2e} | energy drift {:+.3e} | {extra} | {wall:.2} s",
+        s.n_particles(),
+        s.step,
+        s.time,
+        s.energy_drift(),
+    );
+}
+
+/// (a) Aluminium sphere on an aluminium plate at 20 km/s with Tillotson: particles must reach the
+/// hot expanded region (`rho < rho0` and `e > e_cv`, the branch with the exponentials) and stay
+/// finite there. Energy bound 5 % (artificial viscosity at a 20 km/s shock with 1 mm particles).
+#[test]
+fn vaporising_impact_reaches_the_hot_expanded_branch() {
+    let mut s = solver("scenarios/hard/vaporising_impact.toml");
+    let EosModel::Tillotson(t) = s.scenario.materials[0].eos.clone() else { panic!("expected Tillotson") };
+    let (p0, scale) = (s.momentum(), momentum_scale(&s));
+    let mut hot_max = 0usize;
+    let mut rho_min = f64::INFINITY;
+    let mut e_max: f64 = 0.0;
+    let wall = run_checked(&mut s, |s| {
+        let p = &s.particles;
+        let hot = (0..p.n_real).filter(|&i| p.rho[i] < t.rho0 && p.e[i] > t.e_cv).count();
+        hot_max = hot_max.max(hot);
+        for i in 0..p.n_real {
+            rho_min = rho_min.min(p.rho[i]);
+            e_max = e_max.max(p.e[i]);
+        }
+    });
+    let dp = momentum_error(&s, p0, scale, &[0, 1, 2]);
+    report(
+        "vaporising_impact",
+        &s,
+        wall,
+        dp,
+        &format!("hot expanded (rho < rho0, e > e_cv) up to {hot_max} particles, rho_min {rho_min:.3e} kg/m^3, e_max {e_max:.3e} J/kg"),
+    );
+    assert!(hot_max >= 10, "only {hot_max} particles reached the hot expanded branch");
+    assert!(e_max > 2.0 * t.e_cv, "e_max {e_max:e} J/kg: not vaporising");
+    // The expanded states must have their EOS pressure finite and non-negative (p -> a rho e).
+    let p = &s.particles;
+    for i in 0..p.n_real {
+        if p.rho[i] < t.rho0 && p.e[i] > t.e_cv {
+            let (pe, ce) = t.eval(p.rho[i], p.e[i]);
+            assert!(pe.is_finite() && pe >= 0.0 && ce.is_finite(), "particle {i}: p {pe}, c {ce}");
+        }
+    }
+    assert!(dp < MOMENTUM_TOL, "momentum error {dp:e}");
+    assert!(s.energy_drift().abs() < 0.05, "energy drift {:e}", s.energy_drift());
+}
+
+/// (b) Symmetric Al 2024 flyer-plate impact at 100 km/s: compression must approach the
+/// Mie-Grueneisen limit `eta = 1/S` (`1 - S eta < 0.05`), particles must go past the limiter's cap
+/// `ETA_CAP_FRACTION / S` (so the linear continuation is what is exercised), and pressure and
+/// sound speed stay finite. Momentum along the walls (y, z). Energy bound 5 %.
+#[test]
+fn mie_gruneisen_compression_approaches_its_limit_and_stays_finite() {
+    let mut s = solver("scenarios/hard/mg_extreme_compression.toml");
+    let EosModel::MieGruneisen(mg) = s.scenario.materials[0].eos.clone() else { panic!("expected Mie-Grueneisen") };
+    let (p0, scale) = (s.momentum(), momentum_scale(&s));
+    let mut eta_max: f64 = 0.0;
+    let mut p_max: f64 = 0.0;
+    let mut c_max: f64 = 0.0;
+    let mut beyond_cap = 0usize;
+    let cap = sph_core::material::eos::ETA_CAP_FRACTION / mg.s;
+    let wall = run_checked(&mut s, |s| {
+        let p = &s.particles;
+        let mut n_cap = 0;
+        for i in 0..p.n_real {
+            let eta = 1.0 - mg.rho0 / p.rho[i];
+            eta_max = eta_max.max(eta);
+            p_max = p_max.max(p.p[i]);
+            c_max = c_max.max(p.c[i]);
+            n_cap += usize::from(eta > cap);
+        }
+        beyond_cap = beyond_cap.max(n_cap);
+    });
+    let dp = momentum_error(&s, p0, scale, &[1, 2]);
+    report(
+        "mg_extreme_compression",
+        &s,
+        wall,
+        dp,
+        &format!(
+            "eta_max {eta_max:.4} (1/S = {:.4}, cap {cap:.4}), 1 - S eta_max = {:.4}, up to {beyond_cap} particles past the cap, p_max {:.3e} Pa, c_max {c_max:.3e} m/s",
+            1.0 / mg.s,
+            1.0 - mg.s * eta_max,
+            p_max
+        ),
+    );
+    assert!(1.0 - mg.s * eta_max < 0.05, "compression eta_max {eta_max} stays far from the limit 1/S");
+    assert!(beyond_cap > 0, "no particle reached the limiter's cap {cap}");
+    assert!(p_max.is_finite() && c_max.is_finite());
+    assert!(dp < MOMENTUM_TOL, "momentum error {dp:e}");
+    assert!(s.energy_drift().abs() < 0.05, "energy drift {:e}", s.energy_drift());
+}
+
+/// (c) Spall: a 1 mm flyer at 1 km/s on a 3 mm plate. Negative pressure must appear in the plate
+/// and the plate must fail (tensile_failure at min_pressure) first near the spall plane one flyer
+/// thickness from its back face (within half a flyer thickness of it, in the central part of the
+/// slab that the lateral release has not reached), not at the impact face, and at about the time
+/// the two release waves meet there, `t = gap/v + 4 d/c_L` (within 20 %), `c_L` the longitudinal
+/// elastic speed `sqrt((rho0 C0^2 + 4G/3)/rho0)`. Momentum along the walls (y, z). Energy bound 2 %.
+#[test]
+fn spall_puts_the_plate_in_tension_and_fails_it_at_the_spall_plane() {
+    let mut s = solver("scenarios/hard/spall.toml");
+    let (p0, scale) = (s.momentum(), momentum_scale(&s));
+    let plate = s.particles.body_ranges[1].clone();
+    let min_p = s.scenario.materials[0].eos.min_pressure().expect("spall scene has a tensile limit");
+    // Plate back face and flyer thickness from the scenario geometry.
+    let shape_z = |b: usize| match s.scenario.bodies[b].shape {
+        sph_core::scenario::Shape::Box { min, max } => (min.z, max.z),
+        _ => panic!("boxes expected"),
+    };
+    let (back, top) = shape_z(1);
+    let (f_lo, f_hi) = shape_z(0);
+    let d = f_hi - f_lo;
+    let expected = back + d;
+    let EosModel::MieGruneisen(mg) = s.scenario.materials[0].eos.clone() else { panic!("expected Mie-Grueneisen") };
+    let g = s.scenario.materials[0].strength.as_ref().expect("strength").shear_modulus();
+    let c_l = ((mg.rho0 * mg.c0 * mg.c0 + 4.0 / 3.0 * g) / mg.rho0).sqrt();
+    let t_expected = (f_lo - top) / s.scenario.bodies[0].velocity.norm() + 4.0 * d / c_l;
+    let mut p_min_plate: f64 = 0.0;
+    let mut first_failures: Vec<f64> = Vec::new();
+    let mut first_time = None;
+    let wall = run_checked(&mut s, |s| {
+        let p = &s.particles;
+        for i in plate.clone() {
+            p_min_plate = p_min_plate.min(p.p[i]);
+        }
+        if first_time.is_none() {
+            let failed = p.failed.as_ref().expect("tensile_failure allocates the flags");
+            let central: Vec<f64> =
+                plate.clone().filter(|&i| failed[i] && p.x[i].y.abs() < 2e-3).map(|i| p.x[i].z).collect();
+            if !central.is_empty() {
+                first_failures = central;
+                first_time = Some(s.time);
+            }
+        }
+    });
+    let failed = s.particles.failed.as_ref().unwrap();
+    let n_failed = plate.clone().filter(|&i| failed[i]).count();
+    let mean_z = first_failures.iter().sum::<f64>() / first_failures.len().max(1) as f64;
+    let dp = momentum_error(&s, p0, scale, &[1, 2]);
+    report(
+        "spall",
+        &s,
+        wall,
+        dp,
+        &format!(
+            "plate p_min {p_min_plate:.3e} Pa (limit {min_p:.1e}), {n_failed} plate particles failed; first central failure at t = {:.3e} s (expected {t_expected:.3e} s), {} particles at mean z {:.3e} m (spall plane expected at {expected:.3e} m)",
+            first_time.unwrap_or(f64::NAN),
+            first_failures.len(),
+            mean_z
+        ),
+    );
+    assert!(p_min_plate < 0.5 * min_p, "the plate never went into real tension (p_min {p_min_plate:e})");
+    assert!(first_time.is_some(), "the plate did not fail in its centre");
+    assert!((mean_z - expected).abs() < 0.5 * d, "first failure at z = {mean_z:e}, expected near {expected:e}");
+    let t_fail = first_time.unwrap();
+    assert!((t_fail - t_expected).abs() < 0.2 * t_expected, "first failure at t = {t_fail:e}, expected {t_expected:e}");
+    assert!(dp < MOMENTUM_TOL, "momentum error {dp:e}");
+    assert!(s.energy_drift().abs() < 0.02, "energy drift {:e}", s.energy_drift());
+}
+
+/// (d) A one-particle body with no neighbours moves ballistically: its velocity, density and
+/// energy do not change at all, its position is `x0 + v t` to round-off, nothing is NaN. Energy
+/// bound 2 % (the small collision next to it).
+#[test]
+fn particle_without_neighbours_moves_ballistically() {
+    let mut s = solver("scenarios/hard/isolated_particle.toml");
+    let i = s.particles.body_ranges[2].start;
+    assert_eq!(s.particles.body_ranges[2].len(), 1);
+    let (x0, v0, rho0, e0) = (s.particles.x[i], s.particles.v[i], s.particles.rho[i], s.particles.e[i]);
+    let (p0, scale) = (s.momentum(), momentum_scale(&s));
+    let wall = run_checked(&mut s, |_| {});
+    let p = &s.particles;
+    let dx = (p.x[i] - (x0 + v0 * s.time)).norm();
+    let dp = momentum_error(&s, p0, scale, &[0, 1, 2]);
+    report(
+        "isolated_particle",
+        &s,
+        wall,
+        dp,
+        &format!("loner |x - (x0 + v0 t)| = {dx:.2e} m, |v - v0| = {:.2e} m/s", (p.v[i] - v0).norm()),
+    );
+    assert_eq!(p.v[i], v0, "velocity changed");
+    assert_eq!(p.rho[i], rho0, "density changed");
+    assert_eq!(p.e[i], e0, "energy changed");
+    assert!(dx < 1e-12 * (x0.norm() + v0.norm() * s.time), "position {:?} vs {:?}", p.x[i], x0 + v0 * s.time);
+    // The rest of the scene did collide.
+    assert!(s.particles.body_ranges[0].clone().any(|k| s.particles.v[k].norm() > 10.0));
+    assert!(dp < MOMENTUM_TOL, "momentum error {dp:e}");
+    assert!(s.energy_drift().abs() < 0.02, "energy drift {:e}", s.energy_drift());
+}
+
+/// (e) A particle leaving a block at 1e5 m/s and another one 1 km away: the bounding box is a
+/// kilometre across; the run must stay fast (neighbour rebuilds cheap, no memory blow-up) and
+/// stable, and the far particle ballistic. Energy bound 2 %.
+#[test]
+fn particles_a_kilometre_away_do_not_break_the_neighbour_search() {
+    let mut s = solver("scenarios/hard/runaway_particle.toml");
+    let far = s.particles.body_ranges[2].start;
+    let bullet = s.particles.body_ranges[1].start;
+    let (xf0, vf0) = (s.particles.x[far], s.particles.v[far]);
+    let (p0, scale) = (s.momentum(), momentum_scale(&s));
+    let wall = run_checked(&mut s, |_| {});
+    let p = &s.particles;
+    let dp = momentum_error(&s, p0, scale, &[0, 1, 2]);
+    let span = (p.x[far] - p.x[0]).norm();
+    report(
+        "runaway_particle",
+        &s,
+        wall,
+        dp,
+        &format!(
+            "span {span:.3e} m, bullet at z = {:.3e} m with |v| = {:.4e} m/s, far |v - v0| = {:.2e}, {} rebuilds, dt {:.3e} s",
+            p.x[bullet].z,
+            p.v[bullet].norm(),
+            (p.v[far] - vf0).norm(),
+            s.rebuilds,
+            s.dt
+        ),
+    );
+    assert!(span > 999.0);
+    assert_eq!(p.v[far], vf0);
+    assert!((p.x[far] - (xf0 + vf0 * s.time)).norm() < 1e-9 * xf0.norm());
+    assert!(p.x[bullet].z > 10.0 * p.h[bullet], "the bullet did not leave the block");
+    assert!(s.step >= 300, "stopped after {} steps", s.step);
+    assert!(wall < 30.0, "took {wall} s");
+    assert!(dp < MOMENTUM_TOL, "momentum error {dp:e}");
+    assert!(s.energy_drift().abs() < 0.02, "energy drift {:e}", s.energy_drift());
+}
+
+/// (f) Aluminium and iron blocks sharing a face at t = 0, driven together at 500 m/s: no gap, no
+/// approach, different densities across the face. The aluminium must be stopped and pushed back
+/// (momentum transferred to the iron), everything finite. Energy bound 2 %.
+#[test]
+fn bodies_touching_at_start_interact_stably() {
+    let mut s = solver("scenarios/hard/touching_bodies.toml");
+    let (p0, scale) = (s.momentum(), momentum_scale(&s));
+    let wall = run_checked(&mut s, |_| {});
+    let p = &s.particles;
+    let iron = p.body_ranges[0].clone();
+    let piron: f64 = iron.clone().map(|i| p.m[i] * p.v[i].z).sum();
+    let dp = momentum_error(&s, p0, scale, &[0, 1, 2]);
+    let rho_max_ratio = (0..p.n_real)
+        .map(|i| p.rho[i] / s.scenario.materials[s.scenario.bodies[p.body[i] as usize].material].rho0())
+        .fold(0.0, f64::max);
+    report(
+        "touching_bodies",
+        &s,
+        wall,
+        dp,
+        &format!("iron z momentum {piron:.3e} kg m/s of initial {:.3e}; max rho/rho0 {rho_max_ratio:.4}", p0.z),
+    );
+    assert!(piron / p0.z > 0.3, "little momentum reached the iron ({piron:e} of {:e})", p0.z);
+    assert!(rho_max_ratio < 1.2, "unphysical compression at the face: rho/rho0 = {rho_max_ratio}");
+    assert!(dp < MOMENTUM_TOL, "momentum error {dp:e}");
+    assert!(s.energy_drift().abs() < 0.02, "energy drift {:e}", s.energy_drift());
+}
+
