@@ -336,4 +336,3 @@ fn bodies_touching_at_start_interact_stably() {
     assert!(dp < MOMENTUM_TOL, "momentum error {dp:e}");
     assert!(s.energy_drift().abs() < 0.02, "energy drift {:e}", s.energy_drift());
 }
-

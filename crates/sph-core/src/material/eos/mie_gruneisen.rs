@@ -4,15 +4,26 @@
 //! - compression (`eta > 0`): `p_H = rho0 C0^2 eta / (1 - S eta)^2`, `p = p_H (1 - Gamma0 eta/2) + Gamma0 rho0 e`;
 //! - tension: `p = rho0 C0^2 eta + Gamma0 rho0 e`.
 //!
-//! **Compression limiter.** `p_H` is singular at `eta = 1/S`. Beyond `eta_cap = ETA_CAP_FRACTION / S`
-//! the Hugoniot pressure is continued linearly with its slope at `eta_cap`, so pressure and sound
-//! speed stay finite and monotone; a run that reaches the cap is physically out of the fit's range
-//! (at `S = 1.8` the cap is a density of `2.0 rho0`).
+//! **Compression limiter.** `p_H` is singular at `eta = 1/S` (the linear `Us-up` fit has no state
+//! there: `Us = up/eta` would need `up -> infinity`), and past its maximum the factor
+//! `(1 - Gamma0 eta/2)` would make `p` fall with density. So beyond the cap
+//! `eta_c = ETA_CAP_FRACTION / S` (density `rho_c = rho0/(1 - eta_c)`) the pressure is continued
+//! linearly in density with the slope the formula has at the cap,
+//!
+//! `p(rho, e) = p(rho_c, e) + K_c (rho - rho_c)`,  `K_c = max(dp/drho|_e (rho_c), C0^2)`
+//!
+//! (`dp/drho|_e` does not depend on `e`), so that `c^2 = K_c + Gamma0 rho0 p/rho^2 >= K_c`. Then
+//! for every `rho` and `e`: `p` is finite, continuous and strictly increasing in `rho`, and `c` is
+//! finite, continuous and at least `sqrt(K_c) >= C0` (below the cap `p` and `c` are those of the
+//! formula, increasing towards it). A state past the cap is out of the fit's range (at `S = 1.8`
+//! the cap is a density of `2.0 rho0`, at `S = 1.338` of `3.05 rho0`); the run continues with a
+//! stiff, finite material instead of an infinity or a collapse of the sound speed.
 
 use super::{cut_off, Eos};
 use crate::math::Real;
 
-/// Fraction of the singular compression `1/S` beyond which the Hugoniot is continued linearly.
+/// Fraction of the singular compression `1/S` beyond which the pressure is continued linearly in
+/// density (module doc).
 pub const ETA_CAP_FRACTION: Real = 0.9;
 
 /// Mie-Grueneisen equation of state.
@@ -31,20 +42,40 @@ pub struct MieGruneisen {
 }
 
 impl MieGruneisen {
-    /// Hugoniot pressure and its derivative `dp_H/deta`, with the linear continuation past the cap.
+    /// The capped compression `eta_c = ETA_CAP_FRACTION / S`.
     #[inline]
-    fn hugoniot(&self, eta: Real) -> (Real, Real) {
+    pub fn eta_cap(&self) -> Real {
+        ETA_CAP_FRACTION / self.s.max(1e-12)
+    }
+
+    /// Pressure and `dp/drho|_e` of the unlimited formula at `eta`.
+    #[inline]
+    fn formula(&self, rho: Real, e: Real) -> (Real, Real) {
+        let eta = 1.0 - self.rho0 / rho;
+        let g = self.gamma0;
         let k = self.rho0 * self.c0 * self.c0;
-        let f = |eta: Real| {
+        let (p, dp_deta) = if eta > 0.0 {
             let d = 1.0 - self.s * eta;
-            (k * eta / (d * d), k * (1.0 + self.s * eta) / (d * d * d))
-        };
-        let cap = ETA_CAP_FRACTION / self.s.max(1e-12);
-        if eta <= cap {
-            f(eta)
+            let ph = k * eta / (d * d);
+            let dph = k * (1.0 + self.s * eta) / (d * d * d);
+            (ph * (1.0 - 0.5 * g * eta) + g * self.rho0 * e, dph * (1.0 - 0.5 * g * eta) - 0.5 * g * ph)
         } else {
-            let (pc, dc) = f(cap);
-            (pc + dc * (eta - cap), dc)
+            (k * eta + g * self.rho0 * e, k)
+        };
+        // d eta / d rho = rho0 / rho^2.
+        (p, dp_deta * self.rho0 / (rho * rho))
+    }
+
+    /// Pressure (before the tensile cut-off) and `dp/drho|_e`, limited past the cap (module doc).
+    #[inline]
+    pub fn pressure_and_slope(&self, rho: Real, e: Real) -> (Real, Real) {
+        let rho_cap = self.rho0 / (1.0 - self.eta_cap());
+        if rho <= rho_cap {
+            self.formula(rho, e)
+        } else {
+            let (pc, kc) = self.formula(rho_cap, e);
+            let kc = kc.max(self.c0 * self.c0);
+            (pc + kc * (rho - rho_cap), kc)
         }
     }
 }
@@ -52,18 +83,9 @@ impl MieGruneisen {
 impl Eos for MieGruneisen {
     #[inline]
     fn eval(&self, rho: Real, e: Real) -> (Real, Real) {
-        let eta = 1.0 - self.rho0 / rho;
-        let g = self.gamma0;
-        let (p, dp_deta) = if eta > 0.0 {
-            let (ph, dph) = self.hugoniot(eta);
-            (ph * (1.0 - 0.5 * g * eta) + g * self.rho0 * e, dph * (1.0 - 0.5 * g * eta) - 0.5 * g * ph)
-        } else {
-            let k = self.rho0 * self.c0 * self.c0;
-            (k * eta + g * self.rho0 * e, k)
-        };
-        // d eta / d rho = rho0 / rho^2; dp/de = Gamma0 rho0.
-        let dp_drho = dp_deta * self.rho0 / (rho * rho);
-        let c2 = dp_drho + p / (rho * rho) * g * self.rho0;
+        let (p, dp_drho) = self.pressure_and_slope(rho, e);
+        // dp/de|_rho = Gamma0 rho0.
+        let c2 = dp_drho + p / (rho * rho) * self.gamma0 * self.rho0;
         let floor = 0.01 * self.c0;
         (cut_off(p, self.min_pressure), c2.max(floor * floor).sqrt())
     }
@@ -132,6 +154,64 @@ mod tests {
             assert!(p.is_finite() && c.is_finite() && c > 0.0);
             assert!(p > last, "not monotone at rho {rho}");
             last = p;
+        }
+    }
+
+    /// Approaching the limit `eta -> 1/S`, then at it and far beyond (up to `rho = 1000 rho0`,
+    /// `eta -> 1`): pressure strictly increasing and finite, sound speed finite and increasing up to
+    /// the cap and never below `C0` past it; continuous at the cap. For iron (`S = 1.8`) and
+    /// aluminium 2024 (`S = 1.338`), cold and hot.
+    #[test]
+    fn limiter_at_and_beyond_the_singular_compression() {
+        let al = MieGruneisen { rho0: 2785.0, c0: 5328.0, s: 1.338, gamma0: 2.0, min_pressure: None };
+        for m in [iron(), al] {
+            let eta_sing = 1.0 / m.s;
+            let cap = m.eta_cap();
+            let rho_of = |eta: Real| m.rho0 / (1.0 - eta);
+            for e in [0.0, 1e6, 1e8] {
+                // Up to the cap: the formula itself, p increasing, c increasing over the approach
+                // (the second half, for e up to 10 MJ/kg; a hotter state's c can dip on the way: its
+                // thermal term p/rho^2 falls).
+                let (mut lp, mut lc) = m.eval(m.rho0, e);
+                for k in 1..=200 {
+                    let eta = cap * k as Real / 200.0;
+                    let (p, c) = m.eval(rho_of(eta), e);
+                    assert!(p > lp, "S {}: p not increasing at eta {eta}: p {p}", m.s);
+                    assert!(c > lc || k <= 100 || e > 1e7, "S {}: c not increasing at eta {eta}: c {c}", m.s);
+                    (lp, lc) = (p, c);
+                }
+                // Continuity at the cap.
+                let (p_lo, c_lo) = m.eval(rho_of(cap) * (1.0 - 1e-12), e);
+                let (p_hi, c_hi) = m.eval(rho_of(cap) * (1.0 + 1e-12), e);
+                assert!((p_hi - p_lo).abs() < 1e-9 * p_lo && (c_hi - c_lo).abs() < 1e-6 * c_lo);
+                // Exactly at eta = 1/S, where the formula divides by zero.
+                let (p, c) = m.eval(rho_of(eta_sing), e);
+                assert!(p.is_finite() && c.is_finite() && p > lp && c >= m.c0, "at 1/S: p {p}, c {c}");
+                // Beyond, up to eta = 1 - 1e-3 (1000 rho0): increasing p, c finite and >= C0.
+                let mut lp = lp;
+                for k in 0..=400 {
+                    let rho = rho_of(cap) * (1000.0 * (1.0 - cap)).powf(k as Real / 400.0);
+                    let (p, c) = m.eval(rho, e);
+                    assert!(p.is_finite() && c.is_finite() && c >= m.c0, "S {}: rho {rho}: p {p}, c {c}", m.s);
+                    assert!(p > lp || k == 0, "S {}: pressure falls at rho/rho0 {}", m.s, rho / m.rho0);
+                    lp = p;
+                }
+            }
+        }
+    }
+
+    /// Past the cap the sound speed is still `c^2 = dp/drho|_e + p/rho^2 dp/de|_rho` of the limited
+    /// pressure.
+    #[test]
+    fn sound_speed_past_the_cap_matches_finite_difference() {
+        let m = iron();
+        for (rho, e) in [(2.2 * 7890.0, 1e5), (5.0 * 7890.0, 1e7)] {
+            let d = 1e-3;
+            let dp_drho = (m.eval(rho + d, e).0 - m.eval(rho - d, e).0) / (2.0 * d);
+            let dp_de = (m.eval(rho, e + 1.0).0 - m.eval(rho, e - 1.0).0) / 2.0;
+            let (p, c) = m.eval(rho, e);
+            let c2 = dp_drho + p / (rho * rho) * dp_de;
+            assert!((c * c - c2).abs() / c2 < 1e-5, "rho {rho}: {} vs {c2}", c * c);
         }
     }
 }

@@ -9,16 +9,25 @@
 //!
 //! The sound speed `c^2 = dp/drho|_e + p/rho^2 dp/de|_rho` is computed from the analytic
 //! derivatives of the same branch (interpolated in the same way in the mixed band), with a floor
-//! of `C_FLOOR_FRACTION sqrt(A/rho0)`. **Hot-expansion limiter:** the exponentials are evaluated
-//! on `z` clamped to `Z_MAX`, so a particle that expands to a vanishing density gets the finite
-//! limit `p -> a rho e` instead of an overflow, and `w` is kept at least 1 (no negative energy).
+//! of `C_FLOOR_FRACTION sqrt(A/rho0)` (the cold expanded branch can give `c^2 < 0`).
+//!
+//! **Hot-expansion limiter.** In the expanded branch `z = 1/eta - 1 = rho0/rho - 1` grows without
+//! bound as a vapour particle thins out, and the derivatives carry `dz/drho = -(z + 1)/rho`: at a
+//! vanishing density `exp(-alpha z^2) = 0` multiplies `(z + 1)/rho = inf`, a NaN, and the product
+//! underflows long before that. The exponentials and their derivatives are therefore evaluated
+//! on `z_l = min(z, Z_MAX)`, `Z_MAX = 1000` (`rho < rho0/1001`), where `exp(-alpha z_l^2)` is
+//! already 0 to double precision for any `alpha >= 1e-3`; the pressure is then exactly its physical
+//! limit, the ideal-gas-like `p -> a rho e` (finite, non-negative for `e >= 0`, falling with `rho`),
+//! with `c^2 -> a e (1 + a)`. `w = e/(e0 eta^2) + 1` is kept at least 1, so a slightly negative
+//! numerical energy cannot make `b/w` change sign or divide by zero. Unit test:
+//! `hot_expansion_limiter_is_finite_monotone_and_tends_to_a_rho_e`.
 
 use super::{cut_off, Eos};
 use crate::math::Real;
 
 /// The sound-speed floor as a fraction of `sqrt(A/rho0)`.
 pub const C_FLOOR_FRACTION: Real = 0.01;
-/// Largest `z = rho0/rho - 1` used in the exponentials of the expanded branch.
+/// Largest `z = rho0/rho - 1` used in the exponentials of the expanded branch (module doc).
 pub const Z_MAX: Real = 1.0e3;
 
 /// Tillotson equation of state.
@@ -225,6 +234,33 @@ mod tests {
         for rho in [1e-3, 1e-8, 1e-20] {
             let (p, c) = t.eval(rho, 50e6);
             assert!(p.is_finite() && c.is_finite() && c > 0.0, "rho {rho}: {p} {c}");
+        }
+    }
+
+    /// Hot expansion towards vanishing density (`e >= e_cv`, `rho` from `rho0` down to
+    /// `1e-12 rho0`, past the `Z_MAX` clamp at `rho0/1001`): pressure finite, non-negative and
+    /// falling with the density, tending to the limit `a rho e` exactly; sound speed finite and
+    /// positive; continuous across the clamp.
+    #[test]
+    fn hot_expansion_limiter_is_finite_monotone_and_tends_to_a_rho_e() {
+        let t = aluminium();
+        for e in [t.e_cv, 50e6, 1e9] {
+            let mut last = Real::INFINITY;
+            for k in 0..=600 {
+                let rho = t.rho0 * 10.0_f64.powf(-12.0 * k as Real / 600.0);
+                let (p, c) = t.eval(rho, e);
+                assert!(p.is_finite() && c.is_finite() && c > 0.0, "rho {rho}, e {e}: p {p}, c {c}");
+                assert!(p >= 0.0, "rho {rho}, e {e}: negative pressure {p} in the hot expanded branch");
+                assert!(p < last, "rho {rho}, e {e}: pressure {p} does not fall with density");
+                last = p;
+                if rho < 1e-2 * t.rho0 {
+                    let limit = t.a * rho * e;
+                    assert!((p - limit).abs() <= 1e-12 * limit, "rho {rho}: p {p} vs a rho e {limit}");
+                }
+            }
+            let rz = t.rho0 / (1.0 + Z_MAX);
+            let (lo, hi) = (t.eval(rz * (1.0 - 1e-9), e), t.eval(rz * (1.0 + 1e-9), e));
+            assert!((lo.0 - hi.0).abs() <= 1e-6 * hi.0 && (lo.1 - hi.1).abs() <= 1e-6 * hi.1);
         }
     }
 }
