@@ -336,3 +336,85 @@ fn bodies_touching_at_start_interact_stably() {
     assert!(dp < MOMENTUM_TOL, "momentum error {dp:e}");
     assert!(s.energy_drift().abs() < 0.02, "energy drift {:e}", s.energy_drift());
 }
+
+/// A constant time step far above the CFL limit (an iron block hit at 500 m/s, `dt = 2e-7 s`, about
+/// 4 times the CFL step of 5.4e-8 s) goes unstable within a few steps (step 5: total energy grows).
+const UNSTABLE: &str = r#"
+name = "unstable"
+end_time = 1e-5
+[sph]
+time_step = { scheme = "constant", dt = 2e-7 }
+smoothing = { scheme = "benz", factor = 1.5 }
+[[material]]
+name = "iron"
+eos = { type = "mie_gruneisen", rho0 = 7890.0, c0 = 3630.0, s = 1.8, gamma0 = 1.81 }
+strength = { type = "elastic_perfectly_plastic", shear_modulus = 80e9, yield_stress = 500e6 }
+[[body]]
+name = "block"
+material = "iron"
+shape = { type = "box", min = [-1.5e-3, -1.5e-3, -1.5e-3], max = [1.5e-3, 1.5e-3, 0.0] }
+spacing = 0.5e-3
+[[body]]
+name = "striker"
+material = "iron"
+shape = { type = "box", min = [-1e-3, -1e-3, 0.5e-3], max = [1e-3, 1e-3, 1.5e-3] }
+spacing = 0.5e-3
+velocity = [0.0, 0.0, -500.0]
+[output]
+every = 1e-6
+"#;
+
+/// A run the health check stops: exit code 1, stderr names step, time, particle, body and
+/// quantity; the final outputs (particles.csv, summary.json, the last snapshot) are the last good
+/// state, all finite, at the failing step minus one; the failed state is in particles_failed.csv.
+#[test]
+fn unstable_run_exits_1_and_writes_the_last_good_state() {
+    let dir = std::env::temp_dir().join(format!("sph-hard-unstable-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("unstable.toml");
+    std::fs::write(&f, UNSTABLE).unwrap();
+    let out = dir.join("out");
+    let st = std::process::Command::new(env!("CARGO_BIN_EXE_sph"))
+        .args(["run", f.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet", "--threads", "1"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&st.stderr);
+    println!("HARD unstable_run | stderr:\n{err}");
+    assert_eq!(st.status.code(), Some(1), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    // "simulation unstable at step N (t = T s): particle I of body `B`: QUANTITY = V (REASON)"
+    let after = |key: &str| err.split(key).nth(1).map(|r| r.split([' ', ')', ':']).next().unwrap_or("").to_string());
+    let failed_step: u64 = after("unstable at step ").expect("names the step").parse().expect("step number");
+    let particle: usize = after("): particle ").expect("names the particle").parse().expect("particle index");
+    assert!(err.contains("(t = ") && err.contains("of body `"), "time and body: {err}");
+    let quantity = err.split("`: ").nth(1).and_then(|r| r.split(" = ").next()).expect("names the quantity");
+    assert!(!quantity.is_empty());
+    assert!(failed_step >= 2, "failed at step {failed_step}: too early to test the last good state");
+    assert!(err.contains("last good state") && err.contains(&format!("step {}", failed_step - 1)), "{err}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "failed");
+    assert_eq!(summary["final_state"], "last_good");
+    assert_eq!(summary["steps"].as_u64(), Some(failed_step - 1));
+    assert_eq!(summary["failed_step"].as_u64(), Some(failed_step));
+    assert!((summary["end_time"].as_f64().unwrap() - (failed_step - 1) as f64 * 2e-7).abs() < 1e-15);
+    // The last good state: every value finite, density, h and sound speed positive.
+    let csv = std::fs::read_to_string(out.join("particles.csv")).unwrap();
+    let n = summary["particles"].as_u64().unwrap() as usize;
+    assert!(particle < n);
+    assert_eq!(csv.lines().count(), n + 1);
+    for line in csv.lines().skip(1) {
+        let cols: Vec<f64> = line.split(',').map(|c| c.parse::<f64>().unwrap()).collect();
+        assert!(cols.iter().all(|c| c.is_finite()), "non-finite value in the last good state: {line}");
+        assert!(cols[9] > 0.0 && cols[12] > 0.0 && cols[13] > 0.0, "rho, h, c must be positive: {line}");
+    }
+    // The last snapshot is the last good state too.
+    let snaps = sph_io::list_snapshots(&out).unwrap();
+    let last = sph_io::read_header(snaps.last().unwrap()).unwrap();
+    assert_eq!(last.step, failed_step - 1);
+    // The failed state is kept for diagnosis and shows the offending particle.
+    let failed = std::fs::read_to_string(out.join("particles_failed.csv")).unwrap();
+    assert_eq!(failed.lines().count(), n + 1);
+    assert_ne!(failed, csv);
+}

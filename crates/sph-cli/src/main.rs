@@ -44,6 +44,10 @@ enum Command {
         /// Continue the run in this directory from its last checkpoint.
         #[arg(long, value_name = "DIR", conflicts_with = "file")]
         resume: Option<PathBuf>,
+        /// Do not keep a copy of the last good state (saves about 170 bytes per particle); a run
+        /// the health check stops then writes the failed state as its final one.
+        #[arg(long)]
+        no_last_good: bool,
     },
     /// Validate a scenario without running it.
     Check {
@@ -62,8 +66,8 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
-        Command::Run { file, out, force, quiet, threads, checkpoint_every, resume } => {
-            run::run(run::RunOptions { file, out, force, quiet, threads, checkpoint_every, resume })
+        Command::Run { file, out, force, quiet, threads, checkpoint_every, resume, no_last_good } => {
+            run::run(run::RunOptions { file, out, force, quiet, threads, checkpoint_every, resume, no_last_good })
         }
         Command::Render(args) => render::render(args),
         Command::Check { file } => match load(&file) {

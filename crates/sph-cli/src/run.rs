@@ -4,6 +4,12 @@
 //! HDF5 snapshots with `snapshots.xdmf`, and `checkpoint.bin` (the last checkpoint, from which
 //! `sph run --resume DIR` continues). Every file is written under a temporary name and renamed
 //! when complete. Ctrl-C stops the run cleanly after writing a checkpoint and the outputs.
+//!
+//! When the health check stops a run (exit code 1), the final state written (`particles.csv`, the
+//! last snapshot, the summary's step, time and energies) is the **last good state**, the one at the
+//! start of the failed step (its step number is one less than the failure's); the failed state
+//! itself is written to `particles_failed.csv` for diagnosis. With `--no-last-good` (saves one copy
+//! of the particle columns) the failed state is the final one, as `particles.csv`.
 
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -22,6 +28,9 @@ use crate::load;
 /// Name of the checkpoint file in a run directory.
 pub const CHECKPOINT: &str = "checkpoint.bin";
 
+/// Name of the failed state of a run the health check stopped (same columns as `particles.csv`).
+pub const FAILED_STATE: &str = "particles_failed.csv";
+
 /// Options of `sph run`.
 pub struct RunOptions {
     /// Scenario file (absent when resuming).
@@ -38,6 +47,8 @@ pub struct RunOptions {
     pub checkpoint_every: Option<f64>,
     /// Run directory to resume.
     pub resume: Option<PathBuf>,
+    /// Do not keep a copy of the last good state.
+    pub no_last_good: bool,
 }
 
 /// How a run ended.
@@ -107,6 +118,8 @@ pub fn run(o: RunOptions) -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    let mut solver = solver;
+    solver.set_keep_last_good(!o.no_last_good);
     match execute(solver, &dir, resumed, &o) {
         Ok(Outcome::Completed) => ExitCode::SUCCESS,
         Ok(Outcome::Failed) => ExitCode::from(1),
@@ -216,7 +229,24 @@ fn execute(mut solver: Solver, dir: &Path, resumed: bool, o: &RunOptions) -> any
         Ok(()) => (Outcome::Completed, "completed", None),
         Err(e) => (Outcome::Failed, "failed", Some(e.to_string())),
     };
-    let summary = output::summary(&solver, wall, threads, status, err.as_deref());
+    // A failed run: keep the failed state for diagnosis, then go back to the last good one, which
+    // becomes the final state of every output below.
+    let restored = if matches!(outcome, Outcome::Failed) {
+        output::write_atomic(&dir.join(FAILED_STATE), output::particles_csv(&solver).as_bytes())
+            .with_context(|| format!("writing the failed state into {}", dir.display()))?;
+        solver.restore_last_good()
+    } else {
+        false
+    };
+    let mut summary = output::summary(&solver, wall, threads, status, err.as_deref());
+    if let (Outcome::Failed, Some(m)) = (&outcome, summary.as_object_mut()) {
+        m.insert("final_state".into(), serde_json::json!(if restored { "last_good" } else { "failed" }));
+        m.insert("failed_state_file".into(), serde_json::json!(FAILED_STATE));
+        if let Some((_, step, time)) = solver.failed_particles() {
+            m.insert("failed_step".into(), serde_json::json!(step));
+            m.insert("failed_time".into(), serde_json::json!(time));
+        }
+    }
     let snapped = match snap_err.take() {
         Some(e) => Err(e),
         None => snaps.finish(&solver).map(|_| ()),
@@ -239,11 +269,24 @@ fn execute(mut solver: Solver, dir: &Path, resumed: bool, o: &RunOptions) -> any
         }
         Outcome::Failed => {
             eprintln!("error: {}", err.unwrap_or_default());
-            eprintln!(
-                "the state at the failure is in {} (particles.csv, the last snapshot); the last good checkpoint is {}",
-                dir.display(),
-                dir.join(CHECKPOINT).display()
-            );
+            let last_snap = sph_io::list_snapshots(dir).ok().and_then(|v| v.last().cloned());
+            let ck = dir.join(CHECKPOINT);
+            let ck = if ck.exists() { format!("; the last checkpoint is {}", ck.display()) } else { String::new() };
+            let snap = last_snap.as_ref().and_then(|p| p.file_name()).map_or("-".into(), |n| n.to_string_lossy());
+            if restored {
+                eprintln!(
+                    "the last good state (step {}, t = {:.6e} s) is in {} (particles.csv and the last snapshot, {snap}); the failed state is in {}{ck}",
+                    solver.step,
+                    solver.time,
+                    dir.display(),
+                    dir.join(FAILED_STATE).display(),
+                );
+            } else {
+                eprintln!(
+                    "the state at the failure is in {} (particles.csv, {FAILED_STATE} and the last snapshot, {snap}; no last good state was kept){ck}",
+                    dir.display(),
+                );
+            }
         }
         Outcome::Completed => {
             if !o.quiet {

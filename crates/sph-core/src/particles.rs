@@ -71,6 +71,28 @@ impl Particles {
         self.len() - self.n_real
     }
 
+    /// Make `self` a copy of `other`, reusing `self`'s allocations (`Vec::clone_from`): once the
+    /// capacities suffice, no memory is allocated.
+    pub fn copy_from(&mut self, other: &Particles) {
+        self.n_real = other.n_real;
+        self.x.clone_from(&other.x);
+        self.v.clone_from(&other.v);
+        self.m.clone_from(&other.m);
+        self.rho.clone_from(&other.rho);
+        self.e.clone_from(&other.e);
+        self.h.clone_from(&other.h);
+        self.p.clone_from(&other.p);
+        self.c.clone_from(&other.c);
+        self.s.clone_from(&other.s);
+        self.eps_p.clone_from(&other.eps_p);
+        self.sigma_eff.clone_from(&other.sigma_eff);
+        self.failed.clone_from(&other.failed);
+        self.temperature.clone_from(&other.temperature);
+        self.body.clone_from(&other.body);
+        self.ghost_of.clone_from(&other.ghost_of);
+        self.body_ranges.clone_from(&other.body_ranges);
+    }
+
     /// Resize the ghost rows to `ghosts` (parent, wall) pairs; the states are filled later.
     pub fn set_ghosts(&mut self, ghosts: Vec<(u32, u16)>) {
         let n = self.n_real + ghosts.len();

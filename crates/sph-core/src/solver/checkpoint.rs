@@ -169,6 +169,7 @@ impl Solver {
             impact_frame: ck.impact_frame,
             timers: ck.timers,
             scenario,
+            last_good: Some(Box::default()),
         };
         s.lists_from_build_state();
         s
