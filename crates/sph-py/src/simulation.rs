@@ -452,6 +452,13 @@ impl Simulation {
     fn error(&self) -> Option<String> {
         self.failure.as_ref().map(|e| e.to_string())
     }
+    /// After a sph.SimulationError, go back to the last good state: the state at the start of
+    /// the failed step (`step_count == error.step - 1`), the one `sph run` writes as the final
+    /// state of a failed run. Returns False, changing nothing, when there is no failure or it was
+    /// already restored. The simulation still cannot be stepped again.
+    fn restore_last_good(&mut self) -> bool {
+        self.failure.is_some() && self.solver.restore_last_good()
+    }
     /// Number of real particles N.
     #[getter]
     fn n_particles(&self) -> usize {

@@ -115,6 +115,23 @@ def test_simulation_error() -> None:
     assert sim.step_count == e.step
 
 
+def test_last_good_state_after_a_simulation_error() -> None:
+    sim = sph.Simulation.from_toml(UNSTABLE)
+    assert not sim.restore_last_good()  # nothing failed yet
+    with pytest.raises(sph.SimulationError) as info:
+        sim.run()
+    e = info.value
+    assert e.step >= 1
+    assert sim.restore_last_good()
+    assert sim.step_count == e.step - 1 and sim.time < e.time
+    for field in (sim.positions, sim.velocities, sim.density, sim.internal_energy, sim.pressure):
+        assert np.all(np.isfinite(field))
+    assert np.all(sim.density > 0)
+    assert not sim.restore_last_good()  # only once
+    with pytest.raises(sph.SimulationError, match="failed earlier and cannot continue"):
+        sim.step()
+
+
 def test_bad_run_arguments() -> None:
     sim = sph.Simulation.from_toml(CUBE)
     with pytest.raises(ValueError, match="every"):

@@ -205,6 +205,14 @@ class Simulation:
     @property
     def error(self) -> Optional[str]:
         """Message of the error that stopped the run, or None."""
+    def restore_last_good(self) -> bool:
+        """After a :class:`sph.SimulationError`, go back to the last good state.
+
+        That is the state at the start of the failed step (``step_count ==
+        error.step - 1``), the one ``sph run`` writes as the final state of a
+        failed run. Returns False, changing nothing, when there is no failure
+        or it was already restored. The simulation still cannot be stepped.
+        """
     @property
     def n_particles(self) -> int:
         """Number of real particles, N."""

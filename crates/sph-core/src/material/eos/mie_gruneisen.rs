@@ -188,7 +188,6 @@ mod tests {
                 let (p, c) = m.eval(rho_of(eta_sing), e);
                 assert!(p.is_finite() && c.is_finite() && p > lp && c >= m.c0, "at 1/S: p {p}, c {c}");
                 // Beyond, up to eta = 1 - 1e-3 (1000 rho0): increasing p, c finite and >= C0.
-                let mut lp = lp;
                 for k in 0..=400 {
                     let rho = rho_of(cap) * (1000.0 * (1.0 - cap)).powf(k as Real / 400.0);
                     let (p, c) = m.eval(rho, e);
