@@ -11,7 +11,9 @@
 //! - the physics the case is about happened (its own assertions).
 //!
 //! `cargo test --release -p sph-cli --test hard_cases -- --nocapture` prints one `HARD` line per
-//! case with the figures; docs/verification.md ("Hard cases") lists them.
+//! case with the figures; docs/verification.md ("Hard cases") lists them. The file also checks
+//! that a hard case gives the same bits on 1 and 2 threads, and that a run the health check stops
+//! writes its last good state (`sph run`, exit code 1).
 
 use sph_core::material::{Eos, EosModel, StrengthModel};
 use sph_core::scenario::parse_scenario_file;
@@ -417,4 +419,28 @@ fn unstable_run_exits_1_and_writes_the_last_good_state() {
     let failed = std::fs::read_to_string(out.join("particles_failed.csv")).unwrap();
     assert_eq!(failed.lines().count(), n + 1);
     assert_ne!(failed, csv);
+}
+
+/// The vaporising impact (vapour, density limiter, neighbour rebuilds) gives the same bits on 1
+/// and 2 threads.
+#[test]
+fn hard_case_is_bit_identical_on_one_and_two_threads() {
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| {
+            let mut s = solver("scenarios/hard/vaporising_impact.toml");
+            s.run(|_| true).unwrap_or_else(|e| panic!("{e}"));
+            s
+        })
+    };
+    let (a, b) = (run(1), run(2));
+    assert_eq!(a.step, b.step);
+    let (pa, pb) = (&a.particles, &b.particles);
+    for i in 0..pa.n_real {
+        assert_eq!(pa.x[i], pb.x[i], "x of particle {i}");
+        assert_eq!(pa.v[i], pb.v[i], "v of particle {i}");
+        assert_eq!(pa.rho[i].to_bits(), pb.rho[i].to_bits(), "rho of particle {i}");
+        assert_eq!(pa.e[i].to_bits(), pb.e[i].to_bits(), "e of particle {i}");
+    }
+    assert_eq!(a.energy().total.to_bits(), b.energy().total.to_bits());
 }
