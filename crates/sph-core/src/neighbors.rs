@@ -58,6 +58,23 @@ fn radii(h: &[Real], support: Real, skin: Real) -> Vec<Real> {
 
 /// Build the neighbour rows of points `0..rows` among all `x` (ghost rows included as candidates).
 pub fn build(x: &[Vec3], h: &[Real], rows: usize, support: Real, skin: Real) -> NeighbourList {
+    build_with_hint(x, h, rows, support, skin, 0)
+}
+
+/// Rows queried at a time when all radii are equal: the rows of a block are copied into the CSR
+/// arrays before the next block is queried, so the lists are never held twice.
+const BLOCK_ROWS: usize = 1 << 14;
+
+/// [`build`], with the expected number of listed pairs (say, that of the previous lists) to size
+/// the index array once.
+pub fn build_with_hint(
+    x: &[Vec3],
+    h: &[Real],
+    rows: usize,
+    support: Real,
+    skin: Real,
+    pairs_hint: usize,
+) -> NeighbourList {
     let n = x.len();
     if n == 0 {
         return NeighbourList { offsets: vec![0; rows + 1], indices: Vec::new() };
@@ -66,25 +83,33 @@ pub fn build(x: &[Vec3], h: &[Real], rows: usize, support: Real, skin: Real) -> 
     let tree: ImmutableKdTree<Real, u32, 3, 32> = ImmutableKdTree::new_from_slice(&pts);
     let rad = radii(h, support, skin);
     let uniform = rad.iter().all(|r| *r == rad[0]);
-    // Own-radius rows for every point (ghost points too, so a ghost with a larger h finds its reals).
-    let own_rows = if uniform { rows } else { n };
-    let mut own: Vec<Vec<u32>> = (0..own_rows)
-        .into_par_iter()
-        .map(|i| {
-            let r = rad[i];
-            let mut row: Vec<u32> = tree
-                .within_unsorted::<SquaredEuclidean>(&pts[i], r * r)
-                .into_iter()
-                .filter(|nb| nb.item as usize != i && nb.distance < r * r)
-                .map(|nb| nb.item)
-                .collect();
-            row.sort_unstable();
-            row
-        })
-        .collect();
+    let query = |i: usize| {
+        let r = rad[i];
+        let mut row: Vec<u32> = tree
+            .within_unsorted::<SquaredEuclidean>(&pts[i], r * r)
+            .into_iter()
+            .filter(|nb| nb.item as usize != i && nb.distance < r * r)
+            .map(|nb| nb.item)
+            .collect();
+        row.sort_unstable();
+        row
+    };
     if uniform {
-        return NeighbourList::from_rows(own);
+        // The rows are symmetric already: append them block by block (same order, same result).
+        let mut offsets = Vec::with_capacity(rows + 1);
+        offsets.push(0);
+        let mut indices: Vec<u32> = Vec::with_capacity(pairs_hint + pairs_hint / 16);
+        for start in (0..rows).step_by(BLOCK_ROWS) {
+            let block: Vec<Vec<u32>> = (start..(start + BLOCK_ROWS).min(rows)).into_par_iter().map(query).collect();
+            for row in block {
+                indices.extend_from_slice(&row);
+                offsets.push(indices.len());
+            }
+        }
+        return NeighbourList { offsets, indices };
     }
+    // Own-radius rows for every point (ghost points too, so a ghost with a larger h finds its reals).
+    let mut own: Vec<Vec<u32>> = (0..n).into_par_iter().map(query).collect();
     // Symmetrise: add i to row j whenever j is in row i (a counting pass, then a merge per row).
     let mut count = vec![0usize; rows + 1];
     for row in &own {

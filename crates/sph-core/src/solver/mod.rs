@@ -645,6 +645,10 @@ impl Solver {
     /// rebuild (`x_build`, `h_build`, and the ghost rows chosen then), so that a restart rebuilds
     /// exactly the lists of the uninterrupted run.
     fn lists_from_build_state(&mut self) {
+        // Free the old lists first: holding them through the build of the new ones was the
+        // memory peak of a run (about 350 bytes per particle at h = 1.2 spacing).
+        let hint = self.nl.pairs();
+        self.nl = NeighbourList::default();
         let p = &self.particles;
         let mut x = self.x_build.clone();
         let mut h = self.h_build.clone();
@@ -654,7 +658,7 @@ impl Solver {
             x.push(xi - wall.wall.normal * (2.0 * wall.distance(&xi)));
             h.push(self.h_build[parent as usize]);
         }
-        self.nl = neighbors::build(&x, &h, p.n_real, self.list_support(), self.skin);
+        self.nl = neighbors::build_with_hint(&x, &h, p.n_real, self.list_support(), self.skin, hint);
     }
 
     /// Whether a pair that can now interact may be missing from the lists. A pair missing at the
