@@ -118,6 +118,26 @@ pub struct Solver {
     impact_frame: Option<ImpactFrame>,
     /// Time spent per stage.
     pub timers: StageTimers,
+    /// The state at the start of the step being taken, for [`Solver::restore_last_good`]
+    /// (`None` when switched off with [`Solver::set_keep_last_good`]).
+    last_good: Option<Box<LastGood>>,
+}
+
+/// The last state that passed the health check: the particle columns (preallocated, copied in
+/// place at the start of every step, so no allocation per step) and the scalars a run summary
+/// reports. Rates, neighbour lists and walls are not kept: a restored state is for output, not
+/// for stepping on.
+#[derive(Debug, Default)]
+struct LastGood {
+    particles: Particles,
+    time: Real,
+    step: u64,
+    dt: Real,
+    dt_particle: Option<usize>,
+    accounts: Accounts,
+    repulsive_potential: Real,
+    /// True once a state has been copied in.
+    valid: bool,
 }
 
 impl Solver {
@@ -224,6 +244,7 @@ impl Solver {
             initial_taylor,
             impact_frame,
             timers: StageTimers::default(),
+            last_good: Some(Box::default()),
             scenario,
         };
         if s.plan.strength {
@@ -270,6 +291,61 @@ impl Solver {
     pub fn energy_drift(&self) -> Real {
         let first = self.history.first().map_or(0.0, |r| r.total);
         relative_drift(first, self.energy().total)
+    }
+
+    /// Keep (the default) or drop the copy of the last good state. Keeping it costs one more set
+    /// of particle columns (about 170 bytes per particle with strength, 100 without) and one copy
+    /// of them per step; without it a failed run can only report the failed state.
+    pub fn set_keep_last_good(&mut self, keep: bool) {
+        match (keep, self.last_good.is_some()) {
+            (true, false) => self.last_good = Some(Box::default()),
+            (false, true) => self.last_good = None,
+            _ => {}
+        }
+    }
+
+    /// Step number of the kept last good state (the start of the step last taken), if any.
+    pub fn last_good_step(&self) -> Option<u64> {
+        self.last_good.as_ref().filter(|l| l.valid).map(|l| l.step)
+    }
+
+    /// After a failed [`Solver::step`], go back to the state at the start of that step (the last
+    /// one that passed the health check): the particles, time, step count, time step and energy
+    /// accounts; the failed particle state is kept and readable with
+    /// [`Solver::failed_particles`]. Returns `false` (and changes nothing) when no state was kept.
+    /// Only the state is restored, not the rates or neighbour lists: the result is for writing
+    /// out, and stepping on from it is not meaningful.
+    pub fn restore_last_good(&mut self) -> bool {
+        let Some(lg) = self.last_good.as_mut().filter(|l| l.valid) else { return false };
+        std::mem::swap(&mut self.particles, &mut lg.particles);
+        std::mem::swap(&mut self.time, &mut lg.time);
+        std::mem::swap(&mut self.step, &mut lg.step);
+        std::mem::swap(&mut self.dt, &mut lg.dt);
+        std::mem::swap(&mut self.dt_particle, &mut lg.dt_particle);
+        std::mem::swap(&mut self.accounts, &mut lg.accounts);
+        std::mem::swap(&mut self.repulsive_potential, &mut lg.repulsive_potential);
+        lg.valid = false;
+        true
+    }
+
+    /// The failed state's particles and step after [`Solver::restore_last_good`].
+    pub fn failed_particles(&self) -> Option<(&Particles, u64, Real)> {
+        self.last_good.as_ref().filter(|l| !l.valid && !l.particles.is_empty()).map(|l| (&l.particles, l.step, l.time))
+    }
+
+    /// Copy the current state into the last-good buffers (in place: no allocation once their
+    /// capacity is reached).
+    fn save_last_good(&mut self) {
+        if let Some(lg) = self.last_good.as_mut() {
+            lg.particles.copy_from(&self.particles);
+            lg.time = self.time;
+            lg.step = self.step;
+            lg.dt = self.dt;
+            lg.dt_particle = self.dt_particle;
+            lg.accounts = self.accounts;
+            lg.repulsive_potential = self.repulsive_potential;
+            lg.valid = true;
+        }
     }
 
     /// Linear momentum of the real particles (kg m/s).
@@ -342,7 +418,8 @@ impl Solver {
         }
     }
 
-    /// Advance one step. On error the state is that of the failed step.
+    /// Advance one step. On error the state is that of the failed step; the state before it can be
+    /// restored with [`Solver::restore_last_good`].
     pub fn step(&mut self) -> Result<(), SimError> {
         let started = Instant::now();
         let evaluate_before =
@@ -355,6 +432,7 @@ impl Solver {
     }
 
     fn advance(&mut self) -> Result<(), SimError> {
+        self.save_last_good();
         let (mut dt, who) = self.choose_dt();
         self.dt_particle = who;
         if self.step == 0 {
@@ -567,6 +645,10 @@ impl Solver {
     /// rebuild (`x_build`, `h_build`, and the ghost rows chosen then), so that a restart rebuilds
     /// exactly the lists of the uninterrupted run.
     fn lists_from_build_state(&mut self) {
+        // Free the old lists first: holding them through the build of the new ones was the
+        // memory peak of a run (about 350 bytes per particle at h = 1.2 spacing).
+        let hint = self.nl.pairs();
+        self.nl = NeighbourList::default();
         let p = &self.particles;
         let mut x = self.x_build.clone();
         let mut h = self.h_build.clone();
@@ -576,7 +658,7 @@ impl Solver {
             x.push(xi - wall.wall.normal * (2.0 * wall.distance(&xi)));
             h.push(self.h_build[parent as usize]);
         }
-        self.nl = neighbors::build(&x, &h, p.n_real, self.list_support(), self.skin);
+        self.nl = neighbors::build_with_hint(&x, &h, p.n_real, self.list_support(), self.skin, hint);
     }
 
     /// Whether a pair that can now interact may be missing from the lists. A pair missing at the
@@ -873,8 +955,11 @@ impl Solver {
             if !p.e[i].is_finite() {
                 return Err(fail(i, "internal_energy", p.e[i], "not finite"));
             }
-            if !(p.p[i].is_finite() && p.c[i].is_finite() && p.c[i] > 0.0) {
-                return Err(fail(i, "pressure/sound_speed", p.p[i], "not finite or non-positive sound speed"));
+            if !p.p[i].is_finite() {
+                return Err(fail(i, "pressure", p.p[i], "not finite"));
+            }
+            if !(p.c[i].is_finite() && p.c[i] > 0.0) {
+                return Err(fail(i, "sound_speed", p.c[i], "must be finite and positive"));
             }
             if !(p.h[i].is_finite() && p.h[i] > 0.0) {
                 return Err(fail(i, "smoothing_length", p.h[i], "must be finite and positive"));
@@ -985,4 +1070,64 @@ fn run_pass<K: Kernel>(
         false true true true, false true true false, false true false true, false true false false,
         false false true true, false false true false, false false false true, false false false false
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::parse_scenario;
+
+    const CUBE: &str = r#"
+name = "cube"
+end_time = 1e-6
+[[material]]
+name = "al"
+eos = { type = "mie_gruneisen", rho0 = 2790.0, c0 = 5350.0, s = 1.34, gamma0 = 2.0 }
+[[body]]
+name = "cube"
+material = "al"
+shape = { type = "box", min = [0.0, 0.0, 0.0], max = [2e-3, 2e-3, 2e-3] }
+spacing = 0.5e-3
+velocity = [10.0, 0.0, 0.0]
+"#;
+
+    /// The health check names the quantity that is wrong and reports its own value.
+    #[test]
+    fn health_check_names_pressure_and_sound_speed_separately() {
+        let mut s = Solver::new(parse_scenario(CUBE, "cube.toml").unwrap());
+        assert!(s.health_check().is_ok());
+        s.particles.c[3] = -2.0;
+        let e = s.health_check().unwrap_err();
+        assert_eq!((e.particle, e.quantity.as_str(), e.value, e.body.as_str()), (3, "sound_speed", -2.0, "cube"));
+        s.particles.c[3] = 1.0;
+        s.particles.p[5] = Real::NAN;
+        let e = s.health_check().unwrap_err();
+        assert_eq!((e.particle, e.quantity.as_str()), (5, "pressure"));
+    }
+
+    /// After a failed step the last good state is the one at the start of that step, with no
+    /// allocation of new buffers; restoring swaps it in and keeps the failed state readable.
+    #[test]
+    fn restore_last_good_gives_back_the_previous_step() {
+        let mut s = Solver::new(parse_scenario(CUBE, "cube.toml").unwrap());
+        s.step().unwrap();
+        s.step().unwrap();
+        let (x1, t1) = (s.particles.x.clone(), s.time);
+        let cap = s.last_good.as_ref().unwrap().particles.x.capacity();
+        s.step().unwrap();
+        assert_eq!(s.last_good.as_ref().unwrap().particles.x.capacity(), cap, "the buffers were reallocated");
+        assert_eq!(s.last_good_step(), Some(2));
+        let failed_x = s.particles.x.clone();
+        assert!(s.restore_last_good());
+        assert_eq!((s.step, s.time), (2, t1));
+        assert_eq!(s.particles.x, x1);
+        let (fp, fstep, _) = s.failed_particles().unwrap();
+        assert_eq!((fp.x.clone(), fstep), (failed_x, 3));
+        assert!(!s.restore_last_good(), "only once");
+        let mut off = Solver::new(parse_scenario(CUBE, "cube.toml").unwrap());
+        off.set_keep_last_good(false);
+        off.step().unwrap();
+        assert_eq!(off.last_good_step(), None);
+        assert!(!off.restore_last_good());
+    }
 }
