@@ -23,3 +23,4 @@ for n in "${names[@]}"; do
   cp out/studies/"$n"/*.png "docs/studies/$n/" 2>/dev/null || true
   echo "docs/studies/$n/ updated"
 done
+python3 scripts/accuracy_cost_tables.py

@@ -97,7 +97,12 @@ pub fn label(col: &str) -> String {
         "debris_width_mm" => "w (mm)",
         "debris_ratio" => "l/w",
         "reflected_fraction" => "reflected",
-        other => return other.replace('_', " "),
+        other => {
+            if let Some(stage) = other.strip_suffix("_seconds_per_step") {
+                return format!("{} s/step", stage.replace('_', " "));
+            }
+            return other.replace('_', " ");
+        }
     }
     .to_string()
 }
