@@ -48,6 +48,9 @@ pub struct SphFile {
     /// Density approach (default `continuity`).
     #[serde(default)]
     pub density: DensityKind,
+    /// Form of the pair terms (default `standard`).
+    #[serde(default)]
+    pub form: FormKind,
     /// Smoothing length scheme.
     #[serde(default)]
     pub smoothing: Option<SmoothingFile>,
@@ -80,6 +83,19 @@ pub enum DensityKind {
     Continuity,
     /// `rho_i = sum m_j W_ij / sum (m_j/rho_j) W_ij`.
     Summation,
+}
+
+/// Form of the pair terms of the conservation equations (`[sph] form`).
+#[derive(Clone, Copy, Debug, Deserialize, Default, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FormKind {
+    /// Libersky et al. (1993), the paper's Eqs. 1-2: `sigma_i/rho_i^2 + sigma_j/rho_j^2`,
+    /// `drho_i/dt = sum m_j v_ij . grad W`.
+    #[default]
+    Standard,
+    /// Colagrossi & Landrini (2003), for density jumps: `(sigma_i + sigma_j)/(rho_i rho_j)`,
+    /// `drho_i/dt = rho_i sum (m_j/rho_j) v_ij . grad W` (see `solver::pass`).
+    ColagrossiLandrini,
 }
 
 /// `[sph.smoothing]`.
@@ -395,6 +411,10 @@ pub struct WallFile {
     /// Libersky mirror ghost particles (default true).
     #[serde(default)]
     pub ghosts: Option<bool>,
+    /// The ghosts as a unilateral contact that can push but not pull (default false: the mirror
+    /// is a symmetry plane, which also carries tension).
+    #[serde(default)]
+    pub unilateral: Option<bool>,
     /// Monaghan repulsive virtual particles; absent = none.
     #[serde(default)]
     pub repulsive: Option<RepulsiveFile>,

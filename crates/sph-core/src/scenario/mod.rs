@@ -9,7 +9,7 @@ pub mod geometry;
 pub mod locate;
 mod resolve;
 
-pub use file::{DensityKind, SmoothingScheme};
+pub use file::{DensityKind, FormKind, SmoothingScheme};
 pub use geometry::Shape;
 pub use resolve::{parse_scenario, parse_scenario_file, parse_scenario_without_bodies};
 
@@ -174,6 +174,9 @@ pub struct Wall {
     pub normal: Vec3,
     /// Libersky mirror ghosts.
     pub ghosts: bool,
+    /// Ghosts as a unilateral contact (push only, `solver::pass`); `false`: a symmetry plane.
+    #[serde(default)]
+    pub unilateral: bool,
     /// Monaghan repulsive particles.
     pub repulsive: Option<Repulsive>,
 }
@@ -200,6 +203,8 @@ pub struct Scenario {
     pub kernel: KernelKind,
     /// Density approach.
     pub density: DensityKind,
+    /// Form of the pair terms.
+    pub form: FormKind,
     /// Smoothing-length control.
     pub smoothing: Smoothing,
     /// Artificial viscosity; `None` when absent or both coefficients are zero.

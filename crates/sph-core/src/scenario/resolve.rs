@@ -357,7 +357,12 @@ impl Ctx<'_> {
                     )));
                 }
             }
-            walls.push(Wall { point, normal, ghosts, repulsive });
+            let unilateral = w.unilateral.unwrap_or(false);
+            if unilateral && !ghosts {
+                return Err(self
+                    .err(&p.key("unilateral"), "unilateral = true needs ghosts = true (it is a rule for the ghosts)"));
+            }
+            walls.push(Wall { point, normal, ghosts, unilateral, repulsive });
         }
 
         let energy_every = match raw.output.energy_every {
@@ -404,6 +409,7 @@ impl Ctx<'_> {
             end_time,
             kernel: raw.sph.kernel,
             density: raw.sph.density,
+            form: raw.sph.form,
             smoothing,
             viscosity,
             time_step,

@@ -26,7 +26,7 @@ use crate::math::{jaumann_rate, Real, Sym3, Vec3};
 use crate::neighbors::{self, NeighbourList};
 use crate::particles::Particles;
 use crate::plan::Plan;
-use crate::scenario::{DensityKind, Scenario, SmoothingScheme, TimeStep};
+use crate::scenario::{DensityKind, FormKind, Scenario, SmoothingScheme, TimeStep};
 use pass::{force_pass, number_density, summation_density, PassInput, PassOut};
 use rayon::prelude::*;
 use std::time::Instant;
@@ -726,6 +726,19 @@ impl Solver {
         };
         let visc =
             self.scenario.viscosity.unwrap_or(crate::scenario::Viscosity { alpha: 0.0, beta: 0.0, balsara: false });
+        // Unilateral walls pass their normal; a zero normal never releases a pair (symmetry plane).
+        let ghost_normal: Vec<Vec3> = p
+            .ghost_of
+            .iter()
+            .map(|&(_, w)| {
+                let wall = &self.walls[w as usize].wall;
+                if wall.unilateral {
+                    wall.normal
+                } else {
+                    Vec3::zeros()
+                }
+            })
+            .collect();
         let inp = PassInput {
             x: &p.x,
             v: &p.v,
@@ -739,11 +752,18 @@ impl Solver {
             e: &p.e,
             q: &q,
             balsara: &balsara,
+            ghost_normal: &ghost_normal,
             n_real: p.n_real,
             alpha: visc.alpha,
             beta: visc.beta,
         };
-        let flags = (self.plan.strength, self.plan.viscosity, self.plan.heat, self.plan.balsara);
+        let flags = (
+            self.plan.strength,
+            self.plan.viscosity,
+            self.plan.heat,
+            self.plan.balsara,
+            self.scenario.form == FormKind::ColagrossiLandrini,
+        );
         match self.scenario.kernel {
             KernelKind::CubicSpline => run_pass::<CubicSpline>(flags, &inp, &self.nl, &mut self.pass_out),
             KernelKind::WendlandC2 => run_pass::<WendlandC2>(flags, &inp, &self.nl, &mut self.pass_out),
@@ -927,24 +947,29 @@ fn skin_length(sc: &Scenario, h0: &[Real]) -> Real {
     sc.skin_fraction * sc.kernel.support() * h_min
 }
 
-/// Pick the monomorphised pass for the plan's flags `(strength, viscosity, heat, balsara)`.
+/// Pick the monomorphised pass for the flags `(strength, viscosity, heat, balsara,
+/// colagrossi_landrini)`.
 fn run_pass<K: Kernel>(
-    flags: (bool, bool, bool, bool),
+    flags: (bool, bool, bool, bool, bool),
     inp: &PassInput<'_>,
     nl: &NeighbourList,
     out: &mut Vec<PassOut>,
 ) {
     macro_rules! pick {
-        ($($s:literal $v:literal $h:literal $b:literal),*) => {
+        ($($s:literal $v:literal $h:literal $b:literal $c:literal),*) => {
             match flags {
-                $(($s, $v, $h, $b) => force_pass::<K, $s, $v, $h, { $s || $b }, $b>(inp, nl, out),)*
+                $(($s, $v, $h, $b, $c) => force_pass::<K, $s, $v, $h, { $s || $b }, $b, $c>(inp, nl, out),)*
             }
         };
     }
     pick!(
-        true true true true, true true true false, true true false true, true true false false,
-        true false true true, true false true false, true false false true, true false false false,
-        false true true true, false true true false, false true false true, false true false false,
-        false false true true, false false true false, false false false true, false false false false
+        true true true true false, true true true false false, true true false true false, true true false false false,
+        true false true true false, true false true false false, true false false true false, true false false false false,
+        false true true true false, false true true false false, false true false true false, false true false false false,
+        false false true true false, false false true false false, false false false true false, false false false false false,
+        true true true true true, true true true false true, true true false true true, true true false false true,
+        true false true true true, true false true false true, true false false true true, true false false false true,
+        false true true true true, false true true false true, false true false true true, false true false false true,
+        false false true true true, false false true false true, false false false true true, false false false false true
     )
 }

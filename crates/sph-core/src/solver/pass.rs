@@ -15,6 +15,40 @@
 //!   weights, the form that pairs exactly with the momentum term so that the total energy is
 //!   conserved also where materials of different density meet (with `m_j/rho_j` weights it is
 //!   not);
+//! - mirror-ghost pairs of a wall with `unilateral = true` (`j` the ghost of a real `k`, unit
+//!   normal `n` pointing into the material) are a **unilateral contact**: the pair is left out of every sum above when it
+//!   is in tension across the wall *and* pulls `i` towards it,
+//!   `n . (sigma_i/rho_i^2 + sigma_j/rho_j^2) . n > 0` and
+//!   `n . m_j (sigma_i/rho_i^2 + sigma_j/rho_j^2 - Pi_ij I) grad_i W_ij < 0`
+//!   (`sigma = -p I` without strength; the Colagrossi-Landrini weights below with that form).
+//!   The ghost's normal stress `n . R sigma_k R . n` is its parent's, so the decision is the same
+//!   for `(i, ghost of k)` and `(k, ghost of i)`. A mirror image alone is a symmetry plane: it
+//!   carries tension as well as compression and holds a body that rebounds (the foot of an
+//!   elastic column stays glued to the wall while the release wave arrives,
+//!   docs/verification.md). A rigid wall can only push: Signorini's contact condition, normal
+//!   traction `t_n = -n . sigma . n >= 0`, the gap opening where it would be negative (e.g.
+//!   Wriggers, *Computational Contact Mechanics*, 2nd ed. 2006, section 4.1). A released pair
+//!   leaves `i` a free surface there; a pair that is compressed normally, or pushed (the
+//!   viscosity of an approaching pair), stays. For fluids at positive pressure (the gas and the
+//!   shock cases) no pair is ever released. The wall's energy account is the power of exactly
+//!   the pairs that act. Without `unilateral` the wall is the paper's mirror (a symmetry plane):
+//!   the right choice for the lateral planes of a plane-strain slab, and the Taylor-bar boundary
+//!   the validation figures were measured with.
+//! - **`form = "colagrossi_landrini"`** (Colagrossi & Landrini 2003, J. Comput. Phys. 191, 448,
+//!   eqs. 10-11; the form for interfaces with a density jump): the pair factors
+//!   `sigma_i/rho_i^2 + sigma_j/rho_j^2` become `(sigma_i + sigma_j)/(rho_i rho_j)`,
+//!   `dv_i/dt = sum_j m_j ((sigma_i + sigma_j)/(rho_i rho_j) - Pi_ij I) grad_i W_ij`, the
+//!   continuity equation `drho_i/dt = rho_i sum_j (m_j/rho_j) v_ij . grad_i W_ij`, and the energy
+//!   equation `de_i/dt = sum_j (m_j/(rho_i rho_j)) (p_i v_ij - S_i v_ij) . grad_i W_ij
+//!   + 1/2 sum_j m_j Pi_ij v_ij . grad_i W_ij`, i.e. `(1/rho_i) sigma_i : L_i` with the velocity
+//!   gradient of `m_j/rho_j` weights. Momentum and total energy are conserved pair by pair as in
+//!   the standard form (swap `i, j`). In a uniform pressure the standard form leaves
+//!   `-p sum_j m_j (1/rho_i^2 + 1/rho_j^2) grad_i W_ij`, which is not zero where the density
+//!   jumps (it blows the light side of a contact apart); this form leaves
+//!   `-(2p/rho_i) sum_j (m_j/rho_j) grad_i W_ij`, the gradient of the kernel sum of unity, zero to
+//!   the order of the interpolation whatever the densities. In compact notation, with
+//!   `w_ij = rho_i/rho_j`: `sigma_i/(rho_i rho_j) = (sigma_i/rho_i^2) w_ij` and
+//!   `sigma_j/(rho_i rho_j) = (sigma_j/rho_j^2)/w_ij`, which is how the pass evaluates it.
 //! - velocity gradient (strength only): `L_i = sum_j (m_j/rho_j) (v_j - v_i) (x) grad_i W_ij`;
 //! - Monaghan-Gingold viscosity (Monaghan & Gingold 1983), approaching pairs only:
 //!   `phi = h_ij v_ij . x_ij / (r^2 + 0.01 h_ij^2)`, `Pi = (-alpha c_ij phi + beta phi^2)/rho_ij`;
@@ -56,6 +90,9 @@ pub struct PassInput<'a> {
     pub q: &'a [Real],
     /// Balsara (1995) shear-limiter factor `f_i` (Balsara only, else empty).
     pub balsara: &'a [Real],
+    /// Wall normal (into the material) of every ghost row `n_real + k`, by `k`, for unilateral
+    /// walls; zero for a symmetry-plane wall (its pairs are never released).
+    pub ghost_normal: &'a [Vec3],
     /// Number of real rows; `j >= n_real` is a ghost.
     pub n_real: usize,
     /// Viscosity coefficients `(alpha, beta)`.
@@ -97,6 +134,7 @@ pub fn force_pass<
     const HEAT: bool,
     const GRADV: bool,
     const BALSARA: bool,
+    const CL: bool,
 >(
     inp: &PassInput<'_>,
     nl: &NeighbourList,
@@ -104,7 +142,7 @@ pub fn force_pass<
 ) {
     (0..inp.n_real)
         .into_par_iter()
-        .map(|i| pair_sum::<K, STRENGTH, VISC, HEAT, GRADV, BALSARA>(inp, nl, i))
+        .map(|i| pair_sum::<K, STRENGTH, VISC, HEAT, GRADV, BALSARA, CL>(inp, nl, i))
         .collect_into_vec(out);
 }
 
@@ -116,6 +154,7 @@ fn pair_sum<
     const HEAT: bool,
     const GRADV: bool,
     const BALSARA: bool,
+    const CL: bool,
 >(
     inp: &PassInput<'_>,
     nl: &NeighbourList,
@@ -159,15 +198,33 @@ fn pair_sum<
                 }
             }
         }
+        // Colagrossi-Landrini weights: sigma_i/(rho_i rho_j) = (sigma_i/rho_i^2) w_i and
+        // sigma_j/(rho_i rho_j) = (sigma_j/rho_j^2) w_j, w_i = rho_i/rho_j = 1/w_j; standard: 1.
+        let (wi, wj) = if CL { (rhoi / rhoj, rhoj / rhoi) } else { (1.0, 1.0) };
         let da = if STRENGTH {
-            (sri + inp.sigma_rho2[j]).mul_vec(&gw) * mj - gw * (mj * pi_ij)
+            (sri * wi + inp.sigma_rho2[j] * wj).mul_vec(&gw) * mj - gw * (mj * pi_ij)
         } else {
-            gw * (-mj * (pri + inp.p_rho2[j] + pi_ij))
+            gw * (-mj * (pri * wi + inp.p_rho2[j] * wj + pi_ij))
         };
-        let de_pair = 0.5 * mj * (pri + inp.p_rho2[j] + pi_ij) * vdotg;
+        if j >= inp.n_real {
+            // Unilateral contact: a rigid wall can push but not pull. A ghost pair whose
+            // wall-normal stress is tensile and whose force on `i` points into the wall is let go
+            // of: it takes no part in any sum (see the module docs).
+            let n = inp.ghost_normal[j - inp.n_real];
+            let normal_stress = if STRENGTH {
+                n.dot(&(sri * wi + inp.sigma_rho2[j] * wj).mul_vec(&n))
+            } else {
+                -(pri * wi + inp.p_rho2[j] * wj)
+            };
+            if normal_stress > 0.0 && da.dot(&n) < 0.0 {
+                continue;
+            }
+        }
+        let de_pair =
+            if CL { mj * (pri * wi + 0.5 * pi_ij) * vdotg } else { 0.5 * mj * (pri + inp.p_rho2[j] + pi_ij) * vdotg };
         let mut de_wall = de_pair;
         o.a += da;
-        o.drho += mj * vdotg;
+        o.drho += mj * wi * vdotg;
         o.de_visc += 0.5 * mj * pi_ij * vdotg;
         if GRADV {
             let w = mj / rhoj;
@@ -176,7 +233,8 @@ fn pair_sum<
         if STRENGTH {
             // Deviatoric power in the form that pairs exactly with the momentum term:
             // sum_j m_j (S_i/rho_i^2) : (v_j - v_i) (x) grad_i W_ij.
-            let dev = -mj * dv.dot(&si.mul_vec(&gw)) / (rhoi * rhoi);
+            // Colagrossi-Landrini: m_j/(rho_i rho_j) weights, i.e. w_ij times the standard ones.
+            let dev = -mj * wi * dv.dot(&si.mul_vec(&gw)) / (rhoi * rhoi);
             o.de_dev += dev;
             de_wall += dev;
         }
