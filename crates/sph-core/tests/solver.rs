@@ -61,6 +61,7 @@ fn one_and_two_threads_give_identical_bits() {
         common::bar_on_wall(""),
         common::bar_on_wall("density = \"summation\"\nsmoothing = { scheme = \"monaghan_lattanzio\", factor = 1.2 }\nheat = { g1 = 0.1, g2 = 1.0 }"),
         common::collision("smoothing = { scheme = \"benz\", factor = 1.5 }\nviscosity = { alpha = 1.0, beta = 1.0, balsara = true }"),
+        common::collision("form = \"colagrossi_landrini\""),
     ] {
         let a = run_on_threads(&text, 1);
         let b = run_on_threads(&text, 2);
@@ -172,4 +173,126 @@ fn summation_density_follows_a_uniform_compression() {
     let (cont, sum) = (densities[0], densities[1]);
     assert!(cont > 2790.0 * 1.005, "continuity density {cont}");
     assert!(((sum - 2790.0) / (cont - 2790.0) - 1.0).abs() < 0.1, "summation {sum} vs continuity {cont}");
+}
+
+/// An elastic aluminium cube that starts on a ghost wall and moves away from it at 10 m/s.
+fn cube_leaving_the_wall(unilateral: bool) -> String {
+    format!(
+        r#"
+name = "cube_leaving"
+end_time = 0.6e-6
+[sph]
+smoothing = {{ scheme = "constant", factor = 1.5 }}
+viscosity = {{ alpha = 0.0, beta = 0.0 }}
+[[material]]
+name = "al"
+eos = {{ type = "mie_gruneisen", rho0 = 2785.0, c0 = 5328.0, s = 1.338, gamma0 = 2.0 }}
+strength = {{ type = "elastic_perfectly_plastic", shear_modulus = 28.6e9, yield_stress = 100e9 }}
+[[body]]
+name = "cube"
+material = "al"
+shape = {{ type = "box", min = [-1.5e-3, -1.5e-3, 0.0], max = [1.5e-3, 1.5e-3, 3.0e-3] }}
+spacing = 0.5e-3
+velocity = [0.0, 0.0, 10.0]
+[[wall]]
+type = "rigid_plane"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+unilateral = {unilateral}
+"#
+    )
+}
+
+/// A rigid wall cannot pull: a body leaving a `unilateral` wall keeps its momentum (the ghost
+/// pairs go into tension at once and are released; measured +0.19 %), while a plain mirror (a
+/// symmetry plane) holds it back (measured: 86 % of the momentum gone in 18 steps).
+/// Bit-identical on 1 and 2 threads.
+#[test]
+fn a_unilateral_wall_does_not_hold_a_body_that_leaves() {
+    let p0 = {
+        let s = solver(&cube_leaving_the_wall(true));
+        s.momentum().z
+    };
+    let free = run_on_threads(&cube_leaving_the_wall(true), 1);
+    let glued = run_on_threads(&cube_leaving_the_wall(false), 1);
+    let (pf, pg) = (free.momentum().z, glued.momentum().z);
+    println!("momentum: initial {p0:e}, unilateral {pf:e}, mirror {pg:e} after {} steps", free.step);
+    assert!(free.step > 10);
+    // The released foot rings and may touch the wall again (a push is allowed): within 1 %.
+    assert!((pf - p0).abs() < 1e-2 * p0, "the unilateral wall held the cube: {pf} vs {p0}");
+    assert!(pg < 0.97 * p0, "the mirror wall should hold the cube back: {pg} vs {p0}");
+    // Measured 1.6e-3: releasing a pair is a jump of the force, the trapezoid wall account lags.
+    assert!(free.energy_drift().abs() < 5e-3, "drift {}", free.energy_drift());
+    let two = run_on_threads(&cube_leaving_the_wall(true), 2);
+    assert_eq!(free.particles.x, two.particles.x);
+    assert_eq!(free.particles.v, two.particles.v);
+    assert_eq!(free.energy().total.to_bits(), two.energy().total.to_bits());
+}
+
+/// A contact at rest in pressure equilibrium (ideal gas, 8:1 density jump, equal particle
+/// masses), far from any boundary: the exact answer is that nothing moves. With the
+/// Colagrossi-Landrini form the light particles next to the interface stay within 25 % of their
+/// density and 15 % of their sound speed over 6 steps; with the standard form they are blown off,
+/// their continuity density collapses and the energy guard stops the run (docs/verification.md,
+/// section 4).
+fn contact_at_rest(form: &str) -> String {
+    format!(
+        r#"
+name = "contact_at_rest"
+end_time = 1.0
+[sph]
+form = "{form}"
+smoothing = {{ scheme = "constant", factor = 1.5 }}
+max_steps = 6
+[[material]]
+name = "dense"
+eos = {{ type = "ideal_gas", gamma = 1.4, rho0 = 1.0 }}
+[[material]]
+name = "light"
+eos = {{ type = "ideal_gas", gamma = 1.4, rho0 = 0.125 }}
+[[body]]
+name = "dense"
+material = "dense"
+shape = {{ type = "box", min = [-0.08, -0.08, -0.08], max = [0.08, 0.08, 0.0] }}
+spacing = 0.01
+internal_energy = 2.5e5
+[[body]]
+name = "light"
+material = "light"
+shape = {{ type = "box", min = [-0.08, -0.08, 0.0], max = [0.08, 0.08, 0.08] }}
+spacing = 0.02
+internal_energy = 2.0e6
+"#
+    )
+}
+
+/// `(largest |rho/0.125 - 1|, largest |v|)` of the light particles of the first layer at the
+/// centre of the interface after 6 steps.
+fn light_side_at_the_contact(form: &str) -> Option<(f64, f64)> {
+    let mut s = solver(&contact_at_rest(form));
+    // A run the energy guard stops has failed the test of the standard form.
+    s.run(|_| true).ok()?;
+    let p = &s.particles;
+    let centre: Vec<usize> = p.body_ranges[1]
+        .clone()
+        .filter(|&i| p.x[i].x.abs() < 0.025 && p.x[i].y.abs() < 0.025 && p.x[i].z < 0.035)
+        .collect();
+    let z1 = centre.iter().map(|&i| p.x[i].z).fold(f64::INFINITY, f64::min);
+    println!("{} light particles at the centre of the interface, first layer z = {z1}", centre.len());
+    assert!(!centre.is_empty());
+    let drho = centre.iter().map(|&i| (p.rho[i] / 0.125 - 1.0).abs()).fold(0.0, f64::max);
+    let v = centre.iter().map(|&i| p.v[i].norm()).fold(0.0, f64::max);
+    Some((drho, v))
+}
+
+#[test]
+fn the_colagrossi_landrini_form_keeps_a_density_contact_at_rest() {
+    let (drho, v) = light_side_at_the_contact("colagrossi_landrini").expect("stable");
+    println!("Colagrossi-Landrini: light side at the contact |drho/rho| {drho:.3e}, |v| {v:.3e} m/s");
+    // The light gas's sound speed is 1058 m/s. Measured: 0.155 and 95 m/s, the start-up transient
+    // of the sharp jump between two lattices of different spacing.
+    assert!(drho < 0.25 && v < 150.0, "Colagrossi-Landrini: |drho/rho| {drho}, |v| {v} m/s");
+    // The standard form, same scene: the light side collapses and the energy guard stops the run.
+    let standard = light_side_at_the_contact("standard");
+    assert!(standard.is_none(), "the standard form should fail here: {standard:?}");
 }
