@@ -11,12 +11,16 @@
 //! a ghost: where two walls meet there is no corner image, and the particles along the corner line
 //! are pulled into the corner and through the walls (docs/verification.md, "Why not a square
 //! column"). The one-dimensional-strain cases therefore use a *plane-strain slab*: two particles
-//! thick between two parallel ghost walls (x), wide with free surfaces (y), the waves running along
-//! z. Only the centre of the slab is measured, a band the release from the free y faces has not
-//! reached at the last measured time; every test checks that geometric condition before it
-//! measures. Two cases are `#[ignore]`d because the solver does not meet them yet (the elastic
-//! column on the wall and the Sod tube); docs/verification.md gives the measured numbers and the
-//! causes. `cargo test --test verification -- --ignored` runs them.
+//! thick between two parallel ghost walls (x, plain mirrors: symmetry planes), wide with free
+//! surfaces (y), the waves running along z. Only the centre of the slab is measured, a band the
+//! release from the free y faces has not reached at the last measured time; every test checks
+//! that geometric condition before it measures.
+//!
+//! The elastic column hits a `unilateral = true` wall (ghost pairs in tension are released: a
+//! rigid wall cannot pull); the Sod tube uses `form = "colagrossi_landrini"` (pair terms in
+//! `(p_i + p_j)/(rho_i rho_j)`, stable at the 8:1 density contact) and Monaghan-Lattanzio `h`.
+//! Cases the solver does not meet yet are `#[ignore]`d with the measured numbers in
+//! docs/verification.md; `cargo test --test verification -- --ignored` runs them.
 
 use sph_core::material::{Eos, EosModel, StrengthKind, StrengthModel};
 use sph_core::math::Vec3;
@@ -474,9 +478,12 @@ fn column_on_wall(file: &str) -> Vec<Check> {
     checks
 }
 
-/// Fails with the solver as it is: a mirror-ghost wall transmits tension, so the column sticks.
+/// Fails: the unilateral wall no longer holds the column (the pull after the pulse is 0.00 of the
+/// plateau force, was 0.64 with a plain mirror), the contact time is +1.8 %, but the rebound is
+/// 9.09 m/s (-9.1 %): SPH's odd-even mode, excited at the impulsive contact and not restored by
+/// the continuity equation, keeps 17 % of the energy in the column (docs/verification.md).
 #[test]
-#[ignore = "known solver limitation: mirror-ghost walls transmit tension and hold the column (docs/verification.md)"]
+#[ignore = "rebound -9.1 % (tolerance 2 %): the impulsive contact leaves 17 % of the energy in the column (docs/verification.md)"]
 fn elastic_column_on_rigid_wall() {
     column_on_wall("elastic_column_wall.toml");
 }
@@ -746,10 +753,11 @@ fn sod(file: &str) -> Vec<Check> {
     ]
 }
 
-/// Fails with the solver as it is: at the 8:1 density contrast of the contact the light gas's
-/// continuity density collapses within a few steps and the run stops (docs/verification.md).
+/// Fails by a little: with the Colagrossi-Landrini form the run is stable (the standard form
+/// collapsed at the 8:1 contact in 9 steps) and the fronts are within 0.32 h, but the left star
+/// region is up to 3.33 % below the exact density (tolerance 3 %; docs/verification.md).
 #[test]
-#[ignore = "known solver limitation: the light side of a density contrast collapses (docs/verification.md)"]
+#[ignore = "density -3.33 % in the left star region (tolerance 3 %); fronts pass (docs/verification.md)"]
 fn sod_shock_tube() {
     report("sod_shock_tube", &sod("sod_shock_tube.toml"));
 }
