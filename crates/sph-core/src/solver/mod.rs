@@ -26,7 +26,7 @@ use crate::math::{jaumann_rate, Real, Sym3, Vec3};
 use crate::neighbors::{self, NeighbourList};
 use crate::particles::Particles;
 use crate::plan::Plan;
-use crate::scenario::{DensityKind, Scenario, SmoothingScheme, TimeStep};
+use crate::scenario::{DensityKind, FormKind, Scenario, SmoothingScheme, TimeStep};
 use pass::{artificial_stress_tensor, force_pass, number_density, summation_density, PassInput, PassOut};
 use rayon::prelude::*;
 use std::time::Instant;
@@ -833,6 +833,19 @@ impl Solver {
         };
         let visc =
             self.scenario.viscosity.unwrap_or(crate::scenario::Viscosity { alpha: 0.0, beta: 0.0, balsara: false });
+        // Unilateral walls pass their normal; a zero normal never releases a pair (symmetry plane).
+        let ghost_normal: Vec<Vec3> = p
+            .ghost_of
+            .iter()
+            .map(|&(_, w)| {
+                let wall = &self.walls[w as usize].wall;
+                if wall.unilateral {
+                    wall.normal
+                } else {
+                    Vec3::zeros()
+                }
+            })
+            .collect();
         let inp = PassInput {
             x: &p.x,
             v: &p.v,
@@ -849,6 +862,8 @@ impl Solver {
             art: &art,
             spacing: &spacing,
             art_exponent,
+            ghost_normal: &ghost_normal,
+            colagrossi_landrini: self.scenario.form == FormKind::ColagrossiLandrini,
             n_real: p.n_real,
             alpha: visc.alpha,
             beta: visc.beta,
