@@ -6,143 +6,256 @@
 //! `R_k = SUPPORT h_k + skin`: symmetric, so every pair that can interact (`|x_ij| < SUPPORT h_ij`
 //! with `h_ij = (h_i + h_j)/2`) is listed on both sides. Each row is sorted, which makes every sum
 //! over neighbours independent of the number of threads.
+//!
+//! **Build.** The rows are stored in chunks of [`CHUNK_ROWS`] consecutive rows, one buffer per
+//! chunk, so that every chunk is filled by one rayon task without a shared write cursor, the
+//! buffers of the previous list are reused (no allocation per row or per rebuild once the sizes
+//! have settled) and no second copy of the list is ever made. Each row is the kd-tree query of its
+//! own radius `R_i`, filtered with the same squared distance as the brute force and sorted. With
+//! unequal radii the rule also lists `i` in row `j` when `R_j <= |x_ij| < R_i`: those "one-sided"
+//! pairs are recognised during the queries (both radii are known there), collected, sorted as
+//! `(j, i)` keys and merged into the rows of `j`, chunk by chunk in parallel; there are few of them
+//! when `h` varies smoothly.
 
 use crate::math::{Real, Vec3};
 use kiddo::immutable::float::kdtree::ImmutableKdTree;
 use kiddo::SquaredEuclidean;
 use rayon::prelude::*;
 
-/// Neighbour rows for the first `rows` points, in CSR form.
+/// Rows per storage chunk (one rayon task each).
+pub const CHUNK_ROWS: usize = 1024;
+
+/// Relative widening of the kd-tree query radius, so that kiddo's own rounding of the distance can
+/// never drop a candidate that the exact test `|x_ij|^2 < R^2` keeps.
+const QUERY_MARGIN: Real = 1e-9;
+
+/// Neighbour rows for the first `rows` points, in CSR form split into chunks of [`CHUNK_ROWS`]
+/// rows.
 #[derive(Clone, Debug, Default)]
 pub struct NeighbourList {
-    /// Row `i` is `indices[offsets[i]..offsets[i + 1]]`.
-    pub offsets: Vec<usize>,
-    /// Neighbour indices (never `i` itself), ascending within a row.
-    pub indices: Vec<u32>,
+    /// End of row `i` inside the buffer of its chunk `i / CHUNK_ROWS` (its start is the end of the
+    /// previous row of the chunk, or 0).
+    ends: Vec<u32>,
+    /// Neighbour indices of each chunk of rows (never `i` itself), ascending within a row.
+    chunks: Vec<Vec<u32>>,
+    /// Total directed pairs listed.
+    pairs: usize,
 }
 
 impl NeighbourList {
     /// The neighbours of `i`.
     #[inline]
     pub fn row(&self, i: usize) -> &[u32] {
-        &self.indices[self.offsets[i]..self.offsets[i + 1]]
+        let start = if i % CHUNK_ROWS == 0 { 0 } else { self.ends[i - 1] as usize };
+        &self.chunks[i / CHUNK_ROWS][start..self.ends[i] as usize]
     }
     /// Number of rows.
     pub fn rows(&self) -> usize {
-        self.offsets.len().saturating_sub(1)
+        self.ends.len()
     }
     /// Total directed pairs listed.
     pub fn pairs(&self) -> usize {
-        self.indices.len()
+        self.pairs
+    }
+    /// Bytes held on the heap (capacity, not length: what the allocator gave).
+    pub fn heap_bytes(&self) -> usize {
+        self.ends.capacity() * 4
+            + self.chunks.capacity() * std::mem::size_of::<Vec<u32>>()
+            + self.chunks.iter().map(|c| c.capacity() * 4).sum::<usize>()
+    }
+    /// The list as plain CSR `(offsets, indices)` (for tests and comparisons).
+    pub fn to_csr(&self) -> (Vec<usize>, Vec<u32>) {
+        let mut offsets = Vec::with_capacity(self.rows() + 1);
+        offsets.push(0);
+        let mut indices = Vec::with_capacity(self.pairs);
+        for i in 0..self.rows() {
+            indices.extend_from_slice(self.row(i));
+            offsets.push(indices.len());
+        }
+        (offsets, indices)
     }
     fn from_rows(rows: Vec<Vec<u32>>) -> Self {
-        let mut offsets = Vec::with_capacity(rows.len() + 1);
-        offsets.push(0);
-        let mut total = 0;
-        for r in &rows {
-            total += r.len();
-            offsets.push(total);
+        let mut nl = NeighbourList::default();
+        nl.chunks.resize_with(rows.len().div_ceil(CHUNK_ROWS), Vec::new);
+        for (i, r) in rows.iter().enumerate() {
+            let buf = &mut nl.chunks[i / CHUNK_ROWS];
+            buf.extend_from_slice(r);
+            nl.ends.push(u32::try_from(buf.len()).expect("chunk of the neighbour list exceeds u32"));
+            nl.pairs += r.len();
         }
-        let mut indices = Vec::with_capacity(total);
-        for r in rows {
-            indices.extend_from_slice(&r);
-        }
-        NeighbourList { offsets, indices }
+        nl
     }
+
+    /// Rebuild the rows of points `0..rows` among all `x` (ghost rows included as candidates),
+    /// reusing this list's buffers. The result equals [`build`]'s.
+    pub fn rebuild(&mut self, x: &[Vec3], h: &[Real], rows: usize, support: Real, skin: Real) {
+        let n = x.len();
+        assert!(rows <= n && h.len() == n, "neighbour search: {rows} rows of {n} points, {} h", h.len());
+        let n_chunks = rows.div_ceil(CHUNK_ROWS);
+        self.chunks.resize_with(n_chunks, Vec::new);
+        self.ends.clear();
+        self.ends.resize(rows, 0);
+        self.pairs = 0;
+        if n == 0 {
+            return;
+        }
+        let pts: Vec<[Real; 3]> = x.par_iter().map(|p| [p.x, p.y, p.z]).collect();
+        let tree: ImmutableKdTree<Real, u32, 3, 32> = ImmutableKdTree::new_from_slice(&pts);
+        let rad2: Vec<Real> = h
+            .par_iter()
+            .map(|h| {
+                let r = support * h + skin;
+                r * r
+            })
+            .collect();
+        let uniform = rad2.iter().all(|r| *r == rad2[0]);
+        let q = Query { tree: &tree, pts: &pts, x, rad2: &rad2, uniform };
+
+        // Own-radius rows of the real points, chunk by chunk; with unequal radii also the one-sided
+        // pairs, as `(j << 32) | i` keys.
+        let one_sided: Vec<Vec<u64>> = self
+            .chunks
+            .par_iter_mut()
+            .zip(self.ends.par_chunks_mut(CHUNK_ROWS))
+            .enumerate()
+            .map(|(c, (buf, ends))| {
+                let mut extra = Vec::new();
+                q.fill_rows(c * CHUNK_ROWS, buf, ends, rows, &mut extra);
+                extra
+            })
+            .collect();
+        if uniform {
+            self.pairs = self.chunks.iter().map(Vec::len).sum();
+            return;
+        }
+        // Ghost points with a larger radius than a real neighbour list themselves in its row.
+        let ghost_sided: Vec<Vec<u64>> = (rows..n)
+            .into_par_iter()
+            .chunks(CHUNK_ROWS)
+            .map(|ghosts| {
+                let mut extra = Vec::new();
+                for g in ghosts {
+                    q.for_each_candidate(g, |j, d2| {
+                        if j < rows && d2 >= rad2[j] {
+                            extra.push(((j as u64) << 32) | g as u64);
+                        }
+                    });
+                }
+                extra
+            })
+            .collect();
+        let mut keys: Vec<u64> = one_sided.into_iter().chain(ghost_sided).flatten().collect();
+        if keys.is_empty() {
+            self.pairs = self.chunks.iter().map(Vec::len).sum();
+            return;
+        }
+        // Unique keys: the sorted order does not depend on the number of threads.
+        keys.par_sort_unstable();
+        let bounds: Vec<usize> =
+            (0..=n_chunks).map(|c| keys.partition_point(|k| ((k >> 32) as usize) < c * CHUNK_ROWS)).collect();
+        self.chunks.par_iter_mut().zip(self.ends.par_chunks_mut(CHUNK_ROWS)).enumerate().for_each_init(
+            Vec::new,
+            |scratch: &mut Vec<u32>, (c, (buf, ends))| {
+                let add = &keys[bounds[c]..bounds[c + 1]];
+                if !add.is_empty() {
+                    merge_chunk(c * CHUNK_ROWS, buf, ends, add, scratch);
+                }
+            },
+        );
+        self.pairs = self.chunks.iter().map(Vec::len).sum();
+    }
+}
+
+/// The kd-tree and the per-point data of one build.
+struct Query<'a> {
+    tree: &'a ImmutableKdTree<Real, u32, 3, 32>,
+    pts: &'a [[Real; 3]],
+    x: &'a [Vec3],
+    rad2: &'a [Real],
+    uniform: bool,
+}
+
+impl Query<'_> {
+    /// Call `f(j, |x_ij|^2)` for every `j != i` with `|x_ij|^2 < R_i^2`, in the tree's order.
+    #[inline]
+    fn for_each_candidate(&self, i: usize, mut f: impl FnMut(usize, Real)) {
+        let r2 = self.rad2[i];
+        let xi = self.x[i];
+        for nb in self.tree.within_unsorted::<SquaredEuclidean>(&self.pts[i], r2 * (1.0 + QUERY_MARGIN)) {
+            let j = nb.item as usize;
+            // The brute force's distance, exactly, and symmetric in i and j.
+            let d2 = (xi - self.x[j]).norm_squared();
+            if j != i && d2 < r2 {
+                f(j, d2);
+            }
+        }
+    }
+
+    /// Fill the rows `first..` of one chunk (at most `ends.len()` rows) into `buf` and `ends`, and
+    /// push the one-sided pairs `(j, i)` with `j < rows` into `extra`.
+    fn fill_rows(&self, first: usize, buf: &mut Vec<u32>, ends: &mut [u32], rows: usize, extra: &mut Vec<u64>) {
+        buf.clear();
+        for (k, end) in ends.iter_mut().enumerate() {
+            let i = first + k;
+            let start = buf.len();
+            self.for_each_candidate(i, |j, d2| {
+                buf.push(j as u32);
+                if !self.uniform && j < rows && d2 >= self.rad2[j] {
+                    extra.push(((j as u64) << 32) | i as u64);
+                }
+            });
+            buf[start..].sort_unstable();
+            *end = u32::try_from(buf.len()).expect("chunk of the neighbour list exceeds u32");
+        }
+    }
+}
+
+/// Merge the sorted one-sided additions `add` (keys `(j << 32) | i`, all rows `j` in this chunk)
+/// into the sorted rows of the chunk starting at row `first`. An addition is never already in its
+/// row (it failed that row's own test), so this is a plain merge.
+fn merge_chunk(first: usize, buf: &mut Vec<u32>, ends: &mut [u32], add: &[u64], scratch: &mut Vec<u32>) {
+    scratch.clear();
+    scratch.reserve(buf.len() + add.len());
+    let mut a = 0;
+    let mut start = 0;
+    for (k, end) in ends.iter_mut().enumerate() {
+        let row = &buf[start..*end as usize];
+        start = *end as usize;
+        let j = (first + k) as u64;
+        let b0 = a;
+        while a < add.len() && add[a] >> 32 == j {
+            a += 1;
+        }
+        let extra = add[b0..a].iter().map(|k| *k as u32);
+        let (mut p, mut e) = (0, extra.peekable());
+        while p < row.len() {
+            match e.peek() {
+                Some(&w) if w < row[p] => {
+                    scratch.push(w);
+                    e.next();
+                }
+                _ => {
+                    scratch.push(row[p]);
+                    p += 1;
+                }
+            }
+        }
+        scratch.extend(e);
+        *end = u32::try_from(scratch.len()).expect("chunk of the neighbour list exceeds u32");
+    }
+    std::mem::swap(buf, scratch);
+}
+
+/// Build the neighbour rows of points `0..rows` among all `x` (ghost rows included as candidates).
+pub fn build(x: &[Vec3], h: &[Real], rows: usize, support: Real, skin: Real) -> NeighbourList {
+    let mut nl = NeighbourList::default();
+    nl.rebuild(x, h, rows, support, skin);
+    nl
 }
 
 /// Search radius of each point.
 fn radii(h: &[Real], support: Real, skin: Real) -> Vec<Real> {
     h.iter().map(|h| support * h + skin).collect()
-}
-
-/// Build the neighbour rows of points `0..rows` among all `x` (ghost rows included as candidates).
-pub fn build(x: &[Vec3], h: &[Real], rows: usize, support: Real, skin: Real) -> NeighbourList {
-    let n = x.len();
-    if n == 0 {
-        return NeighbourList { offsets: vec![0; rows + 1], indices: Vec::new() };
-    }
-    let pts: Vec<[Real; 3]> = x.iter().map(|p| [p.x, p.y, p.z]).collect();
-    let tree: ImmutableKdTree<Real, u32, 3, 32> = ImmutableKdTree::new_from_slice(&pts);
-    let rad = radii(h, support, skin);
-    let uniform = rad.iter().all(|r| *r == rad[0]);
-    // Own-radius rows for every point (ghost points too, so a ghost with a larger h finds its reals).
-    let own_rows = if uniform { rows } else { n };
-    let mut own: Vec<Vec<u32>> = (0..own_rows)
-        .into_par_iter()
-        .map(|i| {
-            let r = rad[i];
-            let mut row: Vec<u32> = tree
-                .within_unsorted::<SquaredEuclidean>(&pts[i], r * r)
-                .into_iter()
-                .filter(|nb| nb.item as usize != i && nb.distance < r * r)
-                .map(|nb| nb.item)
-                .collect();
-            row.sort_unstable();
-            row
-        })
-        .collect();
-    if uniform {
-        return NeighbourList::from_rows(own);
-    }
-    // Symmetrise: add i to row j whenever j is in row i (a counting pass, then a merge per row).
-    let mut count = vec![0usize; rows + 1];
-    for row in &own {
-        for &j in row {
-            if (j as usize) < rows {
-                count[j as usize + 1] += 1;
-            }
-        }
-    }
-    for k in 0..rows {
-        count[k + 1] += count[k];
-    }
-    let mut rev = vec![0u32; count[rows]];
-    let mut fill = count.clone();
-    for (i, row) in own.iter().enumerate() {
-        for &j in row {
-            let j = j as usize;
-            if j < rows {
-                rev[fill[j]] = i as u32;
-                fill[j] += 1;
-            }
-        }
-    }
-    own.truncate(rows);
-    let merged: Vec<Vec<u32>> = own
-        .into_par_iter()
-        .enumerate()
-        .map(|(i, a)| {
-            let b = &rev[count[i]..count[i + 1]];
-            let mut out = Vec::with_capacity(a.len() + b.len());
-            let (mut p, mut q) = (0, 0);
-            while p < a.len() || q < b.len() {
-                let next = match (a.get(p), b.get(q)) {
-                    (Some(&u), Some(&w)) if u == w => {
-                        p += 1;
-                        q += 1;
-                        u
-                    }
-                    (Some(&u), Some(&w)) if u < w => {
-                        p += 1;
-                        u
-                    }
-                    (Some(_), Some(&w)) | (None, Some(&w)) => {
-                        q += 1;
-                        w
-                    }
-                    (Some(&u), None) => {
-                        p += 1;
-                        u
-                    }
-                    (None, None) => unreachable!(),
-                };
-                out.push(next);
-            }
-            out
-        })
-        .collect();
-    NeighbourList::from_rows(merged)
 }
 
 /// Brute-force reference with the same pair rule (O(N^2); for tests).
@@ -197,8 +310,9 @@ mod tests {
             let rows = n - n / 5; // the last fifth plays the ghosts
             let a = build(&x, &h, rows, 2.0, 0.02);
             let b = brute_force(&x, &h, rows, 2.0, 0.02);
-            assert_eq!(a.offsets, b.offsets, "trial {trial}");
-            assert_eq!(a.indices, b.indices, "trial {trial}");
+            let (a, b) = (a.to_csr(), b.to_csr());
+            assert_eq!(a.0, b.0, "trial {trial}");
+            assert_eq!(a.1, b.1, "trial {trial}");
         }
     }
 }

@@ -23,7 +23,7 @@ use crate::error::SimError;
 use crate::kernel::{CubicSpline, Kernel, KernelKind, WendlandC2};
 use crate::material::{Eos, StrengthModel, StrengthState};
 use crate::math::{jaumann_rate, Real, Sym3, Vec3};
-use crate::neighbors::{self, NeighbourList};
+use crate::neighbors::NeighbourList;
 use crate::particles::Particles;
 use crate::plan::Plan;
 use crate::scenario::{DensityKind, Scenario, SmoothingScheme, TimeStep};
@@ -243,6 +243,24 @@ impl Solver {
     /// Repulsive wall particles, all walls together.
     pub fn n_repulsive_particles(&self) -> usize {
         self.walls.iter().map(|w| w.repulsive_points.len()).sum()
+    }
+
+    /// The current neighbour lists.
+    pub fn neighbour_list(&self) -> &NeighbourList {
+        &self.nl
+    }
+
+    /// Run the fused pair pass alone on the current state and return the number of pair
+    /// interactions it evaluated (for benchmarks; the rates it leaves are not assembled).
+    pub fn pair_pass(&mut self) -> u64 {
+        self.force_pass();
+        self.pass_out.iter().map(|o| o.pairs as u64).sum()
+    }
+
+    /// Rebuild the neighbour lists now (ghost selection included), whether stale or not (for
+    /// benchmarks; a run rebuilds only when the Verlet skin is used up).
+    pub fn force_rebuild(&mut self) {
+        self.rebuild_neighbours();
     }
 
     /// Current energy record.
@@ -576,7 +594,8 @@ impl Solver {
             x.push(xi - wall.wall.normal * (2.0 * wall.distance(&xi)));
             h.push(self.h_build[parent as usize]);
         }
-        self.nl = neighbors::build(&x, &h, p.n_real, self.list_support(), self.skin);
+        let (support, skin) = (self.list_support(), self.skin);
+        self.nl.rebuild(&x, &h, p.n_real, support, skin);
     }
 
     /// Whether a pair that can now interact may be missing from the lists. A pair missing at the
