@@ -1,5 +1,5 @@
-//! Neighbour search with kiddo's immutable kd-tree, into a compressed-sparse-row list with a Verlet
-//! skin (the list is rebuilt only when particles have moved or `h` has grown by more than the skin
+//! Neighbour search on a uniform cell grid, into a compressed-sparse-row list with a Verlet skin
+//! (the list is rebuilt only when particles have moved or `h` has grown by more than the skin
 //! allows). A brute-force search is kept for tests.
 //!
 //! Pair rule: `j` is a neighbour of `i` when `|x_ij| < R_i` or `|x_ij| < R_j`, with
@@ -7,26 +7,31 @@
 //! with `h_ij = (h_i + h_j)/2`) is listed on both sides. Each row is sorted, which makes every sum
 //! over neighbours independent of the number of threads.
 //!
+//! **Search.** The points are binned into cubic cells of half the smallest search radius (a
+//! counting sort, coordinates copied in cell order). A query scans, for every `(y, z)` row of cells
+//! that the sphere of radius `R_i` reaches, the one contiguous run of cells that the sphere's
+//! chord covers along `x`, and keeps the points with `|x_ij|^2 < R_i^2` in exactly the brute
+//! force's arithmetic. This replaced kiddo's immutable kd-tree (its radius queries, one recursion
+//! and one growing result vector per point, took about half of a rebuild).
+//!
 //! **Build.** The rows are stored in chunks of [`CHUNK_ROWS`] consecutive rows, one buffer per
 //! chunk, so that every chunk is filled by one rayon task without a shared write cursor, the
 //! buffers of the previous list are reused (no allocation per row or per rebuild once the sizes
-//! have settled) and no second copy of the list is ever made. Each row is the kd-tree query of its
-//! own radius `R_i`, filtered with the same squared distance as the brute force and sorted. With
+//! have settled) and no second copy of the list is ever made. Each row is the grid query of its
+//! own radius `R_i`, sorted. With
 //! unequal radii the rule also lists `i` in row `j` when `R_j <= |x_ij| < R_i`: those "one-sided"
 //! pairs are recognised during the queries (both radii are known there), collected, sorted as
 //! `(j, i)` keys and merged into the rows of `j`, chunk by chunk in parallel; there are few of them
 //! when `h` varies smoothly.
 
 use crate::math::{Real, Vec3};
-use kiddo::immutable::float::kdtree::ImmutableKdTree;
-use kiddo::SquaredEuclidean;
 use rayon::prelude::*;
 
 /// Rows per storage chunk (one rayon task each).
 pub const CHUNK_ROWS: usize = 1024;
 
-/// Relative widening of the kd-tree query radius, so that kiddo's own rounding of the distance can
-/// never drop a candidate that the exact test `|x_ij|^2 < R^2` keeps.
+/// Relative widening of the scanned cells, so that rounding can never drop a candidate that the
+/// exact test `|x_ij|^2 < R^2` keeps.
 const QUERY_MARGIN: Real = 1e-9;
 
 /// Neighbour rows for the first `rows` points, in CSR form split into chunks of [`CHUNK_ROWS`]
@@ -99,8 +104,6 @@ impl NeighbourList {
         if n == 0 {
             return;
         }
-        let pts: Vec<[Real; 3]> = x.par_iter().map(|p| [p.x, p.y, p.z]).collect();
-        let tree: ImmutableKdTree<Real, u32, 3, 32> = ImmutableKdTree::new_from_slice(&pts);
         let rad2: Vec<Real> = h
             .par_iter()
             .map(|h| {
@@ -108,8 +111,9 @@ impl NeighbourList {
                 r * r
             })
             .collect();
+        let grid = Grid::new(x, &rad2);
         let uniform = rad2.iter().all(|r| *r == rad2[0]);
-        let q = Query { tree: &tree, pts: &pts, x, rad2: &rad2, uniform };
+        let q = Query { grid: &grid, x, rad2: &rad2, uniform };
 
         // Own-radius rows of the real points, chunk by chunk; with unequal radii also the one-sided
         // pairs, as `(j << 32) | i` keys.
@@ -166,27 +170,140 @@ impl NeighbourList {
     }
 }
 
-/// The kd-tree and the per-point data of one build.
+/// A uniform grid of cubic cells over the points' bounding box, the points sorted by cell (a
+/// counting sort, stable, so the order inside a cell is ascending index) with their coordinates
+/// copied in that order. Cells are numbered x fastest, so the cells `ix0..=ix1` of one `(iy, iz)`
+/// row are one contiguous run of sorted points.
+struct Grid {
+    lo: Vec3,
+    /// Cell edge (m).
+    cell: Real,
+    dims: [usize; 3],
+    /// Start of each cell's points in the sorted order (`cells + 1` entries).
+    start: Vec<u32>,
+    /// Point indices in cell order.
+    id: Vec<u32>,
+    /// Their coordinates, in cell order.
+    xs: Vec<[Real; 3]>,
+}
+
+/// Cells per smallest search radius: a finer grid scans less volume outside the search sphere,
+/// at the price of more cell runs per query.
+const CELLS_PER_RADIUS: Real = 2.0;
+
+/// At most this many cells per point (a few far outliers must not make the grid huge).
+const MAX_CELLS_PER_POINT: usize = 8;
+
+impl Grid {
+    fn new(x: &[Vec3], rad2: &[Real]) -> Grid {
+        let n = x.len();
+        let (lo, hi) = x
+            .par_iter()
+            .fold(
+                || (Vec3::repeat(Real::INFINITY), Vec3::repeat(Real::NEG_INFINITY)),
+                |(lo, hi), p| (lo.inf(p), hi.sup(p)),
+            )
+            .reduce(
+                || (Vec3::repeat(Real::INFINITY), Vec3::repeat(Real::NEG_INFINITY)),
+                |a, b| (a.0.inf(&b.0), a.1.sup(&b.1)),
+            );
+        let r_min = rad2.iter().cloned().fold(Real::INFINITY, Real::min).sqrt();
+        let ext = hi - lo;
+        let mut cell = (r_min / CELLS_PER_RADIUS).max(ext.max() * 1e-6).max(Real::MIN_POSITIVE);
+        let cap = (MAX_CELLS_PER_POINT * n).max(1 << 16);
+        let count_cells = |c: Real| (0..3).map(|d| (ext[d] / c) as usize + 1).fold(1usize, |a, k| a.saturating_mul(k));
+        while count_cells(cell) > cap {
+            cell *= 1.25;
+        }
+        let dims = [(ext.x / cell) as usize + 1, (ext.y / cell) as usize + 1, (ext.z / cell) as usize + 1];
+        let cells = dims[0] * dims[1] * dims[2];
+        let mut g = Grid { lo, cell, dims, start: Vec::new(), id: Vec::new(), xs: Vec::new() };
+        let key: Vec<u32> = x.par_iter().map(|p| g.cell_of(p) as u32).collect();
+        let mut start = vec![0u32; cells + 1];
+        for &k in &key {
+            start[k as usize + 1] += 1;
+        }
+        for c in 0..cells {
+            start[c + 1] += start[c];
+        }
+        let mut fill = start.clone();
+        let mut id = vec![0u32; n];
+        for (i, &k) in key.iter().enumerate() {
+            let f = &mut fill[k as usize];
+            id[*f as usize] = i as u32;
+            *f += 1;
+        }
+        g.xs = id.par_iter().map(|&i| [x[i as usize].x, x[i as usize].y, x[i as usize].z]).collect();
+        g.start = start;
+        g.id = id;
+        g
+    }
+
+    /// Cell coordinate of `v` along `d` (clamped to the grid).
+    #[inline]
+    fn coord(&self, v: Real, d: usize) -> usize {
+        let k = ((v - self.lo[d]) / self.cell).floor();
+        if k <= 0.0 {
+            0
+        } else {
+            (k as usize).min(self.dims[d] - 1)
+        }
+    }
+
+    #[inline]
+    fn cell_of(&self, p: &Vec3) -> usize {
+        (self.coord(p.z, 2) * self.dims[1] + self.coord(p.y, 1)) * self.dims[0] + self.coord(p.x, 0)
+    }
+}
+
+/// The grid and the per-point data of one build.
 struct Query<'a> {
-    tree: &'a ImmutableKdTree<Real, u32, 3, 32>,
-    pts: &'a [[Real; 3]],
+    grid: &'a Grid,
     x: &'a [Vec3],
     rad2: &'a [Real],
     uniform: bool,
 }
 
 impl Query<'_> {
-    /// Call `f(j, |x_ij|^2)` for every `j != i` with `|x_ij|^2 < R_i^2`, in the tree's order.
+    /// Call `f(j, |x_ij|^2)` for every `j != i` with `|x_ij|^2 < R_i^2`, in the grid's order.
     #[inline]
     fn for_each_candidate(&self, i: usize, mut f: impl FnMut(usize, Real)) {
+        let g = self.grid;
         let r2 = self.rad2[i];
         let xi = self.x[i];
-        for nb in self.tree.within_unsorted::<SquaredEuclidean>(&self.pts[i], r2 * (1.0 + QUERY_MARGIN)) {
-            let j = nb.item as usize;
-            // The brute force's distance, exactly, and symmetric in i and j.
-            let d2 = (xi - self.x[j]).norm_squared();
-            if j != i && d2 < r2 {
-                f(j, d2);
+        // The scanned box is widened a little so that rounding can never drop a point that the
+        // exact test keeps.
+        let reach = r2.sqrt() * (1.0 + QUERY_MARGIN);
+        let reach2 = reach * reach;
+        let c = g.cell;
+        let (z0, z1) = (g.coord(xi.z - reach, 2), g.coord(xi.z + reach, 2));
+        let (y0, y1) = (g.coord(xi.y - reach, 1), g.coord(xi.y + reach, 1));
+        for iz in z0..=z1 {
+            // Distance from xi to the slab of cell layer iz along z (0 inside).
+            let zl = g.lo.z + iz as Real * c;
+            let dz = (zl - xi.z).max(xi.z - (zl + c)).max(0.0);
+            for iy in y0..=y1 {
+                let yl = g.lo.y + iy as Real * c;
+                let dy = (yl - xi.y).max(xi.y - (yl + c)).max(0.0);
+                let dyz2 = dy * dy + dz * dz;
+                if dyz2 > reach2 {
+                    continue;
+                }
+                let w = (reach2 - dyz2).sqrt() * (1.0 + QUERY_MARGIN);
+                let (x0, x1) = (g.coord(xi.x - w, 0), g.coord(xi.x + w, 0));
+                let row = (iz * g.dims[1] + iy) * g.dims[0];
+                let (a, b) = (g.start[row + x0] as usize, g.start[row + x1 + 1] as usize);
+                for k in a..b {
+                    let p = g.xs[k];
+                    // The brute force's distance, exactly, and symmetric in i and j.
+                    let d2 = (xi - Vec3::new(p[0], p[1], p[2])).norm_squared();
+                    if d2 < r2 {
+                        let j = g.id[k] as usize;
+                        if j != i {
+                            f(j, d2);
+                        }
+                    }
+                }
             }
         }
     }
@@ -286,8 +403,9 @@ mod tests {
         (*seed >> 11) as Real / (1u64 << 53) as Real
     }
 
-    /// kiddo once returned wrong indices for some inputs: compare with brute force on irregular,
-    /// clustered point sets with duplicated coordinates and non-uniform h.
+    /// Compare with brute force on irregular, clustered point sets with duplicated coordinates,
+    /// points on a line and non-uniform h (kiddo, the former search, once returned wrong indices
+    /// for such inputs).
     #[test]
     fn kd_tree_equals_brute_force_on_irregular_points() {
         let mut seed = 7;
@@ -314,5 +432,25 @@ mod tests {
             assert_eq!(a.0, b.0, "trial {trial}");
             assert_eq!(a.1, b.1, "trial {trial}");
         }
+    }
+
+    /// Far outliers (which coarsen the grid to keep it small), points exactly on cell faces and a
+    /// wide spread of h, across several storage chunks.
+    #[test]
+    fn grid_equals_brute_force_with_outliers_and_many_chunks() {
+        let mut seed = 11;
+        let side = 14;
+        let mut x: Vec<Vec3> = (0..side * side * side)
+            .map(|k| Vec3::new((k % side) as Real, ((k / side) % side) as Real, (k / (side * side)) as Real) * 0.1)
+            .collect();
+        x.push(Vec3::new(1e4, -3e3, 0.5));
+        x.push(Vec3::new(-2e4, 0.0, 7e3));
+        let n = x.len();
+        let h: Vec<Real> = (0..n).map(|_| 0.05 + 0.2 * rng(&mut seed)).collect();
+        let rows = n - 300;
+        let (a, b) = (build(&x, &h, rows, 2.0, 0.01).to_csr(), brute_force(&x, &h, rows, 2.0, 0.01).to_csr());
+        assert!(rows > 2 * CHUNK_ROWS);
+        assert_eq!(a.0, b.0);
+        assert_eq!(a.1, b.1);
     }
 }

@@ -219,7 +219,7 @@ impl Plan {
             },
             Stage::HalfKick => "v, e, S += dt/2 rates; rho, h by exp(dt/2 d ln/dt) (leapfrog, kick-drift-kick)".into(),
             Stage::Drift => "x += dt v^(n+1/2) (paper Eq. 1d)".into(),
-            Stage::Neighbours => "kiddo kd-tree, Verlet skin, sorted CSR rows".into(),
+            Stage::Neighbours => "cell grid, Verlet skin, sorted CSR rows".into(),
             Stage::Ghosts => {
                 "mirror rows: x, v (free slip), m, rho, p, e, h, S_g = R S R (Libersky et al. 1993)".into()
             }
