@@ -599,12 +599,23 @@ impl Solver {
     }
 
     /// Whether a pair that can now interact may be missing from the lists. A pair missing at the
-    /// build was at least `R + skin` apart; it can have come closer by at most the largest relative
-    /// displacement `|d_i - d_j| <= 2 max_k |d_k - u|` for any common translation `u` (taken as
-    /// the centre of the displacements' bounding box, so a body in uniform motion costs nothing),
-    /// and its cut-off can have grown beyond the listed radius by
-    /// `SUPPORT * max(h - (1 + headroom) h_build)`.
+    /// build was at least `R + skin` apart (`R = (1 + headroom) SUPPORT h_build`); it can interact
+    /// now only if it has come closer by more than the skin left over by the growth of `h`, that is
+    /// if `|d_i - d_j| + SUPPORT max(h - (1 + headroom) h_build) > skin` for the displacements `d`
+    /// since the build. With walls the ghosts' mirrored motion is bounded by the global test
+    /// ([`Solver::skin_used_global`]); without, only pairs that are close now can matter, and
+    /// [`Solver::skin_used_local`] bounds `|d_i - d_j|` over neighbouring cells only.
     fn neighbours_stale(&self) -> bool {
+        let used =
+            if self.plan.ghosts || self.plan.repulsive { self.skin_used_global() } else { self.skin_used_local() };
+        // A NaN displacement counts as stale, so the health check sees the bad state.
+        used.is_nan() || used > self.skin
+    }
+
+    /// The skin used up, bounded globally: `|d_i - d_j| <= 2 max_k |d_k - u|` for any common
+    /// translation `u` (taken as the centre of the displacements' bounding box, so a body in
+    /// uniform motion costs nothing; zero with walls, which do not move).
+    fn skin_used_global(&self) -> Real {
         let p = &self.particles;
         let n = p.n_real;
         let mut lo = Vec3::repeat(Real::INFINITY);
@@ -627,9 +638,93 @@ impl Solver {
         for i in 0..n {
             rmax2 = rmax2.max((p.x[i] - self.x_build[i] - u).norm_squared());
         }
-        let used = 2.0 * rmax2.sqrt() + self.scenario.kernel.support() * dhmax;
-        // A NaN displacement counts as stale, so the health check sees the bad state.
-        used.is_nan() || used > self.skin
+        2.0 * rmax2.sqrt() + self.scenario.kernel.support() * dhmax
+    }
+
+    /// The skin used up, bounded per neighbourhood: the particles are binned at their current
+    /// positions into cells no smaller than the largest interaction distance `SUPPORT max h`, so
+    /// that any pair that can interact now lies in one cell or in two adjacent ones; for every such
+    /// cell pair the diameter of the bounding box of all their displacements bounds `|d_i - d_j|`,
+    /// and the largest `h` growth of the two cells bounds the cut-off's. Bodies that move as a
+    /// whole, or expand smoothly, use up the skin far more slowly than the global bound says (the
+    /// debris of an impact: km/s across the cloud, a few hundred m/s between neighbours).
+    fn skin_used_local(&self) -> Real {
+        let p = &self.particles;
+        let n = p.n_real;
+        if n == 0 {
+            return 0.0;
+        }
+        let support = self.scenario.kernel.support();
+        let widen = self.list_support() / support;
+        let mut lo = Vec3::repeat(Real::INFINITY);
+        let mut hi = Vec3::repeat(Real::NEG_INFINITY);
+        let mut hmax: Real = 0.0;
+        for i in 0..n {
+            lo = lo.inf(&p.x[i]);
+            hi = hi.sup(&p.x[i]);
+            hmax = hmax.max(p.h[i]);
+        }
+        let ext = hi - lo;
+        if !(ext.iter().all(|e| e.is_finite()) && hmax.is_finite()) {
+            return Real::NAN;
+        }
+        // Cells of at least the interaction reach, and at most about one per particle.
+        let mut cell = (support * hmax * (1.0 + 1e-9)).max(ext.max() * 1e-9).max(Real::MIN_POSITIVE);
+        let dims_for = |c: Real| [(ext.x / c) as usize + 1, (ext.y / c) as usize + 1, (ext.z / c) as usize + 1];
+        while dims_for(cell).iter().fold(1usize, |a, k| a.saturating_mul(*k)) > n.max(64) {
+            cell *= 1.25;
+        }
+        let dims = dims_for(cell);
+        let index = |v: Real, d: usize| (((v - lo[d]) / cell) as usize).min(dims[d] - 1);
+        // Per cell: displacement bounding box and the largest h growth beyond the headroom.
+        #[derive(Clone, Copy)]
+        struct Cell {
+            lo: Vec3,
+            hi: Vec3,
+            dh: Real,
+            used: bool,
+        }
+        let empty =
+            Cell { lo: Vec3::repeat(Real::INFINITY), hi: Vec3::repeat(Real::NEG_INFINITY), dh: 0.0, used: false };
+        let mut cells = vec![empty; dims[0] * dims[1] * dims[2]];
+        for i in 0..n {
+            let x = &p.x[i];
+            let k = (index(x.z, 2) * dims[1] + index(x.y, 1)) * dims[0] + index(x.x, 0);
+            let d = x - self.x_build[i];
+            let dh = p.h[i] - widen * self.h_build[i];
+            if d.iter().any(|v| v.is_nan()) || dh.is_nan() {
+                return Real::NAN;
+            }
+            let c = &mut cells[k];
+            c.lo = c.lo.inf(&d);
+            c.hi = c.hi.sup(&d);
+            c.dh = c.dh.max(dh);
+            c.used = true;
+        }
+        let mut used: Real = 0.0;
+        for iz in 0..dims[2] {
+            for iy in 0..dims[1] {
+                for ix in 0..dims[0] {
+                    let a = cells[(iz * dims[1] + iy) * dims[0] + ix];
+                    if !a.used {
+                        continue;
+                    }
+                    // The cell itself and its neighbours (each unordered pair seen from both sides).
+                    for jz in iz.saturating_sub(1)..=(iz + 1).min(dims[2] - 1) {
+                        for jy in iy.saturating_sub(1)..=(iy + 1).min(dims[1] - 1) {
+                            for jx in ix.saturating_sub(1)..=(ix + 1).min(dims[0] - 1) {
+                                let b = cells[(jz * dims[1] + jy) * dims[0] + jx];
+                                if b.used {
+                                    let diam = (a.hi.sup(&b.hi) - a.lo.inf(&b.lo)).norm();
+                                    used = used.max(diam + support * a.dh.max(b.dh));
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        used
     }
 
     /// Evaluate every rate at the current (predicted) state.
