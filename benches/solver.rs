@@ -27,6 +27,9 @@ use std::time::Duration;
 
 const THREADS: [usize; 2] = [1, 2];
 
+/// A named scene, built lazily (only when a benchmark that needs it is selected).
+type LazyScene = (String, Option<Solver>, Box<dyn Fn() -> Solver>);
+
 fn pool(threads: usize) -> rayon::ThreadPool {
     rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool")
 }
@@ -70,7 +73,7 @@ fn build_input(s: &Solver) -> (Vec<sph_core::math::Vec3>, Vec<f64>, usize, f64, 
 fn neighbours(c: &mut Criterion) {
     let mut g = c.benchmark_group("neighbours");
     g.sample_size(10).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(4));
-    let mut scenes: Vec<(String, Option<Solver>, Box<dyn Fn() -> Solver>)> = vec![
+    let mut scenes: Vec<LazyScene> = vec![
         ("10000".into(), None, Box::new(|| scene::cube(10_000))),
         ("100000".into(), None, Box::new(|| scene::cube(100_000))),
         ("impact_normal".into(), None, Box::new(|| shipped("scenarios/impact/normal.toml"))),
@@ -79,12 +82,12 @@ fn neighbours(c: &mut Criterion) {
         for t in THREADS {
             let pool = pool(t);
             g.bench_function(BenchmarkId::new(format!("kdtree_build/{name}"), t), |b| {
-                let s = cached.get_or_insert_with(|| make());
+                let s = cached.get_or_insert_with(&**make);
                 let pts: Vec<[f64; 3]> = s.particles.x.iter().map(|p| [p.x, p.y, p.z]).collect();
                 pool.install(|| b.iter(|| ImmutableKdTree::<f64, u32, 3, 32>::new_from_slice(black_box(&pts))))
             });
             g.bench_function(BenchmarkId::new(format!("rebuild/{name}"), t), |b| {
-                let s = cached.get_or_insert_with(|| make());
+                let s = cached.get_or_insert_with(&**make);
                 let (x, h, rows, support, skin) = build_input(s);
                 let mut nl = NeighbourList::default();
                 pool.install(|| b.iter(|| nl.rebuild(black_box(&x), &h, rows, support, skin)))

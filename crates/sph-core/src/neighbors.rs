@@ -51,7 +51,8 @@ impl NeighbourList {
     /// The neighbours of `i`.
     #[inline]
     pub fn row(&self, i: usize) -> &[u32] {
-        let start = if i % CHUNK_ROWS == 0 { 0 } else { self.ends[i - 1] as usize };
+        let local = i % CHUNK_ROWS;
+        let start = if local == 0 { 0 } else { self.ends[i - 1] as usize };
         &self.chunks[i / CHUNK_ROWS][start..self.ends[i] as usize]
     }
     /// Number of rows.
