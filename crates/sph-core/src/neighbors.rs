@@ -234,6 +234,7 @@ impl Grid {
             id[*f as usize] = i as u32;
             *f += 1;
         }
+        drop((key, fill));
         g.xs = id.par_iter().map(|&i| [x[i as usize].x, x[i as usize].y, x[i as usize].z]).collect();
         g.start = start;
         g.id = id;
@@ -325,6 +326,7 @@ impl Query<'_> {
             buf[start..].sort_unstable();
             *end = u32::try_from(buf.len()).expect("chunk of the neighbour list exceeds u32");
         }
+        trim(buf);
     }
 }
 
@@ -362,6 +364,16 @@ fn merge_chunk(first: usize, buf: &mut Vec<u32>, ends: &mut [u32], add: &[u64], 
         *end = u32::try_from(scratch.len()).expect("chunk of the neighbour list exceeds u32");
     }
     std::mem::swap(buf, scratch);
+    trim(buf);
+}
+
+/// Give back the growth slack of a chunk buffer (a pushed vector ends with up to twice the
+/// capacity it needs; the lists are the largest arrays of a run). The next rebuild refills the
+/// buffer in place and reallocates only if the chunk has grown.
+fn trim(buf: &mut Vec<u32>) {
+    if buf.capacity() > buf.len() {
+        buf.shrink_to_fit();
+    }
 }
 
 /// Build the neighbour rows of points `0..rows` among all `x` (ghost rows included as candidates).

@@ -575,8 +575,11 @@ impl Solver {
         self.particles.set_ghosts(ghosts);
         boundary::refresh_ghosts(&self.walls, &mut self.particles);
         let n = self.particles.n_real;
-        self.x_build = self.particles.x[..n].to_vec();
-        self.h_build = self.particles.h[..n].to_vec();
+        // In place: no second copy of the build state at the memory peak of a rebuild.
+        self.x_build.clear();
+        self.x_build.extend_from_slice(&self.particles.x[..n]);
+        self.h_build.clear();
+        self.h_build.extend_from_slice(&self.particles.h[..n]);
         self.lists_from_build_state();
         self.rebuilds += 1;
     }
@@ -586,6 +589,11 @@ impl Solver {
     /// exactly the lists of the uninterrupted run.
     fn lists_from_build_state(&mut self) {
         let p = &self.particles;
+        let (support, skin) = (self.list_support(), self.skin);
+        if p.ghost_of.is_empty() {
+            self.nl.rebuild(&self.x_build, &self.h_build, p.n_real, support, skin);
+            return;
+        }
         let mut x = self.x_build.clone();
         let mut h = self.h_build.clone();
         for &(parent, w) in &p.ghost_of {
@@ -594,7 +602,6 @@ impl Solver {
             x.push(xi - wall.wall.normal * (2.0 * wall.distance(&xi)));
             h.push(self.h_build[parent as usize]);
         }
-        let (support, skin) = (self.list_support(), self.skin);
         self.nl.rebuild(&x, &h, p.n_real, support, skin);
     }
 
@@ -894,24 +901,27 @@ impl Solver {
         }
         if let Some(s) = &p.s {
             let out = &self.pass_out;
-            let res: Vec<(Sym3, Real, Real)> = (0..n)
-                .into_par_iter()
-                .map(|i| {
-                    let g = self.body_shear[p.body[i] as usize];
-                    if g == 0.0 {
-                        return (Sym3::ZERO, 0.0, 0.0);
-                    }
-                    let l = &out[i].l;
-                    let edot = Sym3::sym_part(l);
-                    let dev = edot.deviator();
-                    (jaumann_rate(&s[i], l, g), (2.0 / 3.0 * dev.ddot(&dev)).sqrt(), out[i].de_dev)
-                })
-                .collect();
-            for (i, (ds, rate, power)) in res.into_iter().enumerate() {
-                self.ds[i] = ds;
-                self.edot_eff[i] = rate;
-                self.de[i] += power;
-            }
+            let body_shear = &self.body_shear;
+            // Written in place (no per-particle temporary: this runs at the memory peak of a step).
+            self.ds[..n]
+                .par_iter_mut()
+                .zip(self.edot_eff[..n].par_iter_mut())
+                .zip(self.de[..n].par_iter_mut())
+                .enumerate()
+                .for_each(|(i, ((ds, rate), de))| {
+                    let g = body_shear[p.body[i] as usize];
+                    let (d, r, power) = if g == 0.0 {
+                        (Sym3::ZERO, 0.0, 0.0)
+                    } else {
+                        let l = &out[i].l;
+                        let edot = Sym3::sym_part(l);
+                        let dev = edot.deviator();
+                        (jaumann_rate(&s[i], l, g), (2.0 / 3.0 * dev.ddot(&dev)).sqrt(), out[i].de_dev)
+                    };
+                    *ds = d;
+                    *rate = r;
+                    *de += power;
+                });
         }
         if self.plan.balsara {
             // Balsara (1995): f = |div v| / (|div v| + |curl v| + 1e-4 c/h), lagged by one step.
