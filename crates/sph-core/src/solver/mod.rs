@@ -23,7 +23,7 @@ use crate::error::SimError;
 use crate::kernel::{CubicSpline, Kernel, KernelKind, WendlandC2};
 use crate::material::{Eos, StrengthModel, StrengthState};
 use crate::math::{jaumann_rate, Real, Sym3, Vec3};
-use crate::neighbors::{self, NeighbourList};
+use crate::neighbors::NeighbourList;
 use crate::particles::Particles;
 use crate::plan::Plan;
 use crate::scenario::{DensityKind, FormKind, Scenario, SmoothingScheme, TimeStep};
@@ -264,6 +264,24 @@ impl Solver {
     /// Repulsive wall particles, all walls together.
     pub fn n_repulsive_particles(&self) -> usize {
         self.walls.iter().map(|w| w.repulsive_points.len()).sum()
+    }
+
+    /// The current neighbour lists.
+    pub fn neighbour_list(&self) -> &NeighbourList {
+        &self.nl
+    }
+
+    /// Run the fused pair pass alone on the current state and return the number of pair
+    /// interactions it evaluated (for benchmarks; the rates it leaves are not assembled).
+    pub fn pair_pass(&mut self) -> u64 {
+        self.force_pass();
+        self.pass_out.iter().map(|o| o.pairs as u64).sum()
+    }
+
+    /// Rebuild the neighbour lists now (ghost selection included), whether stale or not (for
+    /// benchmarks; a run rebuilds only when the Verlet skin is used up).
+    pub fn force_rebuild(&mut self) {
+        self.rebuild_neighbours();
     }
 
     /// Current energy record.
@@ -635,8 +653,11 @@ impl Solver {
         self.particles.set_ghosts(ghosts);
         boundary::refresh_ghosts(&self.walls, &mut self.particles);
         let n = self.particles.n_real;
-        self.x_build = self.particles.x[..n].to_vec();
-        self.h_build = self.particles.h[..n].to_vec();
+        // In place: no second copy of the build state at the memory peak of a rebuild.
+        self.x_build.clear();
+        self.x_build.extend_from_slice(&self.particles.x[..n]);
+        self.h_build.clear();
+        self.h_build.extend_from_slice(&self.particles.h[..n]);
         self.lists_from_build_state();
         self.rebuilds += 1;
     }
@@ -645,11 +666,12 @@ impl Solver {
     /// rebuild (`x_build`, `h_build`, and the ghost rows chosen then), so that a restart rebuilds
     /// exactly the lists of the uninterrupted run.
     fn lists_from_build_state(&mut self) {
-        // Free the old lists first: holding them through the build of the new ones was the
-        // memory peak of a run (about 350 bytes per particle at h = 1.2 spacing).
-        let hint = self.nl.pairs();
-        self.nl = NeighbourList::default();
         let p = &self.particles;
+        let (support, skin) = (self.list_support(), self.skin);
+        if p.ghost_of.is_empty() {
+            self.nl.rebuild(&self.x_build, &self.h_build, p.n_real, support, skin);
+            return;
+        }
         let mut x = self.x_build.clone();
         let mut h = self.h_build.clone();
         for &(parent, w) in &p.ghost_of {
@@ -658,16 +680,27 @@ impl Solver {
             x.push(xi - wall.wall.normal * (2.0 * wall.distance(&xi)));
             h.push(self.h_build[parent as usize]);
         }
-        self.nl = neighbors::build_with_hint(&x, &h, p.n_real, self.list_support(), self.skin, hint);
+        self.nl.rebuild(&x, &h, p.n_real, support, skin);
     }
 
     /// Whether a pair that can now interact may be missing from the lists. A pair missing at the
-    /// build was at least `R + skin` apart; it can have come closer by at most the largest relative
-    /// displacement `|d_i - d_j| <= 2 max_k |d_k - u|` for any common translation `u` (taken as
-    /// the centre of the displacements' bounding box, so a body in uniform motion costs nothing),
-    /// and its cut-off can have grown beyond the listed radius by
-    /// `SUPPORT * max(h - (1 + headroom) h_build)`.
+    /// build was at least `R + skin` apart (`R = (1 + headroom) SUPPORT h_build`); it can interact
+    /// now only if it has come closer by more than the skin left over by the growth of `h`, that is
+    /// if `|d_i - d_j| + SUPPORT max(h - (1 + headroom) h_build) > skin` for the displacements `d`
+    /// since the build. With walls the ghosts' mirrored motion is bounded by the global test
+    /// ([`Solver::skin_used_global`]); without, only pairs that are close now can matter, and
+    /// [`Solver::skin_used_local`] bounds `|d_i - d_j|` over neighbouring cells only.
     fn neighbours_stale(&self) -> bool {
+        let used =
+            if self.plan.ghosts || self.plan.repulsive { self.skin_used_global() } else { self.skin_used_local() };
+        // A NaN displacement counts as stale, so the health check sees the bad state.
+        used.is_nan() || used > self.skin
+    }
+
+    /// The skin used up, bounded globally: `|d_i - d_j| <= 2 max_k |d_k - u|` for any common
+    /// translation `u` (taken as the centre of the displacements' bounding box, so a body in
+    /// uniform motion costs nothing; zero with walls, which do not move).
+    fn skin_used_global(&self) -> Real {
         let p = &self.particles;
         let n = p.n_real;
         let mut lo = Vec3::repeat(Real::INFINITY);
@@ -690,9 +723,93 @@ impl Solver {
         for i in 0..n {
             rmax2 = rmax2.max((p.x[i] - self.x_build[i] - u).norm_squared());
         }
-        let used = 2.0 * rmax2.sqrt() + self.scenario.kernel.support() * dhmax;
-        // A NaN displacement counts as stale, so the health check sees the bad state.
-        used.is_nan() || used > self.skin
+        2.0 * rmax2.sqrt() + self.scenario.kernel.support() * dhmax
+    }
+
+    /// The skin used up, bounded per neighbourhood: the particles are binned at their current
+    /// positions into cells no smaller than the largest interaction distance `SUPPORT max h`, so
+    /// that any pair that can interact now lies in one cell or in two adjacent ones; for every such
+    /// cell pair the diameter of the bounding box of all their displacements bounds `|d_i - d_j|`,
+    /// and the largest `h` growth of the two cells bounds the cut-off's. Bodies that move as a
+    /// whole, or expand smoothly, use up the skin far more slowly than the global bound says (the
+    /// debris of an impact: km/s across the cloud, a few hundred m/s between neighbours).
+    fn skin_used_local(&self) -> Real {
+        let p = &self.particles;
+        let n = p.n_real;
+        if n == 0 {
+            return 0.0;
+        }
+        let support = self.scenario.kernel.support();
+        let widen = self.list_support() / support;
+        let mut lo = Vec3::repeat(Real::INFINITY);
+        let mut hi = Vec3::repeat(Real::NEG_INFINITY);
+        let mut hmax: Real = 0.0;
+        for i in 0..n {
+            lo = lo.inf(&p.x[i]);
+            hi = hi.sup(&p.x[i]);
+            hmax = hmax.max(p.h[i]);
+        }
+        let ext = hi - lo;
+        if !(ext.iter().all(|e| e.is_finite()) && hmax.is_finite()) {
+            return Real::NAN;
+        }
+        // Cells of at least the interaction reach, and at most about one per particle.
+        let mut cell = (support * hmax * (1.0 + 1e-9)).max(ext.max() * 1e-9).max(Real::MIN_POSITIVE);
+        let dims_for = |c: Real| [(ext.x / c) as usize + 1, (ext.y / c) as usize + 1, (ext.z / c) as usize + 1];
+        while dims_for(cell).iter().fold(1usize, |a, k| a.saturating_mul(*k)) > n.max(64) {
+            cell *= 1.25;
+        }
+        let dims = dims_for(cell);
+        let index = |v: Real, d: usize| (((v - lo[d]) / cell) as usize).min(dims[d] - 1);
+        // Per cell: displacement bounding box and the largest h growth beyond the headroom.
+        #[derive(Clone, Copy)]
+        struct Cell {
+            lo: Vec3,
+            hi: Vec3,
+            dh: Real,
+            used: bool,
+        }
+        let empty =
+            Cell { lo: Vec3::repeat(Real::INFINITY), hi: Vec3::repeat(Real::NEG_INFINITY), dh: 0.0, used: false };
+        let mut cells = vec![empty; dims[0] * dims[1] * dims[2]];
+        for i in 0..n {
+            let x = &p.x[i];
+            let k = (index(x.z, 2) * dims[1] + index(x.y, 1)) * dims[0] + index(x.x, 0);
+            let d = x - self.x_build[i];
+            let dh = p.h[i] - widen * self.h_build[i];
+            if d.iter().any(|v| v.is_nan()) || dh.is_nan() {
+                return Real::NAN;
+            }
+            let c = &mut cells[k];
+            c.lo = c.lo.inf(&d);
+            c.hi = c.hi.sup(&d);
+            c.dh = c.dh.max(dh);
+            c.used = true;
+        }
+        let mut used: Real = 0.0;
+        for iz in 0..dims[2] {
+            for iy in 0..dims[1] {
+                for ix in 0..dims[0] {
+                    let a = cells[(iz * dims[1] + iy) * dims[0] + ix];
+                    if !a.used {
+                        continue;
+                    }
+                    // The cell itself and its neighbours (each unordered pair seen from both sides).
+                    for jz in iz.saturating_sub(1)..=(iz + 1).min(dims[2] - 1) {
+                        for jy in iy.saturating_sub(1)..=(iy + 1).min(dims[1] - 1) {
+                            for jx in ix.saturating_sub(1)..=(ix + 1).min(dims[0] - 1) {
+                                let b = cells[(jz * dims[1] + jy) * dims[0] + jx];
+                                if b.used {
+                                    let diam = (a.hi.sup(&b.hi) - a.lo.inf(&b.lo)).norm();
+                                    used = used.max(diam + support * a.dh.max(b.dh));
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        used
     }
 
     /// Evaluate every rate at the current (predicted) state.
@@ -911,24 +1028,27 @@ impl Solver {
         }
         if let Some(s) = &p.s {
             let out = &self.pass_out;
-            let res: Vec<(Sym3, Real, Real)> = (0..n)
-                .into_par_iter()
-                .map(|i| {
-                    let g = self.body_shear[p.body[i] as usize];
-                    if g == 0.0 {
-                        return (Sym3::ZERO, 0.0, 0.0);
-                    }
-                    let l = &out[i].l;
-                    let edot = Sym3::sym_part(l);
-                    let dev = edot.deviator();
-                    (jaumann_rate(&s[i], l, g), (2.0 / 3.0 * dev.ddot(&dev)).sqrt(), out[i].de_dev)
-                })
-                .collect();
-            for (i, (ds, rate, power)) in res.into_iter().enumerate() {
-                self.ds[i] = ds;
-                self.edot_eff[i] = rate;
-                self.de[i] += power;
-            }
+            let body_shear = &self.body_shear;
+            // Written in place (no per-particle temporary: this runs at the memory peak of a step).
+            self.ds[..n]
+                .par_iter_mut()
+                .zip(self.edot_eff[..n].par_iter_mut())
+                .zip(self.de[..n].par_iter_mut())
+                .enumerate()
+                .for_each(|(i, ((ds, rate), de))| {
+                    let g = body_shear[p.body[i] as usize];
+                    let (d, r, power) = if g == 0.0 {
+                        (Sym3::ZERO, 0.0, 0.0)
+                    } else {
+                        let l = &out[i].l;
+                        let edot = Sym3::sym_part(l);
+                        let dev = edot.deviator();
+                        (jaumann_rate(&s[i], l, g), (2.0 / 3.0 * dev.ddot(&dev)).sqrt(), out[i].de_dev)
+                    };
+                    *ds = d;
+                    *rate = r;
+                    *de += power;
+                });
         }
         if self.plan.balsara {
             // Balsara (1995): f = |div v| / (|div v| + |curl v| + 1e-4 c/h), lagged by one step.
