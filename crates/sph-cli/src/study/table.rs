@@ -324,6 +324,7 @@ impl<'a> Table<'a> {
         let mut cols: Vec<String> = vec!["value".into()];
         cols.extend(BASE_COLUMNS.iter().map(|s| s.to_string()));
         cols.push("pairs_per_second".into());
+        cols.push("neighbour_rebuilds".into());
         cols.extend(self.measures.iter().cloned());
         cols.extend(self.measures.iter().map(|m| format!("error_{m}")));
         cols.extend(self.measures.iter().map(|m| format!("vs_finest_{m}")));
