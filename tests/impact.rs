@@ -23,7 +23,31 @@ fn coarse(angle_file: &str, out_name: &str) -> serde_json::Value {
         .output()
         .unwrap();
     assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
-    serde_json::from_str(&std::fs::read_to_string(dir.join("out/summary.json")).unwrap()).unwrap()
+    let mut s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("out/summary.json")).unwrap()).unwrap();
+    // Every value of the final state is finite (the health check also checked every step), and
+    // the mass of each body is read back for the momentum checks.
+    let csv = std::fs::read_to_string(dir.join("out/particles.csv")).unwrap();
+    let mut body_mass = [0.0f64; 2];
+    for line in csv.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        assert!(v.iter().all(|x| x.is_finite()), "non-finite value in {line}");
+        body_mass[v[1] as usize] += v[8];
+    }
+    s["body_mass"] = serde_json::json!(body_mass);
+    s
+}
+
+/// The final momentum equals the projectile's initial one (only the sphere, body 1, moves at the
+/// start; there is no wall), to `tol` of its magnitude.
+fn assert_momentum_conserved(s: &serde_json::Value, v0: [f64; 3], tol: f64) {
+    let m = s["body_mass"][1].as_f64().unwrap();
+    let p0: Vec<f64> = v0.iter().map(|v| m * v).collect();
+    let norm = p0.iter().map(|p| p * p).sum::<f64>().sqrt();
+    for k in 0..3 {
+        let p = s["momentum_final"][k].as_f64().unwrap();
+        assert!((p - p0[k]).abs() <= tol * norm, "momentum component {k}: {p} vs {}", p0[k]);
+    }
 }
 
 #[test]
@@ -44,6 +68,7 @@ fn coarse_normal_impact_is_stable_and_roughly_right() {
     let p0 = -6180.0 * 2790.0 * (1.25e-3_f64).powi(3) * 280.0;
     assert!(((pz - p0) / p0).abs() < 1e-9, "pz {pz} vs {p0}");
     assert!(s["momentum_final"][0].as_f64().unwrap().abs() < 1e-9 * p0.abs());
+    assert_momentum_conserved(&s, [0.0, 0.0, -6180.0], 1e-9);
     let d = m["crater_diameter_mm"].as_array().unwrap();
     let (without, with) = (d[0].as_f64().unwrap(), d[1].as_f64().unwrap());
     assert!((15.0..45.0).contains(&without), "crater {without} mm");
@@ -64,6 +89,8 @@ fn coarse_grazing_impact_reflects_most_of_the_sphere() {
         s["energy"]["relative_drift"].as_f64().unwrap_or(f64::NAN)
     );
     assert!(s["energy"]["relative_drift"].as_f64().unwrap().abs() < 0.03);
+    assert!((s["end_time"].as_f64().unwrap() - 20e-6).abs() < 1e-12);
+    assert_momentum_conserved(&s, [5969.422, 0.0, -1599.502], 1e-9);
     assert!(
         m["reflected_fraction"].as_f64().unwrap() > 0.5,
         "the paper: at 15 degrees most of the sphere is reflected"
