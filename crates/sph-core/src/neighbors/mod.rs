@@ -23,9 +23,40 @@
 //! pairs are recognised during the queries (both radii are known there), collected, sorted as
 //! `(j, i)` keys and merged into the rows of `j`, chunk by chunk in parallel; there are few of them
 //! when `h` varies smoothly.
+//!
+//! **Searches.** The candidates of a row come from one of two interchangeable indexes, chosen by
+//! `[sph] neighbour_search` ([`NeighbourSearch`]): the cell grid above (the default) or kiddo's
+//! immutable kd-tree ([`kd_tree`], the paper's tree search). Both apply the same exact test in the
+//! same arithmetic and everything after the candidates (rows sorted, one-sided pairs, chunks) is
+//! shared, so the lists, and hence the runs, are bit-identical with either search.
+
+pub mod kd_tree;
 
 use crate::math::{Real, Vec3};
 use rayon::prelude::*;
+use serde::Deserialize;
+
+/// Which index finds the neighbour candidates (`[sph] neighbour_search`). The lists are the same
+/// with either.
+#[derive(Clone, Copy, Debug, Deserialize, Default, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NeighbourSearch {
+    /// Uniform cell grid (the default, faster).
+    #[default]
+    CellGrid,
+    /// kiddo's immutable kd-tree with radius queries.
+    KdTree,
+}
+
+impl NeighbourSearch {
+    /// The name used in scenario files and by `sph plan`.
+    pub fn name(self) -> &'static str {
+        match self {
+            NeighbourSearch::CellGrid => "cell_grid",
+            NeighbourSearch::KdTree => "kd_tree",
+        }
+    }
+}
 
 /// Rows per storage chunk (one rayon task each).
 pub const CHUNK_ROWS: usize = 1024;
@@ -92,9 +123,28 @@ impl NeighbourList {
         nl
     }
 
-    /// Rebuild the rows of points `0..rows` among all `x` (ghost rows included as candidates),
-    /// reusing this list's buffers. The result equals [`build`]'s.
+    /// Rebuild the rows of points `0..rows` among all `x` (ghost rows included as candidates) with
+    /// the cell grid, reusing this list's buffers. The result equals [`build`]'s.
     pub fn rebuild(&mut self, x: &[Vec3], h: &[Real], rows: usize, support: Real, skin: Real) {
+        self.rebuild_with(NeighbourSearch::CellGrid, x, h, rows, support, skin)
+    }
+
+    /// [`NeighbourList::rebuild`] with kiddo's immutable kd-tree instead of the cell grid: the
+    /// same list.
+    pub fn rebuild_kd_tree(&mut self, x: &[Vec3], h: &[Real], rows: usize, support: Real, skin: Real) {
+        self.rebuild_with(NeighbourSearch::KdTree, x, h, rows, support, skin)
+    }
+
+    /// [`NeighbourList::rebuild`] with the given search (the list does not depend on it).
+    pub fn rebuild_with(
+        &mut self,
+        search: NeighbourSearch,
+        x: &[Vec3],
+        h: &[Real],
+        rows: usize,
+        support: Real,
+        skin: Real,
+    ) {
         let n = x.len();
         assert!(rows <= n && h.len() == n, "neighbour search: {rows} rows of {n} points, {} h", h.len());
         let n_chunks = rows.div_ceil(CHUNK_ROWS);
@@ -112,9 +162,12 @@ impl NeighbourList {
                 r * r
             })
             .collect();
-        let grid = Grid::new(x, &rad2);
+        let index = match search {
+            NeighbourSearch::CellGrid => Index::Grid(Grid::new(x, &rad2)),
+            NeighbourSearch::KdTree => Index::Tree(kd_tree::Tree::new(x)),
+        };
         let uniform = rad2.iter().all(|r| *r == rad2[0]);
-        let q = Query { grid: &grid, x, rad2: &rad2, uniform };
+        let q = Query { index: &index, x, rad2: &rad2, uniform };
 
         // Own-radius rows of the real points, chunk by chunk; with unequal radii also the one-sided
         // pairs, as `(j << 32) | i` keys.
@@ -258,19 +311,34 @@ impl Grid {
     }
 }
 
-/// The grid and the per-point data of one build.
+/// The candidate index of one build.
+enum Index {
+    Grid(Grid),
+    Tree(kd_tree::Tree),
+}
+
+/// The index and the per-point data of one build.
 struct Query<'a> {
-    grid: &'a Grid,
+    index: &'a Index,
     x: &'a [Vec3],
     rad2: &'a [Real],
     uniform: bool,
 }
 
 impl Query<'_> {
-    /// Call `f(j, |x_ij|^2)` for every `j != i` with `|x_ij|^2 < R_i^2`, in the grid's order.
+    /// Call `f(j, |x_ij|^2)` for every `j != i` with `|x_ij|^2 < R_i^2`, in the index's order
+    /// (arbitrary: the callers sort).
     #[inline]
-    fn for_each_candidate(&self, i: usize, mut f: impl FnMut(usize, Real)) {
-        let g = self.grid;
+    fn for_each_candidate(&self, i: usize, f: impl FnMut(usize, Real)) {
+        match self.index {
+            Index::Grid(g) => self.grid_candidates(g, i, f),
+            Index::Tree(t) => t.for_each_candidate(self.x, i, self.rad2[i], f),
+        }
+    }
+
+    /// [`Query::for_each_candidate`] on the cell grid.
+    #[inline]
+    fn grid_candidates(&self, g: &Grid, i: usize, mut f: impl FnMut(usize, Real)) {
         let r2 = self.rad2[i];
         let xi = self.x[i];
         // The scanned box is widened a little so that rounding can never drop a point that the
@@ -378,8 +446,20 @@ fn trim(buf: &mut Vec<u32>) {
 
 /// Build the neighbour rows of points `0..rows` among all `x` (ghost rows included as candidates).
 pub fn build(x: &[Vec3], h: &[Real], rows: usize, support: Real, skin: Real) -> NeighbourList {
+    build_with(NeighbourSearch::CellGrid, x, h, rows, support, skin)
+}
+
+/// [`build`] with the given search.
+pub fn build_with(
+    search: NeighbourSearch,
+    x: &[Vec3],
+    h: &[Real],
+    rows: usize,
+    support: Real,
+    skin: Real,
+) -> NeighbourList {
     let mut nl = NeighbourList::default();
-    nl.rebuild(x, h, rows, support, skin);
+    nl.rebuild_with(search, x, h, rows, support, skin);
     nl
 }
 
@@ -411,6 +491,8 @@ pub fn brute_force(x: &[Vec3], h: &[Real], rows: usize, support: Real, skin: Rea
 mod tests {
     use super::*;
 
+    const SEARCHES: [NeighbourSearch; 2] = [NeighbourSearch::CellGrid, NeighbourSearch::KdTree];
+
     fn rng(seed: &mut u64) -> Real {
         *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
         (*seed >> 11) as Real / (1u64 << 53) as Real
@@ -439,11 +521,12 @@ mod tests {
                 .map(|k| if trial % 2 == 0 { 0.15 } else { 0.08 + 0.1 * rng(&mut seed) + 0.0 * k as Real })
                 .collect();
             let rows = n - n / 5; // the last fifth plays the ghosts
-            let a = build(&x, &h, rows, 2.0, 0.02);
-            let b = brute_force(&x, &h, rows, 2.0, 0.02);
-            let (a, b) = (a.to_csr(), b.to_csr());
-            assert_eq!(a.0, b.0, "trial {trial}");
-            assert_eq!(a.1, b.1, "trial {trial}");
+            let b = brute_force(&x, &h, rows, 2.0, 0.02).to_csr();
+            for search in SEARCHES {
+                let a = build_with(search, &x, &h, rows, 2.0, 0.02).to_csr();
+                assert_eq!(a.0, b.0, "trial {trial}, {search:?}");
+                assert_eq!(a.1, b.1, "trial {trial}, {search:?}");
+            }
         }
     }
 
@@ -465,5 +548,68 @@ mod tests {
         assert!(rows > 2 * CHUNK_ROWS);
         assert_eq!(a.0, b.0);
         assert_eq!(a.1, b.1);
+        let k = build_with(NeighbourSearch::KdTree, &x, &h, rows, 2.0, 0.01).to_csr();
+        assert_eq!(k.0, b.0);
+        assert_eq!(k.1, b.1);
+    }
+
+    /// The kd-tree search on its own (kiddo once returned wrong indices): random uniform points,
+    /// tight clusters with more identical points than a leaf bucket holds, far outliers, pairs at
+    /// exactly the search radius on a lattice, unequal h (ghost rows with larger h than their
+    /// real neighbours), several chunks; a non-finite point lists nothing and is listed nowhere.
+    #[test]
+    fn kd_tree_equals_brute_force_on_random_clustered_and_outlying_points() {
+        let mut seed = 23;
+        for trial in 0..5 {
+            let n = 2600 + 150 * trial;
+            let mut x: Vec<Vec3> = (0..n)
+                .map(|k| match k % 4 {
+                    // Uniform in a slab.
+                    0 => Vec3::new(rng(&mut seed) * 3.0, rng(&mut seed) * 0.6, rng(&mut seed) * 1.5),
+                    // A tight cluster.
+                    1 => Vec3::new(1.0, 0.3, 0.7) + Vec3::new(rng(&mut seed), rng(&mut seed), rng(&mut seed)) * 0.02,
+                    // A lattice of spacing 1/8 (exact in binary): many pairs at exactly the
+                    // lattice distances.
+                    2 => Vec3::new((k / 4 % 13) as Real, (k / 52 % 7) as Real, (k / 364) as Real) * 0.125,
+                    // A second, loose cluster far away.
+                    _ => Vec3::new(40.0, -7.0, 3.0) + Vec3::new(rng(&mut seed), rng(&mut seed), rng(&mut seed)),
+                })
+                .collect();
+            // More identical points than a bucket, and far outliers.
+            for k in 0..(3 * kd_tree::BUCKET) {
+                x[100 + 4 * k] = Vec3::new(0.5, 0.25, 0.5);
+            }
+            x[7] = Vec3::new(1e5, 2e4, -3e4);
+            x[n - 1] = Vec3::new(-8e3, 0.0, 1e6);
+            x[n - 2] = x[n - 1] + Vec3::new(0.05, 0.0, 0.0);
+            let h: Vec<Real> = (0..n)
+                .map(|k| match trial {
+                    0 => 0.05,
+                    // Half a lattice step, no skin: the radius is exactly one lattice step.
+                    1 => 0.0625,
+                    _ => 0.02 + 0.08 * rng(&mut seed) + if k >= n - 400 { 0.05 } else { 0.0 },
+                })
+                .collect();
+            let skin = if trial == 1 { 0.0 } else { 0.01 };
+            let rows = n - 400;
+            let b = brute_force(&x, &h, rows, 2.0, skin).to_csr();
+            let k = build_with(NeighbourSearch::KdTree, &x, &h, rows, 2.0, skin).to_csr();
+            assert!(b.1.len() > 10 * rows, "trial {trial}: too few pairs to mean anything");
+            assert_eq!(k.0, b.0, "trial {trial}");
+            assert_eq!(k.1, b.1, "trial {trial}");
+        }
+        // Non-finite points and reuse of a list built by the other search.
+        let mut x: Vec<Vec3> = (0..500).map(|_| Vec3::new(rng(&mut seed), rng(&mut seed), rng(&mut seed))).collect();
+        x[3] = Vec3::new(Real::NAN, 0.5, 0.5);
+        x[499] = Vec3::new(0.5, Real::INFINITY, 0.5);
+        let h: Vec<Real> = (0..500).map(|_| 0.05 + 0.05 * rng(&mut seed)).collect();
+        let b = brute_force(&x, &h, 450, 2.0, 0.01).to_csr();
+        let mut nl = build(&x[..300], &h[..300], 300, 2.0, 0.01);
+        nl.rebuild_kd_tree(&x, &h, 450, 2.0, 0.01);
+        let k = nl.to_csr();
+        assert!(nl.row(3).is_empty());
+        assert_eq!(nl.pairs(), b.1.len());
+        assert_eq!(k.0, b.0);
+        assert_eq!(k.1, b.1);
     }
 }
