@@ -147,6 +147,22 @@ fn check_and_plan_describe_the_scene() {
     for word in ["stress_rate", "radial_return", "ghosts", "repulsive_wall", "deviatoric_stress", "artificial"] {
         assert!(!plan.contains(word), "a fluid without a wall should not have {word}:\n{plan}");
     }
+    // The neighbour search: the cell grid by default, the kd-tree when asked for.
+    for word in ["neighbour_search: cell_grid", "cell grid, Verlet skin"] {
+        assert!(plan.contains(word), "the default plan lacks {word}:\n{plan}");
+    }
+    std::fs::write(
+        d.join("kd.toml"),
+        SMALL.replacen("[[material]]", "[sph]\nneighbour_search = \"kd_tree\"\n[[material]]", 1),
+    )
+    .unwrap();
+    let st = sph().args(["plan", d.join("kd.toml").to_str().unwrap()]).output().unwrap();
+    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+    let plan = String::from_utf8_lossy(&st.stdout);
+    for word in ["neighbour_search: kd_tree", "kiddo kd-tree radius queries"] {
+        assert!(plan.contains(word), "the kd-tree plan lacks {word}:\n{plan}");
+    }
+    assert!(!plan.contains("cell grid, Verlet"), "{plan}");
     // The rubber rings ask for the artificial stress: its stage, its transient field and its
     // pass term with the citation are listed.
     let f = repo().join("scenarios/verification/rubber_rings.toml");

@@ -9,6 +9,7 @@
 //! the stages are monomorphised over the kernel and the fused terms (see `solver::pass`).
 
 use crate::kernel::KernelKind;
+use crate::neighbors::NeighbourSearch;
 use crate::particles::Fields;
 use crate::scenario::{ArtificialStress, DensityKind, Scenario, SmoothingScheme, TimeStep};
 use std::fmt;
@@ -106,6 +107,8 @@ pub struct Plan {
     pub smoothing: SmoothingScheme,
     /// Time step.
     pub time_step: TimeStep,
+    /// Neighbour search.
+    pub neighbour_search: NeighbourSearch,
 }
 
 impl Plan {
@@ -164,6 +167,7 @@ impl Plan {
             density: sc.density,
             smoothing: sc.smoothing.scheme,
             time_step: sc.time_step,
+            neighbour_search: sc.neighbour_search,
         }
     }
 
@@ -238,7 +242,12 @@ impl Plan {
             },
             Stage::HalfKick => "v, e, S += dt/2 rates; rho, h by exp(dt/2 d ln/dt) (leapfrog, kick-drift-kick)".into(),
             Stage::Drift => "x += dt v^(n+1/2) (paper Eq. 1d)".into(),
-            Stage::Neighbours => "cell grid, Verlet skin, sorted CSR rows".into(),
+            Stage::Neighbours => match self.neighbour_search {
+                NeighbourSearch::CellGrid => "cell grid, Verlet skin, sorted CSR rows".into(),
+                NeighbourSearch::KdTree => {
+                    "kiddo kd-tree radius queries, Verlet skin, sorted CSR rows (the cell grid's lists)".into()
+                }
+            },
             Stage::Ghosts => {
                 "mirror rows: x, v (free slip), m, rho, p, e, h, S_g = R S R (Libersky et al. 1993)".into()
             }
@@ -277,6 +286,7 @@ impl fmt::Display for Plan {
         writeln!(f, "kernel: {}", self.kernel.name())?;
         writeln!(f, "density: {:?}", self.density)?;
         writeln!(f, "smoothing: {:?}", self.smoothing)?;
+        writeln!(f, "neighbour_search: {}", self.neighbour_search.name())?;
         writeln!(f, "fields: {}", self.field_names().join(", "))?;
         writeln!(f, "stages:")?;
         for (k, s) in self.stages.iter().enumerate() {

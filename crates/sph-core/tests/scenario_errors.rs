@@ -161,6 +161,10 @@ fn corpus_of_malformed_scenarios() {
         ("[sph]", "[sph]\ntime_step = { scheme = \"constant\" }", "dt", "missing field `dt`"),
         ("[sph]", "[sph]\nheat = { g1 = 0.1 }", "g2", "missing field `g2`"),
         ("[sph]", "[sph]\nneighbour_skin = 5.0", "sph.neighbour_skin", "[0, 2]"),
+        ("[sph]", "[sph]\nneighbour_search = \"kd-tree\"", "sph.neighbour_search", "did you mean `kd_tree`"),
+        ("[sph]", "[sph]\nneighbour_search = \"octree\"", "sph.neighbour_search", "cell_grid"),
+        ("[sph]", "[sph]\nneighbour_search = 3", "sph.neighbour_search", "wanted string"),
+        ("[sph]", "[sph]\nneighbour_serch = \"kd_tree\"", "sph.neighbour_serch", "did you mean `neighbour_search`"),
         ("[sph]", "[sph]\nartificial_stress = { epsilon = 0.0 }", "sph.artificial_stress.epsilon", "positive"),
         (
             "[sph]",
@@ -238,4 +242,24 @@ fn corpus_of_malformed_scenarios() {
         assert!(text.contains(words), "`{to}`: message lacks `{words}`: {text}");
         assert!(text.starts_with("corpus.toml:"), "{text}");
     }
+}
+
+/// `[sph] neighbour_search`: a bad value is refused with the file, its line, the key and the
+/// closest variant; the two good values and the default resolve into the scenario.
+#[test]
+fn neighbour_search_is_parsed_and_a_bad_value_names_file_line_and_key() {
+    use sph_core::scenario::NeighbourSearch;
+    let text = common::bar_on_wall("neighbour_search = \"kdtree\"");
+    let e = parse_scenario(&text, "search.toml").expect_err("`kdtree` is not a search");
+    assert_eq!(e.file, "search.toml");
+    assert_eq!(e.line, Some(line_of(&text, "neighbour_search")));
+    assert_eq!(e.key.as_deref(), Some("sph.neighbour_search"));
+    assert!(e.message.contains("did you mean `kd_tree`"), "{e}");
+    assert!(e.to_string().starts_with(&format!("search.toml:{}: key `sph.neighbour_search`", e.line.unwrap())), "{e}");
+    for (value, search) in [("cell_grid", NeighbourSearch::CellGrid), ("kd_tree", NeighbourSearch::KdTree)] {
+        let text = common::bar_on_wall(&format!("neighbour_search = \"{value}\""));
+        assert_eq!(parse_scenario(&text, "ok.toml").expect("valid").neighbour_search, search);
+    }
+    let default = parse_scenario(&common::bar_on_wall(""), "ok.toml").expect("valid");
+    assert_eq!(default.neighbour_search, NeighbourSearch::CellGrid);
 }

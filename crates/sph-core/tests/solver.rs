@@ -321,3 +321,52 @@ fn the_colagrossi_landrini_form_keeps_a_density_contact_at_rest() {
     let standard = light_side_at_the_contact("standard");
     assert!(standard.is_none(), "the standard form should fail here: {standard:?}");
 }
+
+/// Every evolved field of two runs, bit for bit, and their neighbour lists.
+fn assert_same_bits(a: &Solver, b: &Solver, what: &str) {
+    assert_eq!(a.step, b.step, "{what}: steps");
+    assert_eq!(a.rebuilds, b.rebuilds, "{what}: rebuilds");
+    assert_eq!(a.pair_interactions, b.pair_interactions, "{what}: pair interactions");
+    let (pa, pb) = (&a.particles, &b.particles);
+    assert_eq!(pa.n_real, pb.n_real, "{what}: particles");
+    let bits = |v: &sph_core::math::Vec3| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()];
+    for i in 0..pa.n_real {
+        assert_eq!(bits(&pa.x[i]), bits(&pb.x[i]), "{what}: position of {i}");
+        assert_eq!(bits(&pa.v[i]), bits(&pb.v[i]), "{what}: velocity of {i}");
+        assert_eq!(pa.e[i].to_bits(), pb.e[i].to_bits(), "{what}: energy of {i}");
+        assert_eq!(pa.rho[i].to_bits(), pb.rho[i].to_bits(), "{what}: density of {i}");
+        assert_eq!(pa.h[i].to_bits(), pb.h[i].to_bits(), "{what}: h of {i}");
+    }
+    assert_eq!(pa.s, pb.s, "{what}: deviatoric stress");
+    assert_eq!(a.energy().total.to_bits(), b.energy().total.to_bits(), "{what}: total energy");
+    assert_eq!(a.neighbour_list().to_csr(), b.neighbour_list().to_csr(), "{what}: neighbour lists");
+}
+
+/// `[sph] neighbour_search = "kd_tree"` (kiddo's kd-tree) lists the same neighbours as the default
+/// cell grid, so a run gives the same bits with either, on 1 and 2 threads: the bar on the wall
+/// (ghost rows, repulsive particles, strength) with constant and with Benz variable `h`, and the
+/// two-body collision with Monaghan-Lattanzio `h`.
+#[test]
+fn kd_tree_and_cell_grid_give_identical_bits() {
+    use sph_core::scenario::NeighbourSearch;
+    let scenes: [(&str, fn(&str) -> String, &str); 3] = [
+        ("bar", common::bar_on_wall, ""),
+        ("bar, benz h", common::bar_on_wall, "smoothing = { scheme = \"benz\", factor = 1.5 }"),
+        (
+            "collision, ML h",
+            common::collision,
+            "density = \"summation\"\nsmoothing = { scheme = \"monaghan_lattanzio\", factor = 1.3 }",
+        ),
+    ];
+    for (name, scene, extra) in scenes {
+        let grid = run_on_threads(&scene(&format!("{extra}\nneighbour_search = \"cell_grid\"")), 1);
+        assert_eq!(grid.scenario.neighbour_search, NeighbourSearch::CellGrid);
+        assert!(grid.rebuilds > 1, "{name}: the lists were never rebuilt ({})", grid.rebuilds);
+        assert!(grid.step > 20, "{name}: too few steps ({})", grid.step);
+        for threads in [1, 2] {
+            let kd = run_on_threads(&scene(&format!("{extra}\nneighbour_search = \"kd_tree\"")), threads);
+            assert_eq!(kd.scenario.neighbour_search, NeighbourSearch::KdTree);
+            assert_same_bits(&grid, &kd, &format!("{name}, kd_tree on {threads} threads"));
+        }
+    }
+}

@@ -5,6 +5,7 @@
 
 use crate::kernel::KernelKind;
 use crate::math::Real;
+use crate::neighbors::NeighbourSearch;
 use serde::Deserialize;
 
 /// A 3-vector: exactly three numbers. (serde's `[T; 3]` stops after three elements, and the TOML
@@ -82,6 +83,9 @@ pub struct SphFile {
     /// Verlet skin of the neighbour lists as a fraction of the support radius (default 0.15).
     #[serde(default)]
     pub neighbour_skin: Option<Real>,
+    /// Neighbour search: `cell_grid` (default) or `kd_tree`; the lists are the same.
+    #[serde(default)]
+    pub neighbour_search: NeighbourSearch,
     /// Hard limit on the number of steps (default unlimited).
     #[serde(default)]
     pub max_steps: Option<u64>,

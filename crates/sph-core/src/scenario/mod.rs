@@ -9,6 +9,7 @@ pub mod geometry;
 pub mod locate;
 mod resolve;
 
+pub use crate::neighbors::NeighbourSearch;
 pub use file::{DensityKind, FormKind, SmoothingScheme};
 pub use geometry::Shape;
 pub use resolve::{
@@ -229,6 +230,8 @@ pub struct Scenario {
     pub artificial_stress: Option<ArtificialStress>,
     /// Verlet skin as a fraction of the support radius.
     pub skin_fraction: Real,
+    /// Neighbour search (the lists, and so the run, do not depend on it).
+    pub neighbour_search: NeighbourSearch,
     /// Step limit.
     pub max_steps: Option<u64>,
     /// Materials.

@@ -519,6 +519,7 @@ impl Ctx<'_> {
             heat,
             artificial_stress,
             skin_fraction,
+            neighbour_search: raw.sph.neighbour_search,
             max_steps: raw.sph.max_steps,
             materials,
             bodies,

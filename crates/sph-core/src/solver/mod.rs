@@ -668,8 +668,9 @@ impl Solver {
     fn lists_from_build_state(&mut self) {
         let p = &self.particles;
         let (support, skin) = (self.list_support(), self.skin);
+        let search = self.scenario.neighbour_search;
         if p.ghost_of.is_empty() {
-            self.nl.rebuild(&self.x_build, &self.h_build, p.n_real, support, skin);
+            self.nl.rebuild_with(search, &self.x_build, &self.h_build, p.n_real, support, skin);
             return;
         }
         let mut x = self.x_build.clone();
@@ -680,7 +681,7 @@ impl Solver {
             x.push(xi - wall.wall.normal * (2.0 * wall.distance(&xi)));
             h.push(self.h_build[parent as usize]);
         }
-        self.nl.rebuild(&x, &h, p.n_real, support, skin);
+        self.nl.rebuild_with(search, &x, &h, p.n_real, support, skin);
     }
 
     /// Whether a pair that can now interact may be missing from the lists. A pair missing at the
