@@ -2,9 +2,12 @@
 //!
 //! - `kernel/*`: the cubic spline and Wendland C2 `W` and `dW/dr`, 1000 radii per iteration;
 //! - `neighbours/kdtree_build/N/T`: kiddo's immutable kd-tree over the bench cube's positions;
-//! - `neighbours/rebuild/N/T`: a whole neighbour-list rebuild (tree, queries, sorted CSR rows,
-//!   symmetrisation for unequal `h`) into the reused buffers, for the cube and for the normal
-//!   impact's initial state (Benz variable `h`, 25,240 particles);
+//! - `neighbours/rebuild/N/T`: a whole neighbour-list rebuild with the cell grid (the default
+//!   search: grid, queries, sorted CSR rows, symmetrisation for unequal `h`) into the reused
+//!   buffers, for the cube and for the normal impact's initial state (Benz variable `h`, 25,240
+//!   particles);
+//! - `neighbours/rebuild_kd_tree/N/T`: the same rebuild, the same list, with kiddo's kd-tree
+//!   (`[sph] neighbour_search = "kd_tree"`);
 //! - `pair_pass/N/T`: the fused solid right-hand side (density rate, velocity gradient, momentum,
 //!   energy, viscosity), throughput in pair interactions (directed pairs inside the support);
 //! - `step/N/T`: one whole step (kick-drift-kick, one evaluation, rebuilds when the skin is used
@@ -91,6 +94,12 @@ fn neighbours(c: &mut Criterion) {
                 let (x, h, rows, support, skin) = build_input(s);
                 let mut nl = NeighbourList::default();
                 pool.install(|| b.iter(|| nl.rebuild(black_box(&x), &h, rows, support, skin)))
+            });
+            g.bench_function(BenchmarkId::new(format!("rebuild_kd_tree/{name}"), t), |b| {
+                let s = cached.get_or_insert_with(&**make);
+                let (x, h, rows, support, skin) = build_input(s);
+                let mut nl = NeighbourList::default();
+                pool.install(|| b.iter(|| nl.rebuild_kd_tree(black_box(&x), &h, rows, support, skin)))
             });
         }
     }
