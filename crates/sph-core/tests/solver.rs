@@ -349,7 +349,8 @@ fn assert_same_bits(a: &Solver, b: &Solver, what: &str) {
 #[test]
 fn kd_tree_and_cell_grid_give_identical_bits() {
     use sph_core::scenario::NeighbourSearch;
-    let scenes: [(&str, fn(&str) -> String, &str); 3] = [
+    type Scene = (&'static str, fn(&str) -> String, &'static str);
+    let scenes: [Scene; 3] = [
         ("bar", common::bar_on_wall, ""),
         ("bar, benz h", common::bar_on_wall, "smoothing = { scheme = \"benz\", factor = 1.5 }"),
         (
