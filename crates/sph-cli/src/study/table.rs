@@ -435,8 +435,8 @@ mod tests {
             result("d", 0.5, f(0.5)),
         ];
         let t = Table::new(&study, rs);
-        let o = &t.orders()[0];
-        assert_eq!(o.measure, "length_ratio");
+        let orders = t.orders();
+        let o = orders.iter().find(|o| o.measure == "length_ratio").expect("an order for L1/L0");
         // Distances to the finest: 15.75, 3.75, 0.75 -> p = ln(4.2)/ln 2 = 2.07, ln(5)/ln 2 = 2.32
         // (the finest level is not the limit); Richardson from 2, 1, 0.5 is exactly 2.
         assert_eq!(o.pairs.len(), 2);
