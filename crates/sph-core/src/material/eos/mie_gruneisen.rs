@@ -48,6 +48,19 @@ impl MieGruneisen {
         ETA_CAP_FRACTION / self.s.max(1e-12)
     }
 
+    /// The density of the cap, `rho_c = rho0 / (1 - eta_c)`; infinite when `eta_c >= 1`
+    /// (`S <= ETA_CAP_FRACTION`, e.g. the linear `S = 0` of an elastic solid): `1 - S eta` then
+    /// stays at least `1 - S > 0` for every compression, there is no singularity and no cap.
+    #[inline]
+    pub fn rho_cap(&self) -> Real {
+        let cap = self.eta_cap();
+        if cap >= 1.0 {
+            Real::INFINITY
+        } else {
+            self.rho0 / (1.0 - cap)
+        }
+    }
+
     /// Pressure and `dp/drho|_e` of the unlimited formula at `eta`.
     #[inline]
     fn formula(&self, rho: Real, e: Real) -> (Real, Real) {
@@ -69,7 +82,7 @@ impl MieGruneisen {
     /// Pressure (before the tensile cut-off) and `dp/drho|_e`, limited past the cap (module doc).
     #[inline]
     pub fn pressure_and_slope(&self, rho: Real, e: Real) -> (Real, Real) {
-        let rho_cap = self.rho0 / (1.0 - self.eta_cap());
+        let rho_cap = self.rho_cap();
         if rho <= rho_cap {
             self.formula(rho, e)
         } else {
@@ -212,5 +225,21 @@ mod tests {
             let c2 = dp_drho + p / (rho * rho) * dp_de;
             assert!((c * c - c2).abs() / c2 < 1e-5, "rho {rho}: {} vs {c2}", c * c);
         }
+    }
+
+    /// With `S <= 0.9` there is no singular compression and no cap: the linear `S = 0` solid
+    /// (the rubber rings) keeps `p = rho0 C0^2 eta` and `c = C0` at any compression.
+    #[test]
+    fn no_cap_without_a_singularity() {
+        let m = MieGruneisen { rho0: 1010.0, c0: 128.46, s: 0.0, gamma0: 0.0, min_pressure: None };
+        assert!(m.rho_cap().is_infinite());
+        for rho in [1010.0, 1111.0, 2020.0, 1e5] {
+            let (p, k) = m.pressure_and_slope(rho, 0.0);
+            let eta = 1.0 - 1010.0 / rho;
+            assert!((p - 1010.0 * 128.46 * 128.46 * eta).abs() <= 1e-9 * p.abs(), "{rho}: {p}");
+            assert!(k.is_finite() && k > 0.0);
+        }
+        let m = MieGruneisen { rho0: 7890.0, c0: 3630.0, s: 1.8, gamma0: 1.81, min_pressure: None };
+        assert!((m.rho_cap() - 7890.0 / (1.0 - 0.5)).abs() < 1e-9);
     }
 }
