@@ -484,8 +484,8 @@ fn column_on_wall(file: &str) -> Vec<Check> {
 /// the continuity equation, keeps 17 % of the energy in the column (docs/verification.md).
 /// The error converges with the spacing: -23.9 %, -9.1 %, -3.0 % at L = 15, 30, 60 dx (about
 /// `dx^1.5`); meeting 2 % needs L = 120 dx, minutes of test time, so the file keeps L = 30 dx.
-/// The rebound speed is the band's centre-of-mass velocity after the separation (constant once
-/// the wall force is zero, which is asserted), the quantity the 1D theory gives.
+/// The rebound speed is the band's centre-of-mass velocity after the force pulse (the wall is
+/// asserted not to pull after it), the quantity the 1D theory gives.
 #[test]
 #[ignore = "rebound -9.1 % (tolerance 2 %): the impulsive contact leaves 17 % of the energy in the column (docs/verification.md)"]
 fn elastic_column_on_rigid_wall() {
