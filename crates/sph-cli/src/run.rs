@@ -240,12 +240,9 @@ fn execute(mut solver: Solver, dir: &Path, resumed: bool, o: &RunOptions) -> any
     };
     let mut summary = output::summary(&solver, wall, threads, status, err.as_deref());
     if let (Outcome::Failed, Some(m)) = (&outcome, summary.as_object_mut()) {
-        m.insert("final_state".into(), serde_json::json!(if restored { "last_good" } else { "failed" }));
+        // `final_state`, `failed_step` and `failed_time` come from the solver (as in Python).
+        debug_assert_eq!(m.get("final_state"), Some(&serde_json::json!(if restored { "last_good" } else { "failed" })));
         m.insert("failed_state_file".into(), serde_json::json!(FAILED_STATE));
-        if let Some((_, step, time)) = solver.failed_particles() {
-            m.insert("failed_step".into(), serde_json::json!(step));
-            m.insert("failed_time".into(), serde_json::json!(time));
-        }
     }
     let snapped = match snap_err.take() {
         Some(e) => Err(e),

@@ -38,7 +38,7 @@ pub fn summary(s: &Solver, wall_seconds: f64, threads: usize, status: &str, erro
     let first = s.history.first().copied().unwrap_or_default();
     let last = s.energy();
     let p = &s.particles;
-    json!({
+    let mut out = json!({
         "scenario": s.scenario.name,
         "status": status,
         "error": error,
@@ -69,7 +69,18 @@ pub fn summary(s: &Solver, wall_seconds: f64, threads: usize, status: &str, erro
         },
         "momentum_final": [s.momentum().x, s.momentum().y, s.momentum().z],
         "measures": measures(s),
-    })
+    });
+    if status == "failed" {
+        // After `Solver::restore_last_good` the state above is the last good one and the failed
+        // one is kept for diagnosis (docs/output.md).
+        let failed = s.failed_particles();
+        out["final_state"] = json!(if failed.is_some() { "last_good" } else { "failed" });
+        if let Some((_, step, time)) = failed {
+            out["failed_step"] = json!(step);
+            out["failed_time"] = json!(time);
+        }
+    }
+    out
 }
 
 /// The energy history as CSV.

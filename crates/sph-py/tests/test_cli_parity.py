@@ -106,4 +106,9 @@ def test_simulation_error_matches_cli(sph_cli: Path, tmp_path: Path) -> None:
     assert proc.stderr.splitlines()[0] == f"error: {info.value}"
     cli_summary = json.loads((tmp_path / "cli" / "summary.json").read_text())
     assert cli_summary["status"] == "failed"
+    # The CLI writes the last good state as the run's final one (and the failed state beside it,
+    # `failed_state_file`, a file of its own); the same from Python is restore_last_good().
+    assert sim.restore_last_good()
+    assert cli_summary.pop("failed_state_file") == "particles_failed.csv"
+    assert cli_summary["final_state"] == "last_good"
     assert_same(physics_summary(cli_summary), physics_summary(sim.summary()))
