@@ -77,7 +77,7 @@ fn main() -> ExitCode {
         Command::Study(args) => study::study(args),
         Command::Check { file } => match load(&file) {
             Ok(sc) => {
-                let n: usize = sc.bodies.iter().map(|b| b.shape.lattice(b.spacing, b.rotation.as_ref()).len()).sum();
+                let n = lattice_particles(&sc);
                 println!("{}: ok ({} bodies, {} particles)", file.display(), sc.bodies.len(), n);
                 ExitCode::SUCCESS
             }
@@ -100,5 +100,24 @@ pub(crate) fn load(file: &Path) -> Result<Scenario, ExitCode> {
     parse_scenario_file(file).map_err(|e: ConfigError| {
         eprintln!("error: {e}");
         ExitCode::from(2)
+    })
+}
+
+/// The number of lattice particles a scenario's bodies make.
+pub(crate) fn lattice_particles(sc: &Scenario) -> usize {
+    sc.bodies.iter().map(|b| b.shape.lattice(b.spacing, b.rotation.as_ref()).len()).sum()
+}
+
+/// Start the global thread pool with `--threads N` (none: rayon's default). A zero count is bad
+/// input (exit 2); a pool that cannot start is a failure (exit 1).
+pub(crate) fn start_threads(threads: Option<usize>) -> Result<(), ExitCode> {
+    let Some(t) = threads else { return Ok(()) };
+    if t == 0 {
+        eprintln!("error: --threads must be at least 1");
+        return Err(ExitCode::from(2));
+    }
+    rayon::ThreadPoolBuilder::new().num_threads(t).build_global().map_err(|e| {
+        eprintln!("error: cannot start {t} threads: {e}");
+        ExitCode::from(1)
     })
 }

@@ -59,15 +59,8 @@ enum Outcome {
 }
 
 pub fn run(o: RunOptions) -> ExitCode {
-    if let Some(t) = o.threads {
-        if t == 0 {
-            eprintln!("error: --threads must be at least 1");
-            return ExitCode::from(2);
-        }
-        if let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(t).build_global() {
-            eprintln!("error: cannot start {t} threads: {e}");
-            return ExitCode::from(1);
-        }
+    if let Err(code) = crate::start_threads(o.threads) {
+        return code;
     }
     if let Some(every) = o.checkpoint_every {
         if !(every.is_finite() && every > 0.0) {

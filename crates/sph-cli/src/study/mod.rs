@@ -22,7 +22,7 @@ use clap::Args;
 use serde_json::Value;
 use spec::{load_study, slug, CaseSpec, Study};
 use sph_core::output;
-use sph_core::scenario::parse_scenario;
+use sph_core::scenario::{parse_scenario, Scenario};
 use sph_core::solver::Solver;
 use sph_io::render::{render_xy, XyChart, XySeries};
 use std::path::{Path, PathBuf};
@@ -55,8 +55,8 @@ pub struct StudyArgs {
     pub quiet: bool,
 }
 
-/// A case's scenario text after its changes, checked by the scenario parser.
-fn case_text(study: &Study, c: &CaseSpec) -> Result<String, sph_core::ConfigError> {
+/// A case's scenario text after its changes, and the scenario the parser makes of it.
+fn case_text(study: &Study, c: &CaseSpec) -> Result<(String, Scenario), sph_core::ConfigError> {
     let base = std::fs::read_to_string(&c.scenario)
         .map_err(|e| study.err(&c.key, format!("{}: {e}", c.scenario.display())))?;
     let text = edit::apply(&base, &c.set, &c.unset)
@@ -71,8 +71,8 @@ fn case_text(study: &Study, c: &CaseSpec) -> Result<String, sph_core::ConfigErro
         if c.unset.is_empty() { String::new() } else { format!(", {} removed", c.unset.join(", ")) },
     );
     let text = header + &text;
-    parse_scenario(&text, &format!("{} (case {}/{})", study.path.display(), c.group, c.label))?;
-    Ok(text)
+    let sc = parse_scenario(&text, &format!("{} (case {}/{})", study.path.display(), c.group, c.label))?;
+    Ok((text, sc))
 }
 
 fn keys(set: &[(String, toml::Value)]) -> String {
@@ -105,23 +105,15 @@ pub fn study(args: StudyArgs) -> ExitCode {
         }
     }
     if args.check {
-        for (c, t) in study.cases.iter().zip(&texts) {
-            let sc = parse_scenario(t, "case").expect("checked above");
-            let n: usize = sc.bodies.iter().map(|b| b.shape.lattice(b.spacing, b.rotation.as_ref()).len()).sum();
+        for (c, (_, sc)) in study.cases.iter().zip(&texts) {
+            let n = crate::lattice_particles(sc);
             println!("{}/{}: {} particles, to t = {:e} s", c.group, c.label, n, sc.end_time);
         }
         println!("{}: ok ({} cases)", args.file.display(), study.cases.len());
         return ExitCode::SUCCESS;
     }
-    if let Some(t) = args.threads {
-        if t == 0 {
-            eprintln!("error: --threads must be at least 1");
-            return ExitCode::from(2);
-        }
-        if let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(t).build_global() {
-            eprintln!("error: cannot start {t} threads: {e}");
-            return ExitCode::from(1);
-        }
+    if let Err(code) = crate::start_threads(args.threads) {
+        return code;
     }
     let out = args.out.clone().unwrap_or_else(|| PathBuf::from("out/studies").join(&study.file.name));
     match execute(&study, &texts, &out, &args) {
@@ -139,7 +131,7 @@ pub fn study(args: StudyArgs) -> ExitCode {
 }
 
 /// Run (or reuse) every selected case and write the report; returns the number of failed cases.
-fn execute(study: &Study, texts: &[String], out: &Path, args: &StudyArgs) -> anyhow::Result<usize> {
+fn execute(study: &Study, texts: &[(String, Scenario)], out: &Path, args: &StudyArgs) -> anyhow::Result<usize> {
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let threads = rayon::current_num_threads();
     let machine = machine();
@@ -151,14 +143,15 @@ fn execute(study: &Study, texts: &[String], out: &Path, args: &StudyArgs) -> any
         let c = &study.cases[k];
         let dir = out.join(slug(&c.group)).join(slug(&c.label));
         let tag = format!("[{}/{}] {}/{}", n + 1, selected.len(), c.group, c.label);
-        let summary = match (args.force, cached(&dir, &texts[k])) {
+        let (text, sc) = &texts[k];
+        let summary = match (args.force, cached(&dir, text)) {
             (false, Some(s)) => {
                 if !args.quiet {
                     eprintln!("{tag}: results of an earlier run reused ({})", dir.display());
                 }
                 s
             }
-            _ => run_case(&dir, &texts[k], &tag, threads, args.quiet)?,
+            _ => run_case(&dir, text, sc.clone(), &tag, threads, args.quiet)?,
         };
         results.push(CaseResult { group: c.group.clone(), label: c.label.clone(), value: c.value, summary });
     }
@@ -167,7 +160,7 @@ fn execute(study: &Study, texts: &[String], out: &Path, args: &StudyArgs) -> any
     for (k, c) in study.cases.iter().enumerate() {
         if let Some(r) = results.iter().find(|r| r.group == c.group && r.label == c.label) {
             all.push(r.clone());
-        } else if let Some(s) = cached(&out.join(slug(&c.group)).join(slug(&c.label)), &texts[k]) {
+        } else if let Some(s) = cached(&out.join(slug(&c.group)).join(slug(&c.label)), &texts[k].0) {
             all.push(CaseResult { group: c.group.clone(), label: c.label.clone(), value: c.value, summary: s });
         }
     }
@@ -216,8 +209,7 @@ fn cached(dir: &Path, text: &str) -> Option<Value> {
 }
 
 /// Run one case in this process and write its results into `dir`.
-fn run_case(dir: &Path, text: &str, tag: &str, threads: usize, quiet: bool) -> anyhow::Result<Value> {
-    let sc = parse_scenario(text, tag).map_err(|e| anyhow::anyhow!("{e}"))?;
+fn run_case(dir: &Path, text: &str, sc: Scenario, tag: &str, threads: usize, quiet: bool) -> anyhow::Result<Value> {
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     // A stale summary must not pass for this scenario's if the run is killed.
     let _ = std::fs::remove_file(dir.join("summary.json"));
