@@ -7,14 +7,15 @@
 //! exact answers are computed here from the constants the scenario file itself gives (densities,
 //! Hugoniot constants, moduli, velocities), so a file and its test cannot drift apart silently.
 //!
-//! Geometry. The solver's walls are planes with free-slip mirror ghosts, and it makes no ghost of
-//! a ghost: where two walls meet there is no corner image, and the particles along the corner line
-//! are pulled into the corner and through the walls (docs/verification.md, "Why not a square
-//! column"). The one-dimensional-strain cases therefore use a *plane-strain slab*: two particles
-//! thick between two parallel ghost walls (x, plain mirrors: symmetry planes), wide with free
-//! surfaces (y), the waves running along z. Only the centre of the slab is measured, a band the
-//! release from the free y faces has not reached at the last measured time; every test checks
-//! that geometric condition before it measures.
+//! Geometry. The solver's walls are planes with free-slip mirror ghosts; where two or three walls
+//! meet at right angles the corner ghosts (images through each of them in turn) complete the
+//! mirrored lattice (`gas_at_rest_in_a_closed_box_stays_at_rest`). The elastic column and the Sod
+//! tube run in a *square duct*: four symmetry-plane walls in x and y around a column two (or four)
+//! particles wide, so the whole cross-section is in one-dimensional strain and is measured. The
+//! flyer-plate and wave-speed cases keep the *plane-strain slab* they were verified in first: two
+//! particles thick between two parallel ghost walls (x), wide with free surfaces (y); only its
+//! centre is measured, a band the release from the free y faces has not reached at the last
+//! measured time, which every test checks before it measures.
 //!
 //! The elastic column hits a `unilateral = true` wall (ghost pairs in tension are released: a
 //! rigid wall cannot pull); the Sod tube uses `form = "colagrossi_landrini"` (pair terms in
@@ -134,6 +135,18 @@ fn slope(x: &[f64], y: &[f64]) -> f64 {
     let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
     let sxx: f64 = x.iter().map(|a| (a - mx) * (a - mx)).sum();
     sxy / sxx
+}
+
+/// True when symmetry-plane ghost walls (not unilateral) bound the box `[bmin, bmax]` on both
+/// sides in x and in y: a square duct, whose corner ghosts make the whole cross-section a
+/// one-dimensional-strain column (nothing to leave out).
+fn in_duct(sc: &sph_core::scenario::Scenario, bmin: Vec3, bmax: Vec3) -> bool {
+    let has = |normal: Vec3, at: f64, axis: usize| {
+        sc.walls.iter().any(|w| {
+            w.ghosts && !w.unilateral && (w.normal - normal).norm() < 1e-12 && (w.point[axis] - at).abs() < 1e-12
+        })
+    };
+    has(Vec3::x(), bmin.x, 0) && has(-Vec3::x(), bmax.x, 0) && has(Vec3::y(), bmin.y, 1) && has(-Vec3::y(), bmax.y, 1)
 }
 
 fn box_of(shape: &Shape) -> (Vec3, Vec3) {
@@ -437,9 +450,12 @@ fn column_on_wall(file: &str) -> Vec<Check> {
     let band = 4.0 * dx;
     let tend = sc.end_time;
     assert!(tend > 1.2 * tc, "{file}: end_time must leave time after the rebound");
-    assert!(0.5 * (bmax.y - bmin.y) - cl * tend - 2.0 * h > band, "{file}: the slab is too narrow for end_time");
+    let duct = in_duct(sc, bmin, bmax);
+    if !duct {
+        assert!(0.5 * (bmax.y - bmin.y) - cl * tend - 2.0 * h > band, "{file}: the slab is too narrow for end_time");
+    }
 
-    let sel: Vec<usize> = (0..s.n_particles()).filter(|&i| s.particles.x[i].y.abs() < band).collect();
+    let sel: Vec<usize> = (0..s.n_particles()).filter(|&i| duct || s.particles.x[i].y.abs() < band).collect();
     let mut rec: Vec<(f64, f64)> = vec![(0.0, -v0)];
     run_with(&mut s, &[], |s| {
         let v = sel.iter().map(|&i| s.particles.v[i].z).sum::<f64>() / sel.len() as f64;
@@ -478,18 +494,47 @@ fn column_on_wall(file: &str) -> Vec<Check> {
     checks
 }
 
-/// Fails: the unilateral wall no longer holds the column (the pull after the pulse is 0.00 of the
-/// plateau force, was 0.64 with a plain mirror), the contact time is +1.8 %, but the rebound is
-/// 9.09 m/s (-9.1 %): SPH's odd-even mode, excited at the impulsive contact and not restored by
-/// the continuity equation, keeps 17 % of the energy in the column (docs/verification.md).
-/// The error converges with the spacing: -23.9 %, -9.1 %, -3.0 % at L = 15, 30, 60 dx (about
-/// `dx^1.5`); meeting 2 % needs L = 120 dx, minutes of test time, so the file keeps L = 30 dx.
-/// The rebound speed is the band's centre-of-mass velocity after the force pulse (the wall is
-/// asserted not to pull after it), the quantity the 1D theory gives.
+/// The column in a square duct (whole cross-section measured), 240 particles along L, CFL 0.15
+/// (without viscosity CFL 0.3 lets the total energy grow 10 % in 700 steps). The rebound error
+/// falls with the spacing, -5.5 / -2.9 / -1.5 / -0.84 % at L = 30 / 60 / 120 / 240 dx, the
+/// contact time -4.2 / -2.7 / -2.0 / -1.8 % (docs/verification.md, section 3). The rebound speed
+/// is the column's centre-of-mass velocity after the force pulse (the wall is asserted not to
+/// pull after it), the quantity the 1D theory gives.
 #[test]
-#[ignore = "rebound -9.1 % (tolerance 2 %): the impulsive contact leaves 17 % of the energy in the column (docs/verification.md)"]
 fn elastic_column_on_rigid_wall() {
     column_on_wall("elastic_column_wall.toml");
+}
+
+// ---------------------------------------------------------------------------------------------
+// 3b. Gas at rest in a closed box (corner ghosts)
+
+/// A gas at rest in a box of six ghost walls stays at rest: exact answer `v = 0`, `x = x0`,
+/// `rho = rho0`. Only the corner ghosts (images through two and three perpendicular walls) make
+/// every neighbourhood the complete mirrored lattice; without them the particles along the edges
+/// are pulled into the corners (docs/verification.md, the corner leak). Tolerances: round-off,
+/// `1e-9` of the sound speed, of the spacing and of the density.
+#[test]
+fn gas_at_rest_in_a_closed_box_stays_at_rest() {
+    let file = "gas_at_rest_in_a_box.toml";
+    let mut s = load(file);
+    let dx = s.scenario.bodies[0].spacing;
+    let x0 = s.particles.x[..s.particles.n_real].to_vec();
+    let rho0 = s.particles.rho[0];
+    let c0 = s.particles.c[0];
+    assert!(s.scenario.walls.len() == 6 && s.particles.n_ghost() > 0, "{file}: six ghost walls");
+    let tend = s.scenario.end_time;
+    let snaps = run_with(&mut s, &[tend], |_| {});
+    let sn = &snaps[0];
+    let v_max = sn.v.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    let dx_max = sn.x.iter().zip(&x0).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max);
+    let drho_max = sn.rho.iter().map(|r| (r - rho0).abs()).fold(0.0, f64::max);
+    println!(
+        "VERIFY {file} | rest after {} steps | max |v| {v_max:.3e} m/s (c {c0:.3}) | max |x - x0| {dx_max:.3e} m | max |rho - rho0| {drho_max:.3e} kg/m^3 | tolerance 1e-9 of c, dx, rho0",
+        s.step
+    );
+    assert!(v_max <= 1e-9 * c0, "{file}: the gas moves: |v| = {v_max:e} m/s");
+    assert!(dx_max <= 1e-9 * dx, "{file}: a particle moved by {dx_max:e} m");
+    assert!(drho_max <= 1e-9 * rho0, "{file}: the density changed by {drho_max:e} kg/m^3");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -668,13 +713,17 @@ fn sod(file: &str) -> Vec<Check> {
     .iter()
     .map(|g| exact.sound(*g))
     .fold(0.0, f64::max);
-    for (a, b) in [(lmin, lmax), (rmin, rmax)] {
-        assert!(0.5 * (b.y - a.y) - c_max * tend - 2.0 * hr > band, "{file}: the slab is too narrow for end_time");
+    let duct = in_duct(sc, lmin, lmax) && in_duct(sc, rmin, rmax);
+    if !duct {
+        for (a, b) in [(lmin, lmax), (rmin, rmax)] {
+            assert!(0.5 * (b.y - a.y) - c_max * tend - 2.0 * hr > band, "{file}: the slab is too narrow for end_time");
+        }
     }
 
     let n = s.n_particles();
     // The left and right gas of the centre band (other bodies, buffers around them, are not measured).
-    let sel: Vec<usize> = (0..n).filter(|&i| s.particles.body[i] < 2 && s.particles.x[i].y.abs() < band).collect();
+    let sel: Vec<usize> =
+        (0..n).filter(|&i| s.particles.body[i] < 2 && (duct || s.particles.x[i].y.abs() < band)).collect();
     // Layers: by body and initial z, numbered along z across both bodies.
     let z0: Vec<f64> = sel.iter().map(|&i| s.particles.x[i].z).collect();
     let body: Vec<usize> = sel.iter().map(|&i| s.particles.body[i] as usize).collect();

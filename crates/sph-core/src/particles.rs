@@ -51,7 +51,8 @@ pub struct Particles {
     pub temperature: Option<Vec<Real>>,
     /// Body index of each real particle.
     pub body: Vec<u32>,
-    /// For ghost row `n_real + k`: its parent (real row) and wall index.
+    /// For ghost row `n_real + k`: its parent (real row) and ghost frame (the wall index, or a
+    /// corner frame of [`crate::boundary::ghost_frames`] numbered after the walls).
     pub ghost_of: Vec<(u32, u16)>,
     /// Row range of each body.
     pub body_ranges: Vec<Range<usize>>,

@@ -675,10 +675,9 @@ impl Solver {
         }
         let mut x = self.x_build.clone();
         let mut h = self.h_build.clone();
-        for &(parent, w) in &p.ghost_of {
-            let wall = &self.walls[w as usize];
-            let xi = self.x_build[parent as usize];
-            x.push(xi - wall.wall.normal * (2.0 * wall.distance(&xi)));
+        let frames = boundary::ghost_frames(&self.walls);
+        for &(parent, f) in &p.ghost_of {
+            x.push(frames[f as usize].image(&self.walls, &self.x_build[parent as usize]));
             h.push(self.h_build[parent as usize]);
         }
         self.nl.rebuild_with(search, &x, &h, p.n_real, support, skin);
@@ -951,19 +950,10 @@ impl Solver {
         };
         let visc =
             self.scenario.viscosity.unwrap_or(crate::scenario::Viscosity { alpha: 0.0, beta: 0.0, balsara: false });
-        // Unilateral walls pass their normal; a zero normal never releases a pair (symmetry plane).
-        let ghost_normal: Vec<Vec3> = p
-            .ghost_of
-            .iter()
-            .map(|&(_, w)| {
-                let wall = &self.walls[w as usize].wall;
-                if wall.unilateral {
-                    wall.normal
-                } else {
-                    Vec3::zeros()
-                }
-            })
-            .collect();
+        // Unilateral walls (and corners with one) pass their normal; a zero normal never releases
+        // a pair (symmetry plane).
+        let frames = boundary::ghost_frames(&self.walls);
+        let ghost_normal: Vec<Vec3> = p.ghost_of.iter().map(|&(_, f)| frames[f as usize].unilateral_normal).collect();
         let inp = PassInput {
             x: &p.x,
             v: &p.v,
