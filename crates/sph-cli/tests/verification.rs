@@ -423,7 +423,7 @@ fn elastic_wave_speed_in_one_dimensional_strain() {
 /// Elastic column hitting a rigid wall in 1D strain.
 ///
 /// Scenario layout (checked): one body moving at `-v0` along z onto the wall `z = 0`, the
-/// plane-strain slab of the module docs. Exact: contact time `2 L / c_L`,
+/// square duct or the plane-strain slab of the module docs (the whole duct, or the slab's centre band, is measured). Exact: contact time `2 L / c_L`,
 /// `c_L = sqrt((K + 4G/3)/rho0)`, rebound at `+v0`.
 ///
 /// Measurement on the centre band `|y| < 4 dx`, whose momentum only the wall changes (the
@@ -669,7 +669,7 @@ fn exact_riemann_solver_reproduces_toro_test_1() {
 ///
 /// Scenario layout (checked): body 0 the left gas (z < 0), body 1 the right gas (z > 0), ideal
 /// gases with the same `gamma`, at rest, the states set by the materials' `rho0` and the bodies'
-/// `internal_energy`; the plane-strain slab of the module docs. The exact solution is computed
+/// `internal_energy`; the square duct (or the plane-strain slab) of the module docs. The exact solution is computed
 /// here from those values.
 ///
 /// Measurement at `end_time`, in the centre band `|y| < 4 dx_left` (checked to be clear of the
@@ -806,11 +806,12 @@ fn sod(file: &str) -> Vec<Check> {
     ]
 }
 
-/// Fails by a little: with the Colagrossi-Landrini form the run is stable (the standard form
-/// collapsed at the 8:1 contact in 9 steps) and the fronts are within 0.32 h, but the left star
-/// region is up to 3.33 % below the exact density (tolerance 3 %; docs/verification.md).
+/// Fails: with the Colagrossi-Landrini form the run is stable (the standard form collapsed at
+/// the 8:1 contact in 9 steps) and the fronts are within 0.32 h, but the left star region is up
+/// to 3.33 % below the exact density (tolerance 3 %), and refining the duct makes it worse
+/// (-10.8 % at half the spacing, the fan's tail under-resolved); docs/verification.md, section 4.
 #[test]
-#[ignore = "density -3.33 % in the left star region (tolerance 3 %); fronts pass (docs/verification.md)"]
+#[ignore = "density -3.33 % in the left star region (tolerance 3 %), worse when refined; fronts pass (docs/verification.md)"]
 fn sod_shock_tube() {
     report("sod_shock_tube", &sod("sod_shock_tube.toml"));
 }
