@@ -422,12 +422,13 @@ fn elastic_wave_speed_in_one_dimensional_strain() {
 
 /// Elastic column hitting a rigid wall in 1D strain.
 ///
-/// Scenario layout (checked): one body moving at `-v0` along z onto the wall `z = 0`, the
-/// square duct or the plane-strain slab of the module docs (the whole duct, or the slab's centre band, is measured). Exact: contact time `2 L / c_L`,
+/// Scenario layout (checked): one body moving at `-v0` along z onto the wall `z = 0`, in the
+/// square duct or the plane-strain slab of the module docs. Exact: contact time `2 L / c_L`,
 /// `c_L = sqrt((K + 4G/3)/rho0)`, rebound at `+v0`.
 ///
-/// Measurement on the centre band `|y| < 4 dx`, whose momentum only the wall changes (the
-/// release from the free y faces does not reach it before `end_time`, checked): its mean velocity
+/// Measurement on the whole duct, or on the slab's centre band `|y| < 4 dx`, whose momentum only
+/// the wall changes (the release from the free y faces does not reach it before `end_time`,
+/// checked): its mean velocity
 /// `v(t)` after every step; the wall's deceleration `a(t) = dv/dt`, smoothed over
 /// `+-0.02 (2L/c_L)`; the plateau `a0`, the least-squares slope of `v(t)` over the middle half of
 /// the contact; the contact time, from `t = 0` (the column touches the wall at the start) to the
@@ -669,11 +670,11 @@ fn exact_riemann_solver_reproduces_toro_test_1() {
 ///
 /// Scenario layout (checked): body 0 the left gas (z < 0), body 1 the right gas (z > 0), ideal
 /// gases with the same `gamma`, at rest, the states set by the materials' `rho0` and the bodies'
-/// `internal_energy`; the square duct (or the plane-strain slab) of the module docs. The exact solution is computed
-/// here from those values.
+/// `internal_energy`; the square duct (or the plane-strain slab) of the module docs. The exact
+/// solution is computed here from those values.
 ///
-/// Measurement at `end_time`, in the centre band `|y| < 4 dx_left` (checked to be clear of the
-/// lateral expansion): layer means of z and density, in order along z;
+/// Measurement at `end_time`, on the whole duct or in the slab's centre band `|y| < 4 dx_left`
+/// (checked to be clear of the lateral expansion): layer means of z and density, in order along z;
 /// - fronts: the shock and the contact are where the profile crosses the mean of the densities
 ///   either side; the rarefaction head where it crosses `rho_L - 5% (rho_L - rho_3)`, minus the
 ///   exact distance from the head to that level. Errors in units of the smoothing length `h` of
