@@ -43,6 +43,7 @@ pub mod material;
 pub mod math;
 pub mod neighbors;
 pub mod output;
+pub(crate) mod par;
 pub mod particles;
 pub mod plan;
 pub mod scenario;

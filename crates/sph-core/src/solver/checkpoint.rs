@@ -13,8 +13,10 @@ use crate::plan::Plan;
 use crate::scenario::{parse_scenario, Scenario, Wall};
 use serde::{Deserialize, Serialize};
 
-/// Format version of [`Checkpoint`]; a mismatch is refused rather than misread.
-pub const CHECKPOINT_FORMAT: u32 = 1;
+/// Format version of [`Checkpoint`]; a mismatch is refused rather than misread. Format 2 dropped
+/// the continuity rate (only its logarithmic form is used) and stores `divv` and `balsara` only
+/// for scenes with artificial heat and the Balsara switch (empty otherwise).
+pub const CHECKPOINT_FORMAT: u32 = 2;
 
 /// The serialisable state of a run.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -37,7 +39,6 @@ pub struct Checkpoint {
     h_build: Vec<Real>,
     h0: Vec<Real>,
     a: Vec<Vec3>,
-    drho: Vec<Real>,
     dlnrho: Vec<Real>,
     de: Vec<Real>,
     ds: Vec<Sym3>,
@@ -94,7 +95,6 @@ impl Solver {
             h_build: self.h_build.clone(),
             h0: self.h0.clone(),
             a: self.a.clone(),
-            drho: self.drho.clone(),
             dlnrho: self.dlnrho.clone(),
             de: self.de.clone(),
             ds: self.ds.clone(),
@@ -143,13 +143,14 @@ impl Solver {
             body_shear,
             rho_floor,
             a: ck.a,
-            drho: ck.drho,
             dlnrho: ck.dlnrho,
             de: ck.de,
             ds: ck.ds,
             edot_eff: ck.edot_eff,
             divv: ck.divv,
             balsara: ck.balsara,
+            balsara_next: Vec::new(),
+            h_half: Vec::new(),
             volume0_number0: ck.volume0_number0,
             pass_out: Vec::new(),
             viscous_power: ck.viscous_power,

@@ -11,6 +11,12 @@
 //!    `y^(n+1/2) + dt/2 f^n`;
 //! 4. `y^(n+1) = y^(n+1/2) + dt/2 f^(n+1)`, then the radial return (paper Eqs. 3-4).
 //!
+//! No copy of the state is made for this: step 1 uses up `f^n`, so each rate's slot keeps
+//! `y^(n+1/2)` until step 4; step 3 leaves the new rates in the pass's output (the deviatoric
+//! stress, read by no other particle during the pass, is kicked at the end of its own row and
+//! its rate stored in place), and they become the current rates once step 4 is done. The values
+//! and the order of every operation are those of a loop with separate half-step copies.
+//!
 //! Every particle writes only its own slot and every reduction runs in a fixed order, so the
 //! results are bit-identical whatever the number of threads.
 
@@ -22,12 +28,15 @@ use crate::diagnostics::{relative_drift, taylor_extent, EnergyRecord, ImpactFram
 use crate::error::SimError;
 use crate::kernel::{CubicSpline, Kernel, KernelKind, WendlandC2};
 use crate::material::{Eos, StrengthModel, StrengthState};
-use crate::math::{jaumann_rate, Real, Sym3, Vec3};
+use crate::math::{Real, Sym3, Vec3};
 use crate::neighbors::NeighbourList;
 use crate::particles::Particles;
 use crate::plan::Plan;
 use crate::scenario::{DensityKind, FormKind, Scenario, SmoothingScheme, TimeStep};
-use pass::{artificial_stress_tensor, force_pass, number_density, summation_density, PassInput, PassOut};
+use pass::{
+    artificial_stress_tensor, force_pass, number_density, summation_density, PassInput, PassOut, PassTotals, RowEnd,
+    StrengthRows,
+};
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -76,19 +85,31 @@ pub struct Solver {
     body_shear: Vec<Real>,
     /// Per-body density floor (kg/m^3).
     rho_floor: Vec<Real>,
-    // Rates of the real particles at the current state.
+    // Rates of the real particles at the current state. During a step the half kick consumes
+    // `a`, `de`, `dlnrho` and `ds`, and their slots hold the half-step state that the final kick
+    // starts from instead: `v^(n+1/2)`, `e^(n+1/2)`, `rho^(n+1/2)` and `S^(n+1/2)` (see
+    // `Solver::advance`); the new rates wait in `pass_out` (and `ds` is refilled by the pass).
+    /// Acceleration (m/s^2).
     a: Vec<Vec3>,
-    drho: Vec<Real>,
+    /// `de/dt` (W/kg).
     de: Vec<Real>,
     /// `(drho/dt)/rho`: the logarithmic density rate (also drives the Benz h).
     dlnrho: Vec<Real>,
+    /// Jaumann rate of the deviatoric stress (strength only).
     ds: Vec<Sym3>,
+    /// Effective strain rate (1/s) for the rate-dependent strength.
     edot_eff: Vec<Real>,
+    /// `div v` of the previous evaluation, for the artificial heat's diffusivity (heat only).
     divv: Vec<Real>,
-    /// Balsara factor of each real particle, from the previous evaluation.
+    /// Balsara factor of each real particle, from the previous evaluation (Balsara only).
     balsara: Vec<Real>,
+    /// The Balsara factors being evaluated (the pass reads the previous ones).
+    balsara_next: Vec<Real>,
+    /// `h^(n+1/2)` during a step (Benz smoothing length only).
+    h_half: Vec<Real>,
     /// Summation density: initial volume times initial number density of each real particle.
     volume0_number0: Vec<Real>,
+    /// The new rates of the pass, until the final kick has used the old ones.
     pass_out: Vec<PassOut>,
     viscous_power: Real,
     /// Power of the ghost neighbours on the real particles (W).
@@ -207,6 +228,7 @@ impl Solver {
             let v0 = r.fold(Vec3::zeros(), |a, i| a + p.v[i] * p.m[i]) / mass;
             Some(ImpactFrame::new(min, max, scenario.bodies[plate].spacing, x0, v0))
         });
+        let (heat, balsara) = (plan.heat, plan.balsara);
         let mut s = Solver {
             plan,
             particles: p,
@@ -219,13 +241,14 @@ impl Solver {
             body_shear,
             rho_floor,
             a: vec![Vec3::zeros(); n],
-            drho: vec![0.0; n],
             de: vec![0.0; n],
             dlnrho: vec![0.0; n],
             ds: Vec::new(),
             edot_eff: vec![0.0; n],
-            divv: vec![0.0; n],
-            balsara: vec![1.0; n],
+            divv: if heat { vec![0.0; n] } else { Vec::new() },
+            balsara: if balsara { vec![1.0; n] } else { Vec::new() },
+            balsara_next: Vec::new(),
+            h_half: Vec::new(),
             volume0_number0: Vec::new(),
             pass_out: Vec::new(),
             viscous_power: 0.0,
@@ -251,7 +274,7 @@ impl Solver {
             s.ds = vec![Sym3::ZERO; n];
         }
         s.rebuild_neighbours();
-        s.evaluate();
+        s.evaluate(RowEnd::Rates);
         s.record_energy();
         s
     }
@@ -274,8 +297,7 @@ impl Solver {
     /// Run the fused pair pass alone on the current state and return the number of pair
     /// interactions it evaluated (for benchmarks; the rates it leaves are not assembled).
     pub fn pair_pass(&mut self) -> u64 {
-        self.force_pass();
-        self.pass_out.iter().map(|o| o.pairs as u64).sum()
+        self.force_pass(RowEnd::SumsOnly).pairs
     }
 
     /// Rebuild the neighbour lists now (ghost selection included), whether stale or not (for
@@ -469,67 +491,66 @@ impl Solver {
         let strength = self.plan.strength;
         let old_power = (self.viscous_power, self.wall_power);
 
-        // Half kick, drift, predict.
+        // Half kick, drift, predict. Each old rate is used up here, so its slot takes the
+        // half-step value that the final kick starts from: `a` <- v^(n+1/2), `de` <- e^(n+1/2),
+        // `dlnrho` <- rho^(n+1/2), `ds` <- S^(n+1/2) (and `h_half` <- h^(n+1/2) for Benz): no
+        // copy of the state is made.
         let p = &mut self.particles;
-        let mut v_half = Vec::with_capacity(n);
-        let mut e_half = Vec::with_capacity(n);
-        let mut rho_half = Vec::with_capacity(n);
-        let mut h_half = Vec::with_capacity(n);
+        if benz {
+            self.h_half.resize(n, 0.0);
+        }
         for i in 0..n {
             let vh = p.v[i] + self.a[i] * half;
-            v_half.push(vh);
             p.x[i] += vh * dt;
             p.v[i] = vh + self.a[i] * half;
+            self.a[i] = vh;
             let eh = p.e[i] + self.de[i] * half;
-            e_half.push(eh);
             p.e[i] = eh + self.de[i] * half;
+            self.de[i] = eh;
             // Density and the Benz h are advanced in logarithmic form, d ln(rho)/dt = drho/dt / rho
             // and d ln(h)/dt = -(1/3) d ln(rho)/dt: the same to second order, and never negative.
             let grow = density_growth(self.dlnrho[i] * half);
             let floor = self.rho_floor[p.body[i] as usize];
             let rh = if cont { (p.rho[i] * grow).max(floor) } else { p.rho[i] };
-            rho_half.push(rh);
             if cont {
                 p.rho[i] = (rh * grow).max(floor);
             }
-            let hgrow = grow.powf(-1.0 / 3.0);
-            let hh = if benz { p.h[i] * hgrow } else { p.h[i] };
-            h_half.push(hh);
+            self.dlnrho[i] = rh;
             if benz {
+                let hgrow = grow.powf(-1.0 / 3.0);
+                let hh = p.h[i] * hgrow;
+                self.h_half[i] = hh;
                 p.h[i] = hh * hgrow;
             }
         }
-        let s_half: Vec<Sym3> = if strength {
+        if strength {
             let s = p.s.as_mut().expect("strength scene allocates S");
-            (0..n)
-                .map(|i| {
-                    let sh = s[i] + self.ds[i] * half;
-                    s[i] = sh + self.ds[i] * half;
-                    sh
-                })
-                .collect()
-        } else {
-            Vec::new()
-        };
+            for (s, ds) in s[..n].iter_mut().zip(&mut self.ds[..n]) {
+                let sh = *s + *ds * half;
+                *s = sh + *ds * half;
+                *ds = sh;
+            }
+        }
         if ml && cont {
             self.update_h_ml();
         }
         self.clamp_h();
 
-        // Rates at the new positions.
-        self.evaluate();
+        // Rates at the new positions; the pass also completes the final kick of S.
+        self.evaluate(RowEnd::Kick(half));
 
-        // Final kick.
+        // Final kick, from the half-step state in the rate slots with the new rates.
         let p = &mut self.particles;
         for i in 0..n {
-            p.v[i] = v_half[i] + self.a[i] * half;
-            p.e[i] = e_half[i] + self.de[i] * half;
-            let grow = density_growth(self.dlnrho[i] * half);
+            let o = &self.pass_out[i];
+            p.v[i] = self.a[i] + o.a * half;
+            p.e[i] = self.de[i] + o.de * half;
+            let grow = density_growth(o.dlnrho * half);
             if cont {
-                p.rho[i] = (rho_half[i] * grow).max(self.rho_floor[p.body[i] as usize]);
+                p.rho[i] = (self.dlnrho[i] * grow).max(self.rho_floor[p.body[i] as usize]);
             }
             if benz {
-                p.h[i] = h_half[i] * grow.powf(-1.0 / 3.0);
+                p.h[i] = self.h_half[i] * grow.powf(-1.0 / 3.0);
             }
         }
         if ml && cont {
@@ -537,12 +558,12 @@ impl Solver {
         }
         self.clamp_h();
         if strength {
-            let s = self.particles.s.as_mut().expect("strength scene allocates S");
-            for i in 0..n {
-                s[i] = s_half[i] + self.ds[i] * half;
-            }
+            // The plastic work needs rho^(n+1/2), still in the slot of the density rate.
+            let rho_half = std::mem::take(&mut self.dlnrho);
             self.radial_return(Some(&rho_half));
+            self.dlnrho = rho_half;
         }
+        self.commit_rates();
 
         self.time += dt;
         self.step += 1;
@@ -813,8 +834,10 @@ impl Solver {
         used
     }
 
-    /// Evaluate every rate at the current (predicted) state.
-    fn evaluate(&mut self) {
+    /// Evaluate every rate at the current (predicted) state. With [`RowEnd::Kick`] (inside a step)
+    /// the new rates are left in `pass_out` for the final kick, which still needs the half-step
+    /// state in the rate slots; otherwise they are stored at once.
+    fn evaluate(&mut self, end: RowEnd) {
         let t0 = Instant::now();
         if self.neighbours_stale() {
             self.rebuild_neighbours();
@@ -859,10 +882,13 @@ impl Solver {
         }
         let t2 = Instant::now();
         self.timers.eos_and_ghosts += (t2 - t1).as_secs_f64();
-        self.force_pass();
+        let totals = self.force_pass(end);
         let t3 = Instant::now();
         self.timers.force_pass += (t3 - t2).as_secs_f64();
-        self.finish_rates();
+        self.finish_rates(totals);
+        if !matches!(end, RowEnd::Kick(_)) {
+            self.commit_rates();
+        }
         self.timers.rates += t3.elapsed().as_secs_f64();
     }
 
@@ -892,16 +918,16 @@ impl Solver {
         }
     }
 
-    fn force_pass(&mut self) {
-        let p = &self.particles;
+    /// The fused pair pass over the current state, the end of each row as `end` says
+    /// ([`pass::force_pass`]): the new rates go to `pass_out`, the deviatoric ones to their slots,
+    /// the new Balsara factors to `balsara_next`.
+    fn force_pass(&mut self, end: RowEnd) -> PassTotals {
+        let p = &mut self.particles;
         let n_all = p.len();
         let p_rho2: Vec<Real> = (0..n_all).map(|i| p.p[i] / (p.rho[i] * p.rho[i])).collect();
-        let (sigma_rho2, s_all): (Vec<Sym3>, &[Sym3]) = match &p.s {
-            Some(s) => (
-                (0..n_all).map(|i| (s[i] - Sym3::isotropic(p.p[i])) * (1.0 / (p.rho[i] * p.rho[i]))).collect(),
-                s.as_slice(),
-            ),
-            None => (Vec::new(), &[]),
+        let sigma_rho2: Vec<Sym3> = match &p.s {
+            Some(s) => (0..n_all).map(|i| (s[i] - Sym3::isotropic(p.p[i])) * (1.0 / (p.rho[i] * p.rho[i]))).collect(),
+            None => Vec::new(),
         };
         let q: Vec<Real> = match &self.scenario.heat {
             Some(heat) => (0..n_all)
@@ -973,7 +999,6 @@ impl Solver {
             c: &p.c,
             p_rho2: &p_rho2,
             sigma_rho2: &sigma_rho2,
-            s: s_all,
             e: &p.e,
             q: &q,
             balsara: &balsara,
@@ -993,77 +1018,62 @@ impl Solver {
             self.plan.balsara,
             self.plan.artificial_stress.is_some(),
         );
+        let n = p.n_real;
+        let strength = p.s.as_mut().map(|s| StrengthRows {
+            s: &mut s[..n],
+            ds: &mut self.ds[..n],
+            edot: &mut self.edot_eff[..n],
+            shear: &self.body_shear,
+            body: &p.body,
+        });
+        let balsara = if self.plan.balsara {
+            self.balsara_next.resize(n, 0.0);
+            Some(&mut self.balsara_next[..n])
+        } else {
+            None
+        };
+        let rows = (strength, balsara, end);
         match self.scenario.kernel {
-            KernelKind::CubicSpline => run_pass::<CubicSpline>(flags, &inp, &self.nl, &mut self.pass_out),
-            KernelKind::WendlandC2 => run_pass::<WendlandC2>(flags, &inp, &self.nl, &mut self.pass_out),
+            KernelKind::CubicSpline => run_pass::<CubicSpline>(flags, &inp, &self.nl, &mut self.pass_out, rows),
+            KernelKind::WendlandC2 => run_pass::<WendlandC2>(flags, &inp, &self.nl, &mut self.pass_out, rows),
         }
     }
 
-    fn finish_rates(&mut self) {
+    /// Add the repulsive walls' acceleration to the new rates and take over the pass's totals
+    /// (the potential of the repulsive walls, `sum m U`, is added in particle order).
+    fn finish_rates(&mut self, totals: PassTotals) {
         let n = self.particles.n_real;
-        let rep = if self.plan.repulsive {
-            boundary::repulsive_pass(&self.walls, &self.particles.x[..n])
-        } else {
-            Vec::new()
-        };
-        let p = &self.particles;
-        let mut pairs: u64 = 0;
-        let mut visc_power = 0.0;
-        let mut wall_power = 0.0;
         let mut potential = 0.0;
-        for i in 0..n {
-            let o = &self.pass_out[i];
-            pairs += o.pairs as u64;
-            let mut a = o.a;
-            if let Some((ar, u)) = rep.get(i) {
-                a += ar;
-                potential += p.m[i] * u;
+        if self.plan.repulsive {
+            let rep = boundary::repulsive_pass(&self.walls, &self.particles.x[..n]);
+            let m = &self.particles.m;
+            for (i, (ar, u)) in rep.iter().enumerate() {
+                self.pass_out[i].a += ar;
+                potential += m[i] * u;
             }
-            self.a[i] = a;
-            self.drho[i] = o.drho;
-            self.dlnrho[i] = o.drho / p.rho[i];
-            self.divv[i] = -o.drho / p.rho[i];
-            self.de[i] = o.de + o.heat;
-            visc_power += p.m[i] * o.de_visc;
-            wall_power += p.m[i] * o.wall_power;
         }
-        if let Some(s) = &p.s {
-            let out = &self.pass_out;
-            let body_shear = &self.body_shear;
-            // Written in place (no per-particle temporary: this runs at the memory peak of a step).
-            self.ds[..n]
-                .par_iter_mut()
-                .zip(self.edot_eff[..n].par_iter_mut())
-                .zip(self.de[..n].par_iter_mut())
-                .enumerate()
-                .for_each(|(i, ((ds, rate), de))| {
-                    let g = body_shear[p.body[i] as usize];
-                    let (d, r, power) = if g == 0.0 {
-                        (Sym3::ZERO, 0.0, 0.0)
-                    } else {
-                        let l = &out[i].l;
-                        let edot = Sym3::sym_part(l);
-                        let dev = edot.deviator();
-                        (jaumann_rate(&s[i], l, g), (2.0 / 3.0 * dev.ddot(&dev)).sqrt(), out[i].de_dev)
-                    };
-                    *ds = d;
-                    *rate = r;
-                    *de += power;
-                });
+        if self.plan.heat {
+            // div v = -(drho/dt)/rho, for the next evaluation's artificial heat.
+            for (d, o) in self.divv[..n].iter_mut().zip(&self.pass_out) {
+                *d = -o.dlnrho;
+            }
         }
         if self.plan.balsara {
-            // Balsara (1995): f = |div v| / (|div v| + |curl v| + 1e-4 c/h), lagged by one step.
-            for i in 0..n {
-                let l = &self.pass_out[i].l;
-                let div = l.trace().abs();
-                let curl = Vec3::new(l[(2, 1)] - l[(1, 2)], l[(0, 2)] - l[(2, 0)], l[(1, 0)] - l[(0, 1)]).norm();
-                self.balsara[i] = div / (div + curl + 1e-4 * p.c[i] / p.h[i]);
-            }
+            std::mem::swap(&mut self.balsara, &mut self.balsara_next);
         }
-        self.pair_interactions += pairs;
-        self.viscous_power = visc_power;
-        self.wall_power = wall_power;
+        self.pair_interactions += totals.pairs;
+        self.viscous_power = totals.viscous_power;
+        self.wall_power = totals.wall_power;
         self.repulsive_potential = potential;
+    }
+
+    /// Make the new rates of `pass_out` the current ones.
+    fn commit_rates(&mut self) {
+        for (i, o) in self.pass_out.iter().enumerate() {
+            self.a[i] = o.a;
+            self.de[i] = o.de;
+            self.dlnrho[i] = o.dlnrho;
+        }
     }
 
     fn health_check(&self) -> Result<(), SimError> {
@@ -1183,19 +1193,22 @@ fn skin_length(sc: &Scenario, h0: &[Real]) -> Real {
 }
 
 /// Pick the monomorphised pass for the plan's flags
-/// `(strength, viscosity, heat, balsara, artificial stress)`.
+/// `(strength, viscosity, heat, balsara, artificial stress)`; `rows` are the rows' deviatoric
+/// state, the new Balsara factors and what the end of a row does.
 fn run_pass<K: Kernel>(
     flags: (bool, bool, bool, bool, bool),
     inp: &PassInput<'_>,
     nl: &NeighbourList,
     out: &mut Vec<PassOut>,
-) {
+    rows: (Option<StrengthRows<'_>>, Option<&mut [Real]>, RowEnd),
+) -> PassTotals {
+    let (st, bal, end) = rows;
     macro_rules! pick {
         ($($s:literal $v:literal $h:literal $b:literal),*) => {
             match flags {
                 $(
-                    ($s, $v, $h, $b, false) => force_pass::<K, $s, $v, $h, { $s || $b }, $b, false>(inp, nl, out),
-                    ($s, $v, $h, $b, true) => force_pass::<K, $s, $v, $h, { $s || $b }, $b, true>(inp, nl, out),
+                    ($s, $v, $h, $b, false) => force_pass::<K, $s, $v, $h, { $s || $b }, $b, false>(inp, nl, out, st, bal, end),
+                    ($s, $v, $h, $b, true) => force_pass::<K, $s, $v, $h, { $s || $b }, $b, true>(inp, nl, out, st, bal, end),
                 )*
             }
         };

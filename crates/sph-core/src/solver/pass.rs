@@ -76,7 +76,7 @@
 //!   balance (the repulsive-wall account had that trouble, docs/verification.md issue 5).
 
 use crate::kernel::Kernel;
-use crate::math::{Mat3, Real, Sym3, Vec3};
+use crate::math::{jaumann_rate, Mat3, Real, Sym3, Vec3};
 use crate::neighbors::NeighbourList;
 use rayon::prelude::*;
 
@@ -98,8 +98,6 @@ pub struct PassInput<'a> {
     pub p_rho2: &'a [Real],
     /// `(S - p I)/rho^2` (strength only, else empty).
     pub sigma_rho2: &'a [Sym3],
-    /// Deviatoric stress (strength only, else empty).
-    pub s: &'a [Sym3],
     /// Specific internal energy (heat only, else empty).
     pub e: &'a [Real],
     /// Artificial heat coefficient `q_i` (heat only, else empty).
@@ -128,32 +126,102 @@ pub struct PassInput<'a> {
     pub beta: Real,
 }
 
-/// Per-particle results of the pass.
+/// The sums of one row over its neighbours. They live only until the end of their row, which
+/// turns them into the row's rates ([`force_pass`]): the velocity gradient of every particle is
+/// never stored.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct PassOut {
+struct RowSums {
     /// Acceleration (m/s^2).
-    pub a: Vec3,
+    a: Vec3,
     /// Continuity rate (kg/m^3/s).
-    pub drho: Real,
+    drho: Real,
     /// Pressure + viscosity part of `de/dt` (W/kg).
-    pub de: Real,
+    de: Real,
     /// Viscous heating part of `de/dt` (W/kg).
-    pub de_visc: Real,
+    de_visc: Real,
     /// Deviatoric stress power per unit mass (W/kg, strength only).
-    pub de_dev: Real,
+    de_dev: Real,
     /// Artificial heat `H_i` (W/kg).
-    pub heat: Real,
+    heat: Real,
     /// Velocity gradient (strength or Balsara only).
-    pub l: Mat3,
+    l: Mat3,
     /// The ghost neighbours' share of the power per unit mass `v_i . a_i + de_i/dt` (W/kg).
-    pub wall_power: Real,
+    wall_power: Real,
     /// Neighbour pairs inside the support.
-    pub pairs: u32,
+    pairs: u32,
 }
 
-/// Evaluate the pass for every real particle. `STRENGTH`, `VISC`, `HEAT` select the fused terms;
-/// `GRADV` computes the velocity gradient (always with strength, and for the Balsara switch);
-/// `BALSARA` scales `Pi_ij` by `(f_i + f_j)/2`; `ART` adds the artificial stress.
+/// The new rates of one real particle that the step still needs after the pass (the old ones
+/// are kept until the final kick, so these are stored apart).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PassOut {
+    /// Acceleration (m/s^2), without the repulsive walls' share.
+    pub a: Vec3,
+    /// Logarithmic density rate `(drho/dt)/rho` (1/s); `div v = -(drho/dt)/rho`.
+    pub dlnrho: Real,
+    /// `de/dt` (W/kg): pressure and viscous work, artificial heat and deviatoric power.
+    pub de: Real,
+}
+
+/// What the pass adds up over all particles.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PassTotals {
+    /// Viscous heating `sum_i m_i (de_i/dt)_visc` (W).
+    pub viscous_power: Real,
+    /// Power of the ghost neighbours on the real particles, `sum_i m_i (v_i . a_i + de_i/dt)_ghosts` (W).
+    pub wall_power: Real,
+    /// Neighbour pairs inside the support.
+    pub pairs: u64,
+}
+
+/// One row's terms of [`PassTotals`], kept for one block of rows and added in row order.
+#[derive(Clone, Copy, Debug, Default)]
+struct RowTerms {
+    viscous_power: Real,
+    wall_power: Real,
+    pairs: u32,
+}
+
+/// What the end of each row does with the row's sums besides writing its [`PassOut`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RowEnd {
+    /// Store the deviatoric rates (`dS/dt`, the effective strain rate) and the new Balsara
+    /// factors: the evaluation of the initial state.
+    Rates,
+    /// The same, and complete the leapfrog's final kick of the deviatoric stress,
+    /// `S^(n+1) = S^(n+1/2) + (dt/2) (dS/dt)^(n+1)`, with `dt/2` the argument and `S^(n+1/2)` read
+    /// from the slot of `dS/dt` (where the half kick left it): the evaluation inside a step.
+    /// A row's `S` is read by no other row, so it is updated in place as soon as its row is done.
+    Kick(Real),
+    /// Only the sums, the [`PassOut`] and the totals (for benchmarks: the state is unchanged).
+    SumsOnly,
+}
+
+/// The deviatoric state of the real rows, read and written by the end of each row (strength
+/// only).
+pub struct StrengthRows<'a> {
+    /// Deviatoric stress `S_i` of the real rows: the predicted `S` at the start of the row, `S^(n+1)`
+    /// after it with [`RowEnd::Kick`].
+    pub s: &'a mut [Sym3],
+    /// The slot of `dS/dt`: `S^(n+1/2)` before the row with [`RowEnd::Kick`], `dS/dt` after it.
+    pub ds: &'a mut [Sym3],
+    /// Effective strain rate `sqrt(2/3 edot' : edot')` (1/s) for the rate-dependent strength.
+    pub edot: &'a mut [Real],
+    /// Shear modulus of each body (Pa; 0 for a fluid, which has no deviatoric rate).
+    pub shear: &'a [Real],
+    /// Body of each real row.
+    pub body: &'a [u32],
+}
+
+/// Evaluate the pass for every real particle and finish each row's rates at the end of its row:
+/// `out[i]` gets the acceleration, the logarithmic density rate and `de/dt`; with strength the
+/// Jaumann stress rate (paper Eq. 2c, [`jaumann_rate`]) and the effective strain rate of the row
+/// are stored (and `S` kicked, see [`RowEnd`]); with `balsara` the new Balsara factors
+/// `f_i = |div v_i| / (|div v_i| + |curl v_i| + 1e-4 c_i/h_i)` (Balsara 1995) go there (the pass
+/// reads the old ones). Returns the totals, added in row order. `STRENGTH`, `VISC`, `HEAT` select
+/// the fused terms; `GRADV` computes the velocity gradient (always with strength, and for the
+/// Balsara switch); `BALSARA` scales `Pi_ij` by `(f_i + f_j)/2`; `ART` adds the artificial stress.
+#[allow(clippy::too_many_arguments)]
 pub fn force_pass<
     K: Kernel,
     const STRENGTH: bool,
@@ -166,11 +234,77 @@ pub fn force_pass<
     inp: &PassInput<'_>,
     nl: &NeighbourList,
     out: &mut Vec<PassOut>,
-) {
-    (0..inp.n_real)
-        .into_par_iter()
-        .map(|i| pair_sum::<K, STRENGTH, VISC, HEAT, GRADV, BALSARA, ART>(inp, nl, i))
-        .collect_into_vec(out);
+    strength: Option<StrengthRows<'_>>,
+    balsara: Option<&mut [Real]>,
+    end: RowEnd,
+) -> PassTotals {
+    let n = inp.n_real;
+    out.resize(n, PassOut::default());
+    let (shear, body) = strength.as_ref().map_or((&[][..], &[][..]), |st| (st.shear, st.body));
+    let mut strength = strength.map(|st| (st.s, st.ds, st.edot));
+    let mut balsara = balsara;
+    let store = end != RowEnd::SumsOnly;
+    let mut totals = PassTotals::default();
+    crate::par::ordered_blocks(
+        n,
+        RowTerms::default(),
+        &mut totals,
+        |range, terms: &mut [RowTerms]| {
+            let lo = range.start;
+            let st = strength
+                .as_mut()
+                .map(|(s, ds, edot)| (&mut s[range.clone()], &mut ds[range.clone()], &mut edot[range.clone()]));
+            let bal = balsara.as_mut().map(|b| &mut b[range.clone()]);
+            let rows = (&mut out[range.clone()], terms, st, bal);
+            crate::par::for_each_piece(rows, range.len(), &|start, (out, terms, mut st, mut bal)| {
+                for k in 0..out.len() {
+                    let i = lo + start + k;
+                    let si = match (&st, STRENGTH) {
+                        (Some((s, _, _)), true) => s[k],
+                        _ => Sym3::ZERO,
+                    };
+                    let o = pair_sum::<K, STRENGTH, VISC, HEAT, GRADV, BALSARA, ART>(inp, nl, i, si);
+                    let mut de = o.de + o.heat;
+                    if let (Some((s, ds, edot)), true) = (st.as_mut(), store) {
+                        let g = shear[body[i] as usize];
+                        let (d, r, power) = if g == 0.0 {
+                            (Sym3::ZERO, 0.0, 0.0)
+                        } else {
+                            let edot = Sym3::sym_part(&o.l);
+                            let dev = edot.deviator();
+                            (jaumann_rate(&si, &o.l, g), (2.0 / 3.0 * dev.ddot(&dev)).sqrt(), o.de_dev)
+                        };
+                        de += power;
+                        if let RowEnd::Kick(half) = end {
+                            s[k] = ds[k] + d * half;
+                        }
+                        ds[k] = d;
+                        edot[k] = r;
+                    }
+                    if let (Some(b), true) = (bal.as_mut(), store) {
+                        // Balsara (1995): f = |div v| / (|div v| + |curl v| + 1e-4 c/h), lagged by one step.
+                        let l = &o.l;
+                        let div = l.trace().abs();
+                        let curl =
+                            Vec3::new(l[(2, 1)] - l[(1, 2)], l[(0, 2)] - l[(2, 0)], l[(1, 0)] - l[(0, 1)]).norm();
+                        b[k] = div / (div + curl + 1e-4 * inp.c[i] / inp.h[i]);
+                    }
+                    out[k] = PassOut { a: o.a, dlnrho: o.drho / inp.rho[i], de };
+                    terms[k] = RowTerms {
+                        viscous_power: inp.m[i] * o.de_visc,
+                        wall_power: inp.m[i] * o.wall_power,
+                        pairs: o.pairs,
+                    };
+                }
+            });
+        },
+        |t, r| {
+            t.viscous_power += r.viscous_power;
+            t.wall_power += r.wall_power;
+            t.pairs += r.pairs as u64;
+        },
+    );
+    totals
 }
 
 #[inline(always)]
@@ -186,7 +320,8 @@ fn pair_sum<
     inp: &PassInput<'_>,
     nl: &NeighbourList,
     i: usize,
-) -> PassOut {
+    si: Sym3,
+) -> RowSums {
     let xi = inp.x[i];
     let vi = inp.v[i];
     let hi = inp.h[i];
@@ -194,11 +329,10 @@ fn pair_sum<
     let ci = inp.c[i];
     let pri = inp.p_rho2[i];
     let sri = if STRENGTH { inp.sigma_rho2[i] } else { Sym3::ZERO };
-    let si = if STRENGTH { inp.s[i] } else { Sym3::ZERO };
     let (ei, qi) = if HEAT { (inp.e[i], inp.q[i]) } else { (0.0, 0.0) };
     let (ri, dpi) = if ART { (inp.art[i], inp.spacing[i]) } else { (Sym3::ZERO, 0.0) };
     let n_int = inp.art_exponent.fract() == 0.0 && inp.art_exponent <= 16.0;
-    let mut o = PassOut::default();
+    let mut o = RowSums::default();
     for &j in nl.row(i) {
         let j = j as usize;
         let dx = xi - inp.x[j];

@@ -1,0 +1,133 @@
+//! Parallel loops over the particles that write several columns at once, and sums over the
+//! particles with the bits of a sequential loop.
+//!
+//! The per-particle updates of a step (kicks, drift, equation of state, radial return) are
+//! independent per particle but write several columns, some of them optional (`Option<Vec<_>>`).
+//! [`for_each_piece`] cuts such a bundle of mutable columns ([`Rows`]: slices, optional columns
+//! and tuples of them) into pieces of consecutive rows and runs a closure on each piece, in
+//! parallel with `rayon::join`; each row is written by exactly one piece, so the result does not
+//! depend on the number of threads.
+//!
+//! Floating-point sums are not associative, so a parallel reduction (rayon's `sum`, or partial
+//! sums per chunk) would change the last bits of the energy accounts with respect to the
+//! sequential loop the results were validated with. [`ordered_blocks`] keeps those bits: the
+//! terms are computed in parallel one block of [`BLOCK`] rows at a time into a scratch buffer and
+//! then added one by one in row order, so only a block of terms is ever stored.
+
+use std::ops::Range;
+
+/// Rows per block of an ordered sum (the scratch of [`ordered_blocks`] holds one block of terms).
+pub const BLOCK: usize = 1 << 16;
+
+/// Rows per piece of [`for_each_piece`]: small enough to balance two threads, large enough that
+/// the splitting costs nothing next to the work of the rows.
+pub const GRAIN: usize = 1024;
+
+/// A bundle of mutable per-row columns that can be cut in two at a row.
+pub trait Rows: Sized + Send {
+    /// The rows before `mid` and the rows from `mid` on.
+    fn split_rows(self, mid: usize) -> (Self, Self);
+}
+
+impl<T: Send> Rows for &mut [T] {
+    fn split_rows(self, mid: usize) -> (Self, Self) {
+        self.split_at_mut(mid)
+    }
+}
+
+/// An absent optional column is absent in both halves.
+impl<R: Rows> Rows for Option<R> {
+    fn split_rows(self, mid: usize) -> (Self, Self) {
+        match self {
+            Some(r) => {
+                let (a, b) = r.split_rows(mid);
+                (Some(a), Some(b))
+            }
+            None => (None, None),
+        }
+    }
+}
+
+macro_rules! rows_tuple {
+    ($($t:ident $x:ident $a:ident $b:ident),+) => {
+        impl<$($t: Rows),+> Rows for ($($t,)+) {
+            fn split_rows(self, mid: usize) -> (Self, Self) {
+                let ($($x,)+) = self;
+                $(let ($a, $b) = $x.split_rows(mid);)+
+                (($($a,)+), ($($b,)+))
+            }
+        }
+    };
+}
+rows_tuple!(A a a0 a1);
+rows_tuple!(A a a0 a1, B b b0 b1);
+rows_tuple!(A a a0 a1, B b b0 b1, C c c0 c1);
+rows_tuple!(A a a0 a1, B b b0 b1, C c c0 c1, D d d0 d1);
+rows_tuple!(A a a0 a1, B b b0 b1, C c c0 c1, D d d0 d1, E e e0 e1);
+rows_tuple!(A a a0 a1, B b b0 b1, C c c0 c1, D d d0 d1, E e e0 e1, F f f0 f1);
+rows_tuple!(A a a0 a1, B b b0 b1, C c c0 c1, D d d0 d1, E e e0 e1, F f f0 f1, G g g0 g1);
+rows_tuple!(A a a0 a1, B b b0 b1, C c c0 c1, D d d0 d1, E e e0 e1, F f f0 f1, G g g0 g1, H h h0 h1);
+
+/// Run `f(start, piece)` on consecutive pieces of at most [`GRAIN`] of the `len` rows of `rows`
+/// (every column of `rows` has `len` rows, or is an absent optional column), in parallel;
+/// `start` is the index of the piece's first row. Every row belongs to exactly one piece.
+pub fn for_each_piece<R: Rows>(rows: R, len: usize, f: &(impl Fn(usize, R) + Sync)) {
+    fn go<R: Rows>(rows: R, start: usize, len: usize, f: &(impl Fn(usize, R) + Sync)) {
+        if len <= GRAIN {
+            f(start, rows);
+        } else {
+            let mid = len / 2;
+            let (a, b) = rows.split_rows(mid);
+            rayon::join(|| go(a, start, mid, f), || go(b, start + mid, len - mid, f));
+        }
+    }
+    go(rows, 0, len, f)
+}
+
+/// An ordered reduction over the rows `0..n`, one block of [`BLOCK`] rows at a time (the scratch
+/// starts as copies of `blank`): `fill(range, scratch)` writes the terms of the rows in `range` into `scratch` (resized to the block's length;
+/// typically in parallel, and it may update those rows as it goes), then `add(acc, term)` is
+/// called on each term in row order. The result has the bits of the sequential loop
+/// `for i in 0..n { add(acc, term(i)) }` whatever the number of threads.
+pub fn ordered_blocks<T: Clone + Send, A>(
+    n: usize,
+    blank: T,
+    acc: &mut A,
+    mut fill: impl FnMut(Range<usize>, &mut [T]),
+    mut add: impl FnMut(&mut A, &T),
+) {
+    let mut scratch = vec![blank; BLOCK.min(n)];
+    for lo in (0..n).step_by(BLOCK) {
+        let hi = (lo + BLOCK).min(n);
+        let terms = &mut scratch[..hi - lo];
+        fill(lo..hi, terms);
+        for t in terms.iter() {
+            add(acc, t);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every row is visited once, with its own index, however the rows are cut; optional columns
+    /// follow the cuts or stay absent.
+    #[test]
+    fn pieces_cover_every_row_once() {
+        let n = 5 * GRAIN + 17;
+        let mut a = vec![0usize; n];
+        let mut b = vec![0u32; n];
+        let mut none: Option<&mut [f64]> = None;
+        for_each_piece((a.as_mut_slice(), Some(b.as_mut_slice()), none.take()), n, &|start, (a, b, c)| {
+            assert!(c.is_none());
+            let b = b.unwrap();
+            for k in 0..a.len() {
+                a[k] = start + k;
+                b[k] += 1;
+            }
+        });
+        assert!(a.iter().enumerate().all(|(i, &v)| v == i));
+        assert!(b.iter().all(|&v| v == 1));
+    }
+}
