@@ -63,10 +63,14 @@ fn main() {
         let t = s.timers;
         let nb = t.neighbours - timers0.neighbours;
         let pass = t.force_pass - timers0.force_pass;
+        let eos = t.eos_and_ghosts - timers0.eos_and_ghosts;
+        let rates = t.rates - timers0.rates;
+        let integrate = t.integrate - timers0.integrate;
         let pairs = (s.pair_interactions - pairs0) as f64;
         println!(
             "{{\"particles\": {}, \"threads\": {threads}, \"steps\": {steps}, \"rebuilds\": {}, \"setup_seconds\": {setup:.3}, \
               \"seconds_per_step\": {:.5}, \"cpu_seconds_per_step\": {:.5}, \"neighbours_seconds\": {nb:.4}, \"pass_seconds\": {pass:.4}, \
+             \"eos_and_ghosts_seconds\": {eos:.4}, \"rates_seconds\": {rates:.4}, \"integrate_seconds\": {integrate:.4}, \
              \"neighbour_fraction\": {:.4}, \"pairs_per_second_pass\": {:.4e}, \"pairs_per_second_step\": {:.4e}, \
              \"pass_alone_pairs_per_second\": {:.4e}, \"pass_alone_pairs_per_cpu_second\": {:.4e}, \
              \"pairs_per_particle\": {:.1}, \"list_entries_per_particle\": {:.1}, \"list_bytes_per_particle\": {:.1}, \

@@ -14,13 +14,15 @@
 //! terms are computed in parallel one block of [`BLOCK`] rows at a time into a scratch buffer and
 //! then added one by one in row order, so only a block of terms is ever stored.
 
+use rayon::prelude::*;
 use std::ops::Range;
 
 /// Rows per block of an ordered sum (the scratch of [`ordered_blocks`] holds one block of terms).
 pub const BLOCK: usize = 1 << 16;
 
-/// Rows per piece of [`for_each_piece`]: small enough to balance two threads, large enough that
-/// the splitting costs nothing next to the work of the rows.
+/// Rows per piece of [`for_each_piece`] for light per-row work (a few arithmetic operations per
+/// column): small enough to balance two threads, large enough that the splitting costs nothing
+/// next to the work of the rows.
 pub const GRAIN: usize = 1024;
 
 /// A bundle of mutable per-row columns that can be cut in two at a row.
@@ -68,20 +70,22 @@ rows_tuple!(A a a0 a1, B b b0 b1, C c c0 c1, D d d0 d1, E e e0 e1, F f f0 f1);
 rows_tuple!(A a a0 a1, B b b0 b1, C c c0 c1, D d d0 d1, E e e0 e1, F f f0 f1, G g g0 g1);
 rows_tuple!(A a a0 a1, B b b0 b1, C c c0 c1, D d d0 d1, E e e0 e1, F f f0 f1, G g g0 g1, H h h0 h1);
 
-/// Run `f(start, piece)` on consecutive pieces of at most [`GRAIN`] of the `len` rows of `rows`
+/// Run `f(start, piece)` on consecutive pieces of at most `grain` of the `len` rows of `rows`
 /// (every column of `rows` has `len` rows, or is an absent optional column), in parallel;
-/// `start` is the index of the piece's first row. Every row belongs to exactly one piece.
-pub fn for_each_piece<R: Rows>(rows: R, len: usize, f: &(impl Fn(usize, R) + Sync)) {
-    fn go<R: Rows>(rows: R, start: usize, len: usize, f: &(impl Fn(usize, R) + Sync)) {
-        if len <= GRAIN {
+/// `start` is the index of the piece's first row. Every row belongs to exactly one piece. A piece
+/// is the unit of work stealing, so a thread may wait up to one piece's time at the end: rows
+/// that cost microseconds want a smaller `grain` than [`GRAIN`].
+pub fn for_each_piece<R: Rows>(rows: R, len: usize, grain: usize, f: &(impl Fn(usize, R) + Sync)) {
+    fn go<R: Rows>(rows: R, start: usize, len: usize, grain: usize, f: &(impl Fn(usize, R) + Sync)) {
+        if len <= grain.max(1) {
             f(start, rows);
         } else {
             let mid = len / 2;
             let (a, b) = rows.split_rows(mid);
-            rayon::join(|| go(a, start, mid, f), || go(b, start + mid, len - mid, f));
+            rayon::join(|| go(a, start, mid, grain, f), || go(b, start + mid, len - mid, grain, f));
         }
     }
-    go(rows, 0, len, f)
+    go(rows, 0, len, grain, f)
 }
 
 /// An ordered reduction over the rows `0..n`, one block of [`BLOCK`] rows at a time (the scratch
@@ -107,6 +111,47 @@ pub fn ordered_blocks<T: Clone + Send, A>(
     }
 }
 
+/// `sum_i term(i)` over `0..n` with the terms evaluated in parallel and added in index order
+/// starting from `zero` (the bits of `(0..n).fold(zero, |s, i| s + term(i))`; `Iterator::sum`
+/// of floats starts from `-0.0`), whatever the number of threads.
+pub fn ordered_sum<const K: usize>(n: usize, zero: f64, term: impl Fn(usize) -> [f64; K] + Sync) -> [f64; K] {
+    let mut acc = [zero; K];
+    ordered_blocks(
+        n,
+        [0.0; K],
+        &mut acc,
+        |range, terms: &mut [[f64; K]]| {
+            let lo = range.start;
+            terms.par_iter_mut().enumerate().for_each(|(k, t)| *t = term(lo + k));
+        },
+        |acc, t| {
+            for (a, v) in acc.iter_mut().zip(t) {
+                *a += v;
+            }
+        },
+    );
+    acc
+}
+
+/// Make `dst` a copy of `src`, in parallel pieces when the lengths agree (a buffer refilled every
+/// step), else with `Vec::clone_from` (which reuses `dst`'s allocation when it can).
+pub fn copy_into<T: Copy + Send + Sync>(dst: &mut Vec<T>, src: &[T]) {
+    if dst.len() == src.len() {
+        dst.par_chunks_mut(GRAIN).zip(src.par_chunks(GRAIN)).for_each(|(d, s)| d.copy_from_slice(s));
+    } else {
+        dst.clear();
+        dst.extend_from_slice(src);
+    }
+}
+
+/// [`copy_into`] for optional columns.
+pub fn copy_option_into<T: Copy + Send + Sync>(dst: &mut Option<Vec<T>>, src: &Option<Vec<T>>) {
+    match (dst.as_mut(), src) {
+        (Some(d), Some(s)) => copy_into(d, s),
+        _ => dst.clone_from(src),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -119,7 +164,7 @@ mod tests {
         let mut a = vec![0usize; n];
         let mut b = vec![0u32; n];
         let mut none: Option<&mut [f64]> = None;
-        for_each_piece((a.as_mut_slice(), Some(b.as_mut_slice()), none.take()), n, &|start, (a, b, c)| {
+        for_each_piece((a.as_mut_slice(), Some(b.as_mut_slice()), none.take()), n, GRAIN, &|start, (a, b, c)| {
             assert!(c.is_none());
             let b = b.unwrap();
             for k in 0..a.len() {
@@ -129,5 +174,25 @@ mod tests {
         });
         assert!(a.iter().enumerate().all(|(i, &v)| v == i));
         assert!(b.iter().all(|&v| v == 1));
+    }
+
+    /// The ordered sum has the bits of the sequential loop, in a pool of any size.
+    #[test]
+    fn ordered_sum_matches_the_sequential_loop() {
+        let n = 3 * BLOCK + 123;
+        let term = |i: usize| [((i as f64) * 0.37).sin() * 1e3, 1.0 / (1.0 + i as f64)];
+        let mut seq = [0.0, 0.0];
+        for i in 0..n {
+            let t = term(i);
+            seq[0] += t[0];
+            seq[1] += t[1];
+        }
+        for threads in [1, 2, 3] {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            let par = pool.install(|| ordered_sum(n, 0.0, term));
+            assert_eq!(par.map(f64::to_bits), seq.map(f64::to_bits));
+        }
+        let s: f64 = (0..n).map(|i| term(i)[0]).sum();
+        assert_eq!(ordered_sum(n, -0.0, |i| [term(i)[0]])[0].to_bits(), s.to_bits());
     }
 }

@@ -71,25 +71,26 @@ impl Particles {
         self.len() - self.n_real
     }
 
-    /// Make `self` a copy of `other`, reusing `self`'s allocations (`Vec::clone_from`): once the
-    /// capacities suffice, no memory is allocated.
+    /// Make `self` a copy of `other`, reusing `self`'s allocations: once the capacities suffice,
+    /// no memory is allocated. The columns are copied in parallel.
     pub fn copy_from(&mut self, other: &Particles) {
+        use crate::par::{copy_into, copy_option_into};
         self.n_real = other.n_real;
-        self.x.clone_from(&other.x);
-        self.v.clone_from(&other.v);
-        self.m.clone_from(&other.m);
-        self.rho.clone_from(&other.rho);
-        self.e.clone_from(&other.e);
-        self.h.clone_from(&other.h);
-        self.p.clone_from(&other.p);
-        self.c.clone_from(&other.c);
-        self.s.clone_from(&other.s);
-        self.eps_p.clone_from(&other.eps_p);
-        self.sigma_eff.clone_from(&other.sigma_eff);
-        self.failed.clone_from(&other.failed);
-        self.temperature.clone_from(&other.temperature);
-        self.body.clone_from(&other.body);
-        self.ghost_of.clone_from(&other.ghost_of);
+        copy_into(&mut self.x, &other.x);
+        copy_into(&mut self.v, &other.v);
+        copy_into(&mut self.m, &other.m);
+        copy_into(&mut self.rho, &other.rho);
+        copy_into(&mut self.e, &other.e);
+        copy_into(&mut self.h, &other.h);
+        copy_into(&mut self.p, &other.p);
+        copy_into(&mut self.c, &other.c);
+        copy_option_into(&mut self.s, &other.s);
+        copy_option_into(&mut self.eps_p, &other.eps_p);
+        copy_option_into(&mut self.sigma_eff, &other.sigma_eff);
+        copy_option_into(&mut self.failed, &other.failed);
+        copy_option_into(&mut self.temperature, &other.temperature);
+        copy_into(&mut self.body, &other.body);
+        copy_into(&mut self.ghost_of, &other.ghost_of);
         self.body_ranges.clone_from(&other.body_ranges);
     }
 

@@ -27,9 +27,10 @@ use crate::boundary::{self, WallState};
 use crate::diagnostics::{relative_drift, taylor_extent, EnergyRecord, ImpactFrame, ImpactMeasures, TaylorExtent};
 use crate::error::SimError;
 use crate::kernel::{CubicSpline, Kernel, KernelKind, WendlandC2};
-use crate::material::{Eos, StrengthModel, StrengthState};
+use crate::material::{Eos, StrengthKind, StrengthModel, StrengthState};
 use crate::math::{Real, Sym3, Vec3};
 use crate::neighbors::NeighbourList;
+use crate::par::{for_each_piece, ordered_blocks, ordered_sum, GRAIN};
 use crate::particles::Particles;
 use crate::plan::Plan;
 use crate::scenario::{DensityKind, FormKind, Scenario, SmoothingScheme, TimeStep};
@@ -38,6 +39,7 @@ use pass::{
     StrengthRows,
 };
 use rayon::prelude::*;
+use std::ops::Range;
 use std::time::Instant;
 
 /// Cumulative accounts carried from step to step (J).
@@ -309,9 +311,9 @@ impl Solver {
     /// Current energy record.
     pub fn energy(&self) -> EnergyRecord {
         let p = &self.particles;
-        let n = p.n_real;
-        let kinetic: Real = (0..n).map(|i| 0.5 * p.m[i] * p.v[i].norm_squared()).sum();
-        let internal: Real = (0..n).map(|i| p.m[i] * p.e[i]).sum();
+        // Added in particle order from -0.0, as `Iterator::sum` does.
+        let [kinetic, internal] =
+            ordered_sum(p.n_real, -0.0, |i| [0.5 * p.m[i] * p.v[i].norm_squared(), p.m[i] * p.e[i]]);
         let a = &self.accounts;
         // Ghost work is accumulated; the repulsive particles' share is their potential, exact.
         let wall_work = a.wall_work + self.repulsive_potential;
@@ -433,13 +435,18 @@ impl Solver {
             TimeStep::Constant(dt) => (dt, None),
             TimeStep::Cfl(courant) => {
                 let p = &self.particles;
-                let mut dt = Real::INFINITY;
-                let mut who = None;
-                for (b, range) in p.body_ranges.iter().enumerate() {
-                    let g_body = self.body_shear[b];
-                    for i in range.clone() {
+                // The smallest step and the first particle that sets it: the reduction keeps the
+                // lower index on ties and never takes a NaN, as a sequential scan with `<` does.
+                let best = (0..p.n_real)
+                    .into_par_iter()
+                    .with_min_len(GRAIN)
+                    .filter_map(|i| {
                         // Failed material carries no shear: only the bulk sound speed counts.
-                        let g = if p.failed.as_ref().is_some_and(|f| f[i]) { 0.0 } else { g_body };
+                        let g = if p.failed.as_ref().is_some_and(|f| f[i]) {
+                            0.0
+                        } else {
+                            self.body_shear[p.body[i] as usize]
+                        };
                         let c = (p.c[i] * p.c[i] + 4.0 * g / (3.0 * p.rho[i])).sqrt();
                         let mut di = p.h[i] / (c + p.v[i].norm());
                         // Force criterion (Monaghan 1992): dt <= C sqrt(h/|a|).
@@ -447,13 +454,13 @@ impl Solver {
                         if a > 0.0 {
                             di = di.min((p.h[i] / a).sqrt());
                         }
-                        if di < dt {
-                            dt = di;
-                            who = Some(i);
-                        }
-                    }
+                        (di < Real::INFINITY).then_some((di, i))
+                    })
+                    .reduce_with(|a, b| if b.0 < a.0 { b } else { a });
+                match best {
+                    Some((dt, i)) => (courant * dt, Some(i)),
+                    None => (courant * Real::INFINITY, None),
                 }
-                (courant * dt, who)
             }
         }
     }
@@ -496,40 +503,51 @@ impl Solver {
         // `dlnrho` <- rho^(n+1/2), `ds` <- S^(n+1/2) (and `h_half` <- h^(n+1/2) for Benz): no
         // copy of the state is made.
         let p = &mut self.particles;
-        if benz {
+        let h_half = benz.then(|| {
             self.h_half.resize(n, 0.0);
-        }
-        for i in 0..n {
-            let vh = p.v[i] + self.a[i] * half;
-            p.x[i] += vh * dt;
-            p.v[i] = vh + self.a[i] * half;
-            self.a[i] = vh;
-            let eh = p.e[i] + self.de[i] * half;
-            p.e[i] = eh + self.de[i] * half;
-            self.de[i] = eh;
-            // Density and the Benz h are advanced in logarithmic form, d ln(rho)/dt = drho/dt / rho
-            // and d ln(h)/dt = -(1/3) d ln(rho)/dt: the same to second order, and never negative.
-            let grow = density_growth(self.dlnrho[i] * half);
-            let floor = self.rho_floor[p.body[i] as usize];
-            let rh = if cont { (p.rho[i] * grow).max(floor) } else { p.rho[i] };
-            if cont {
-                p.rho[i] = (rh * grow).max(floor);
+            &mut self.h_half[..n]
+        });
+        let (body, rho_floor) = (&p.body, &self.rho_floor);
+        let rows = (
+            (&mut p.x[..n], &mut p.v[..n], &mut self.a[..n]),
+            (&mut p.e[..n], &mut self.de[..n]),
+            (&mut p.rho[..n], &mut self.dlnrho[..n], &mut p.h[..n], h_half),
+        );
+        for_each_piece(rows, n, GRAIN, &|start, ((x, v, a), (e, de), (rho, dlnrho, h, mut h_half))| {
+            for k in 0..x.len() {
+                let vh = v[k] + a[k] * half;
+                x[k] += vh * dt;
+                v[k] = vh + a[k] * half;
+                a[k] = vh;
+                let eh = e[k] + de[k] * half;
+                e[k] = eh + de[k] * half;
+                de[k] = eh;
+                // Density and the Benz h are advanced in logarithmic form, d ln(rho)/dt = drho/dt / rho
+                // and d ln(h)/dt = -(1/3) d ln(rho)/dt: the same to second order, and never negative.
+                let grow = density_growth(dlnrho[k] * half);
+                let floor = rho_floor[body[start + k] as usize];
+                let rh = if cont { (rho[k] * grow).max(floor) } else { rho[k] };
+                if cont {
+                    rho[k] = (rh * grow).max(floor);
+                }
+                dlnrho[k] = rh;
+                if let Some(h_half) = h_half.as_deref_mut() {
+                    let hgrow = grow.powf(-1.0 / 3.0);
+                    let hh = h[k] * hgrow;
+                    h_half[k] = hh;
+                    h[k] = hh * hgrow;
+                }
             }
-            self.dlnrho[i] = rh;
-            if benz {
-                let hgrow = grow.powf(-1.0 / 3.0);
-                let hh = p.h[i] * hgrow;
-                self.h_half[i] = hh;
-                p.h[i] = hh * hgrow;
-            }
-        }
+        });
         if strength {
             let s = p.s.as_mut().expect("strength scene allocates S");
-            for (s, ds) in s[..n].iter_mut().zip(&mut self.ds[..n]) {
-                let sh = *s + *ds * half;
-                *s = sh + *ds * half;
-                *ds = sh;
-            }
+            for_each_piece((&mut s[..n], &mut self.ds[..n]), n, GRAIN, &|_, (s, ds)| {
+                for (s, ds) in s.iter_mut().zip(ds) {
+                    let sh = *s + *ds * half;
+                    *s = sh + *ds * half;
+                    *ds = sh;
+                }
+            });
         }
         if ml && cont {
             self.update_h_ml();
@@ -541,18 +559,24 @@ impl Solver {
 
         // Final kick, from the half-step state in the rate slots with the new rates.
         let p = &mut self.particles;
-        for i in 0..n {
-            let o = &self.pass_out[i];
-            p.v[i] = self.a[i] + o.a * half;
-            p.e[i] = self.de[i] + o.de * half;
-            let grow = density_growth(o.dlnrho * half);
-            if cont {
-                p.rho[i] = (self.dlnrho[i] * grow).max(self.rho_floor[p.body[i] as usize]);
+        let (out, v_half, e_half, rho_half, h_half) = (&self.pass_out, &self.a, &self.de, &self.dlnrho, &self.h_half);
+        let (body, rho_floor) = (&p.body, &self.rho_floor);
+        let rows = (&mut p.v[..n], &mut p.e[..n], &mut p.rho[..n], &mut p.h[..n]);
+        for_each_piece(rows, n, GRAIN, &|start, (v, e, rho, h)| {
+            for k in 0..v.len() {
+                let i = start + k;
+                let o = &out[i];
+                v[k] = v_half[i] + o.a * half;
+                e[k] = e_half[i] + o.de * half;
+                let grow = density_growth(o.dlnrho * half);
+                if cont {
+                    rho[k] = (rho_half[i] * grow).max(rho_floor[body[i] as usize]);
+                }
+                if benz {
+                    h[k] = h_half[i] * grow.powf(-1.0 / 3.0);
+                }
             }
-            if benz {
-                p.h[i] = self.h_half[i] * grow.powf(-1.0 / 3.0);
-            }
-        }
+        });
         if ml && cont {
             self.update_h_ml();
         }
@@ -596,9 +620,10 @@ impl Solver {
     fn update_h_ml(&mut self) {
         let kappa = self.scenario.smoothing.factor;
         let p = &mut self.particles;
-        for i in 0..p.n_real {
-            p.h[i] = kappa * (p.m[i] / p.rho[i]).cbrt();
-        }
+        let (m, rho) = (&p.m, &p.rho);
+        p.h[..p.n_real].par_iter_mut().enumerate().with_min_len(GRAIN).for_each(|(i, h)| {
+            *h = kappa * (m[i] / rho[i]).cbrt();
+        });
     }
 
     fn clamp_h(&mut self) {
@@ -607,48 +632,91 @@ impl Solver {
         }
         let r = self.scenario.smoothing.max_ratio;
         let p = &mut self.particles;
-        for i in 0..p.n_real {
-            p.h[i] = p.h[i].clamp(self.h0[i] / r, self.h0[i] * r);
-        }
+        p.h[..p.n_real].par_iter_mut().zip(&self.h0[..p.n_real]).with_min_len(GRAIN).for_each(|(h, &h0)| {
+            *h = h.clamp(h0 / r, h0 * r);
+        });
     }
 
     /// Radial return; with the half-step densities it also commits the plastic strain and the
     /// plastic work of paper Eqs. 3-4, without them it only projects a predicted deviator.
     fn radial_return(&mut self, rho_half: Option<&[Real]>) {
         let p = &mut self.particles;
+        let n = p.n_real;
         let (Some(s), Some(eps), Some(seff)) = (p.s.as_mut(), p.eps_p.as_mut(), p.sigma_eff.as_mut()) else {
             return;
         };
-        let mut work = 0.0;
-        for (b, range) in p.body_ranges.iter().enumerate() {
-            let mat = &self.scenario.materials[self.scenario.bodies[b].material];
-            let Some(model) = &mat.strength else { continue };
-            let cut_off = if mat.tensile_failure { mat.eos.min_pressure() } else { None };
-            for i in range.clone() {
-                // Material that reaches its tensile cut-off has failed for good (spall without a
-                // damage model): it carries no deviatoric stress. Its elastic energy is already in `e`.
-                if let Some(failed) = p.failed.as_mut() {
-                    if failed[i] || cut_off.is_some_and(|pm| p.p[i] <= pm) {
-                        failed[i] = true;
-                        s[i] = Sym3::ZERO;
-                        seff[i] = 0.0;
-                        continue;
-                    }
-                }
-                let temperature = model.temperature(p.e[i]).unwrap_or(0.0);
-                if let Some(t) = p.temperature.as_mut() {
-                    t[i] = temperature;
-                }
-                let state = StrengthState { plastic_strain: eps[i], strain_rate: self.edot_eff[i], temperature };
-                let (d_eps, _trial) = model.return_map(&mut s[i], &state);
-                if let Some(rho_half) = rho_half {
-                    let new = s[i].von_mises();
-                    work += 0.5 * (new + seff[i]) * d_eps * p.m[i] / rho_half[i];
-                    eps[i] += d_eps;
-                    seff[i] = new;
+        // Each body's strength model and tensile cut-off (`None`: no strength).
+        let models: Vec<Option<(&StrengthKind, Option<Real>)>> = (self.scenario.bodies.iter())
+            .map(|b| {
+                let mat = &self.scenario.materials[b.material];
+                let cut_off = if mat.tensile_failure { mat.eos.min_pressure() } else { None };
+                mat.strength.as_ref().map(|model| (model, cut_off))
+            })
+            .collect();
+        let (pressure, e, m, body, edot) = (&p.p, &p.e, &p.m, &p.body, &self.edot_eff);
+        // One particle; returns its plastic work (0 when nothing is committed).
+        let update = |i: usize,
+                      s: &mut Sym3,
+                      eps: &mut Real,
+                      seff: &mut Real,
+                      failed: Option<&mut bool>,
+                      t: Option<&mut Real>| {
+            let Some((model, cut_off)) = models[body[i] as usize] else { return 0.0 };
+            // Material that reaches its tensile cut-off has failed for good (spall without a
+            // damage model): it carries no deviatoric stress. Its elastic energy is already in `e`.
+            if let Some(failed) = failed {
+                if *failed || cut_off.is_some_and(|pm| pressure[i] <= pm) {
+                    *failed = true;
+                    *s = Sym3::ZERO;
+                    *seff = 0.0;
+                    return 0.0;
                 }
             }
-        }
+            let temperature = model.temperature(e[i]).unwrap_or(0.0);
+            if let Some(t) = t {
+                *t = temperature;
+            }
+            let state = StrengthState { plastic_strain: *eps, strain_rate: edot[i], temperature };
+            let (d_eps, _trial) = model.return_map(s, &state);
+            match rho_half {
+                Some(rho_half) => {
+                    let new = s.von_mises();
+                    let work = 0.5 * (new + *seff) * d_eps * m[i] / rho_half[i];
+                    *eps += d_eps;
+                    *seff = new;
+                    work
+                }
+                None => 0.0,
+            }
+        };
+        // The plastic work is added in particle order (a particle that commits none adds +0.0,
+        // which leaves the sum's bits unchanged: it starts from +0.0 and so is never -0.0).
+        let (mut failed, mut temperature) = (p.failed.as_deref_mut(), p.temperature.as_deref_mut());
+        let mut work = 0.0;
+        ordered_blocks(
+            n,
+            0.0,
+            &mut work,
+            |range, terms: &mut [Real]| {
+                let lo = range.start;
+                let rows = (
+                    &mut s[range.clone()],
+                    &mut eps[range.clone()],
+                    &mut seff[range.clone()],
+                    failed.as_deref_mut().map(|f| &mut f[range.clone()]),
+                    temperature.as_deref_mut().map(|t| &mut t[range.clone()]),
+                    terms,
+                );
+                for_each_piece(rows, range.len(), GRAIN, &|start, (s, eps, seff, mut failed, mut t, terms)| {
+                    for k in 0..s.len() {
+                        let failed = failed.as_deref_mut().map(|f| &mut f[k]);
+                        let t = t.as_deref_mut().map(|t| &mut t[k]);
+                        terms[k] = update(lo + start + k, &mut s[k], &mut eps[k], &mut seff[k], failed, t);
+                    }
+                });
+            },
+            |w, t| *w += t,
+        );
         self.accounts.plastic_work += work;
     }
 
@@ -725,26 +793,32 @@ impl Solver {
     fn skin_used_global(&self) -> Real {
         let p = &self.particles;
         let n = p.n_real;
-        let mut lo = Vec3::repeat(Real::INFINITY);
-        let mut hi = Vec3::repeat(Real::NEG_INFINITY);
-        let mut dhmax: Real = 0.0;
         let widen = self.list_support() / self.scenario.kernel.support();
-        for i in 0..n {
-            let d = p.x[i] - self.x_build[i];
-            lo = lo.inf(&d);
-            hi = hi.sup(&d);
-            dhmax = dhmax.max(p.h[i] - widen * self.h_build[i]);
-        }
+        // Minima and maxima do not depend on the order they are taken in (NaN is ignored by
+        // `min`/`max` either way), so these parallel reductions give a sequential loop's values.
+        let empty = (Vec3::repeat(Real::INFINITY), Vec3::repeat(Real::NEG_INFINITY), 0.0);
+        let (lo, hi, dhmax) = (0..n)
+            .into_par_iter()
+            .with_min_len(GRAIN)
+            .fold(
+                || empty,
+                |(lo, hi, dh): (Vec3, Vec3, Real), i| {
+                    let d = p.x[i] - self.x_build[i];
+                    (lo.inf(&d), hi.sup(&d), dh.max(p.h[i] - widen * self.h_build[i]))
+                },
+            )
+            .reduce(|| empty, |a, b| (a.0.inf(&b.0), a.1.sup(&b.1), a.2.max(b.2)));
         let u = if self.plan.ghosts || self.plan.repulsive {
             // Walls do not move: displacements count in absolute terms.
             Vec3::zeros()
         } else {
             0.5 * (lo + hi)
         };
-        let mut rmax2: Real = 0.0;
-        for i in 0..n {
-            rmax2 = rmax2.max((p.x[i] - self.x_build[i] - u).norm_squared());
-        }
+        let rmax2 = (0..n)
+            .into_par_iter()
+            .with_min_len(GRAIN)
+            .map(|i| (p.x[i] - self.x_build[i] - u).norm_squared())
+            .reduce(|| 0.0, Real::max);
         2.0 * rmax2.sqrt() + self.scenario.kernel.support() * dhmax
     }
 
@@ -763,14 +837,13 @@ impl Solver {
         }
         let support = self.scenario.kernel.support();
         let widen = self.list_support() / support;
-        let mut lo = Vec3::repeat(Real::INFINITY);
-        let mut hi = Vec3::repeat(Real::NEG_INFINITY);
-        let mut hmax: Real = 0.0;
-        for i in 0..n {
-            lo = lo.inf(&p.x[i]);
-            hi = hi.sup(&p.x[i]);
-            hmax = hmax.max(p.h[i]);
-        }
+        // Minima and maxima, so the parallel reductions give the values of a sequential loop.
+        let empty = (Vec3::repeat(Real::INFINITY), Vec3::repeat(Real::NEG_INFINITY), 0.0);
+        let (lo, hi, hmax) = (0..n)
+            .into_par_iter()
+            .with_min_len(GRAIN)
+            .fold(|| empty, |(lo, hi, hm): (Vec3, Vec3, Real), i| (lo.inf(&p.x[i]), hi.sup(&p.x[i]), hm.max(p.h[i])))
+            .reduce(|| empty, |a, b| (a.0.inf(&b.0), a.1.sup(&b.1), a.2.max(b.2)));
         let ext = hi - lo;
         if !(ext.iter().all(|e| e.is_finite()) && hmax.is_finite()) {
             return Real::NAN;
@@ -791,47 +864,87 @@ impl Solver {
             dh: Real,
             used: bool,
         }
+        impl Cell {
+            fn merge(&mut self, o: &Cell) {
+                self.lo = self.lo.inf(&o.lo);
+                self.hi = self.hi.sup(&o.hi);
+                self.dh = self.dh.max(o.dh);
+                self.used |= o.used;
+            }
+        }
         let empty =
             Cell { lo: Vec3::repeat(Real::INFINITY), hi: Vec3::repeat(Real::NEG_INFINITY), dh: 0.0, used: false };
-        let mut cells = vec![empty; dims[0] * dims[1] * dims[2]];
-        for i in 0..n {
-            let x = &p.x[i];
-            let k = (index(x.z, 2) * dims[1] + index(x.y, 1)) * dims[0] + index(x.x, 0);
-            let d = x - self.x_build[i];
-            let dh = p.h[i] - widen * self.h_build[i];
-            if d.iter().any(|v| v.is_nan()) || dh.is_nan() {
+        let n_cells = dims[0] * dims[1] * dims[2];
+        // Bin the particles `range` into `cells`; false if a displacement is NaN.
+        let bin = |range: Range<usize>, cells: &mut [Cell]| {
+            for i in range {
+                let x = &p.x[i];
+                let k = (index(x.z, 2) * dims[1] + index(x.y, 1)) * dims[0] + index(x.x, 0);
+                let d = x - self.x_build[i];
+                let dh = p.h[i] - widen * self.h_build[i];
+                if d.iter().any(|v| v.is_nan()) || dh.is_nan() {
+                    return false;
+                }
+                cells[k].merge(&Cell { lo: d, hi: d, dh, used: true });
+            }
+            true
+        };
+        // Each thread bins a share of the particles into its own grid and the grids are merged
+        // (bounds, so the result is the sequential one), when the grids are small next to the
+        // particle columns; a scattered cloud with about a cell per particle is binned in one.
+        let shares = rayon::current_num_threads().min(n.div_ceil(BIN_SHARE_MIN)).max(1);
+        let cells = if shares > 1 && shares * n_cells * std::mem::size_of::<Cell>() <= n * BIN_BYTES_PER_PARTICLE {
+            let share = n.div_ceil(shares);
+            let grids: Option<Vec<Vec<Cell>>> = (0..shares)
+                .into_par_iter()
+                .map(|t| {
+                    let mut cells = vec![empty; n_cells];
+                    bin(t * share..((t + 1) * share).min(n), &mut cells).then_some(cells)
+                })
+                .collect();
+            let Some(mut grids) = grids else { return Real::NAN };
+            let mut cells = grids.swap_remove(0);
+            cells.par_chunks_mut(GRAIN).enumerate().for_each(|(c, chunk)| {
+                for g in &grids {
+                    for (a, b) in chunk.iter_mut().zip(&g[c * GRAIN..]) {
+                        a.merge(b);
+                    }
+                }
+            });
+            cells
+        } else {
+            let mut cells = vec![empty; n_cells];
+            if !bin(0..n, &mut cells) {
                 return Real::NAN;
             }
-            let c = &mut cells[k];
-            c.lo = c.lo.inf(&d);
-            c.hi = c.hi.sup(&d);
-            c.dh = c.dh.max(dh);
-            c.used = true;
-        }
-        let mut used: Real = 0.0;
-        for iz in 0..dims[2] {
-            for iy in 0..dims[1] {
-                for ix in 0..dims[0] {
-                    let a = cells[(iz * dims[1] + iy) * dims[0] + ix];
-                    if !a.used {
-                        continue;
-                    }
-                    // The cell itself and its neighbours (each unordered pair seen from both sides).
-                    for jz in iz.saturating_sub(1)..=(iz + 1).min(dims[2] - 1) {
-                        for jy in iy.saturating_sub(1)..=(iy + 1).min(dims[1] - 1) {
-                            for jx in ix.saturating_sub(1)..=(ix + 1).min(dims[0] - 1) {
-                                let b = cells[(jz * dims[1] + jy) * dims[0] + jx];
-                                if b.used {
-                                    let diam = (a.hi.sup(&b.hi) - a.lo.inf(&b.lo)).norm();
-                                    used = used.max(diam + support * a.dh.max(b.dh));
-                                }
+            cells
+        };
+        // The largest bound over every cell and its neighbours (each unordered pair seen from
+        // both sides); a maximum, so the order of the parallel reduction does not matter.
+        (0..n_cells)
+            .into_par_iter()
+            .with_min_len(GRAIN)
+            .map(|k| {
+                let a = cells[k];
+                let mut used: Real = 0.0;
+                if !a.used {
+                    return used;
+                }
+                let (ix, iy, iz) = (k % dims[0], (k / dims[0]) % dims[1], k / (dims[0] * dims[1]));
+                for jz in iz.saturating_sub(1)..=(iz + 1).min(dims[2] - 1) {
+                    for jy in iy.saturating_sub(1)..=(iy + 1).min(dims[1] - 1) {
+                        for jx in ix.saturating_sub(1)..=(ix + 1).min(dims[0] - 1) {
+                            let b = cells[(jz * dims[1] + jy) * dims[0] + jx];
+                            if b.used {
+                                let diam = (a.hi.sup(&b.hi) - a.lo.inf(&b.lo)).norm();
+                                used = used.max(diam + support * a.dh.max(b.dh));
                             }
                         }
                     }
                 }
-            }
-        }
-        used
+                used
+            })
+            .reduce(|| 0.0, Real::max)
     }
 
     /// Evaluate every rate at the current (predicted) state. With [`RowEnd::Kick`] (inside a step)
@@ -912,9 +1025,13 @@ impl Solver {
     fn eos(&mut self) {
         let p = &mut self.particles;
         for (b, range) in p.body_ranges.iter().enumerate() {
-            let mat = &self.scenario.materials[self.scenario.bodies[b].material];
+            let eos = &self.scenario.materials[self.scenario.bodies[b].material].eos;
             let r = range.clone();
-            mat.eos.eval_slice(&p.rho[r.clone()], &p.e[r.clone()], &mut p.p[r.clone()], &mut p.c[r]);
+            let (rho, e) = (&p.rho[r.clone()], &p.e[r.clone()]);
+            for_each_piece((&mut p.p[r.clone()], &mut p.c[r.clone()]), r.len(), GRAIN, &|start, (pr, c)| {
+                let end = start + pr.len();
+                eos.eval_slice(&rho[start..end], &e[start..end], pr, c);
+            });
         }
     }
 
@@ -924,13 +1041,19 @@ impl Solver {
     fn force_pass(&mut self, end: RowEnd) -> PassTotals {
         let p = &mut self.particles;
         let n_all = p.len();
-        let p_rho2: Vec<Real> = (0..n_all).map(|i| p.p[i] / (p.rho[i] * p.rho[i])).collect();
+        let p_rho2: Vec<Real> =
+            (0..n_all).into_par_iter().with_min_len(GRAIN).map(|i| p.p[i] / (p.rho[i] * p.rho[i])).collect();
         let sigma_rho2: Vec<Sym3> = match &p.s {
-            Some(s) => (0..n_all).map(|i| (s[i] - Sym3::isotropic(p.p[i])) * (1.0 / (p.rho[i] * p.rho[i]))).collect(),
+            Some(s) => (0..n_all)
+                .into_par_iter()
+                .with_min_len(GRAIN)
+                .map(|i| (s[i] - Sym3::isotropic(p.p[i])) * (1.0 / (p.rho[i] * p.rho[i])))
+                .collect(),
             None => Vec::new(),
         };
         let q: Vec<Real> = match &self.scenario.heat {
             Some(heat) => (0..n_all)
+                .into_par_iter()
                 .map(|k| {
                     let i = if k < p.n_real { k } else { p.ghost_of[k - p.n_real].0 as usize };
                     let d = self.divv[i];
@@ -945,6 +1068,7 @@ impl Solver {
         };
         let balsara: Vec<Real> = if self.plan.balsara {
             (0..n_all)
+                .into_par_iter()
                 .map(|k| self.balsara[if k < p.n_real { k } else { p.ghost_of[k - p.n_real].0 as usize }])
                 .collect()
         } else {
@@ -1047,16 +1171,12 @@ impl Solver {
         if self.plan.repulsive {
             let rep = boundary::repulsive_pass(&self.walls, &self.particles.x[..n]);
             let m = &self.particles.m;
-            for (i, (ar, u)) in rep.iter().enumerate() {
-                self.pass_out[i].a += ar;
-                potential += m[i] * u;
-            }
+            self.pass_out.par_iter_mut().zip(&rep).with_min_len(GRAIN).for_each(|(o, (ar, _))| o.a += ar);
+            [potential] = ordered_sum(n, 0.0, |i| [m[i] * rep[i].1]);
         }
         if self.plan.heat {
             // div v = -(drho/dt)/rho, for the next evaluation's artificial heat.
-            for (d, o) in self.divv[..n].iter_mut().zip(&self.pass_out) {
-                *d = -o.dlnrho;
-            }
+            self.divv[..n].par_iter_mut().zip(&self.pass_out).with_min_len(GRAIN).for_each(|(d, o)| *d = -o.dlnrho);
         }
         if self.plan.balsara {
             std::mem::swap(&mut self.balsara, &mut self.balsara_next);
@@ -1069,11 +1189,18 @@ impl Solver {
 
     /// Make the new rates of `pass_out` the current ones.
     fn commit_rates(&mut self) {
-        for (i, o) in self.pass_out.iter().enumerate() {
-            self.a[i] = o.a;
-            self.de[i] = o.de;
-            self.dlnrho[i] = o.dlnrho;
-        }
+        let (out, n) = (&self.pass_out, self.pass_out.len());
+        for_each_piece(
+            (&mut self.a[..n], &mut self.de[..n], &mut self.dlnrho[..n]),
+            n,
+            GRAIN,
+            &|start, (a, de, dlnrho)| {
+                for k in 0..a.len() {
+                    let o = &out[start + k];
+                    (a[k], de[k], dlnrho[k]) = (o.a, o.de, o.dlnrho);
+                }
+            },
+        );
     }
 
     fn health_check(&self) -> Result<(), SimError> {
@@ -1087,35 +1214,38 @@ impl Solver {
             value,
             reason: reason.to_string(),
         };
-        for i in 0..p.n_real {
+        // The first failing particle, and its first failing quantity, as a sequential scan finds.
+        let bad = (0..p.n_real).into_par_iter().with_min_len(GRAIN).find_map_first(|i| {
             let x = &p.x[i];
             if !(x.x.is_finite() && x.y.is_finite() && x.z.is_finite()) {
-                return Err(fail(i, "position", x.norm(), "not finite"));
+                return Some((i, "position", x.norm(), "not finite"));
             }
             if !p.v[i].norm().is_finite() {
-                return Err(fail(i, "velocity", p.v[i].norm(), "not finite"));
+                return Some((i, "velocity", p.v[i].norm(), "not finite"));
             }
             if !(p.rho[i].is_finite() && p.rho[i] > 0.0) {
-                return Err(fail(i, "density", p.rho[i], "must be finite and positive"));
+                return Some((i, "density", p.rho[i], "must be finite and positive"));
             }
             if !p.e[i].is_finite() {
-                return Err(fail(i, "internal_energy", p.e[i], "not finite"));
+                return Some((i, "internal_energy", p.e[i], "not finite"));
             }
             if !p.p[i].is_finite() {
-                return Err(fail(i, "pressure", p.p[i], "not finite"));
+                return Some((i, "pressure", p.p[i], "not finite"));
             }
             if !(p.c[i].is_finite() && p.c[i] > 0.0) {
-                return Err(fail(i, "sound_speed", p.c[i], "must be finite and positive"));
+                return Some((i, "sound_speed", p.c[i], "must be finite and positive"));
             }
             if !(p.h[i].is_finite() && p.h[i] > 0.0) {
-                return Err(fail(i, "smoothing_length", p.h[i], "must be finite and positive"));
+                return Some((i, "smoothing_length", p.h[i], "must be finite and positive"));
             }
+            None
+        });
+        if let Some((i, quantity, value, reason)) = bad {
+            return Err(fail(i, quantity, value, reason));
         }
         if let Some(s) = &p.s {
-            for (i, si) in s[..p.n_real].iter().enumerate() {
-                if !si.is_finite() {
-                    return Err(fail(i, "deviatoric_stress", si.von_mises(), "not finite"));
-                }
+            if let Some(i) = s[..p.n_real].par_iter().with_min_len(GRAIN).position_first(|si| !si.is_finite()) {
+                return Err(fail(i, "deviatoric_stress", s[i].von_mises(), "not finite"));
             }
         }
         if self.dt_initial > 0.0
@@ -1156,6 +1286,14 @@ pub const DENSITY_FLOOR_FRACTION: Real = 1e-4;
 
 /// Smoothing-length headroom of the neighbour lists for a variable `h` (see `list_support`).
 pub const H_HEADROOM: Real = 0.1;
+
+/// Fewest particles per thread's share of the binning in [`Solver::skin_used_local`].
+const BIN_SHARE_MIN: usize = 16 * 1024;
+
+/// Most bytes per particle that the per-thread grids of [`Solver::skin_used_local`] may take
+/// (beyond them the particles are binned in one grid). The check runs before the pass, whose
+/// temporaries are larger, so the grids do not raise the step's memory peak.
+const BIN_BYTES_PER_PARTICLE: usize = 16;
 
 /// A time step below this fraction of the first one stops the run.
 pub const DT_COLLAPSE: Real = 1e-6;

@@ -163,6 +163,11 @@ pub struct PassOut {
     pub de: Real,
 }
 
+/// Rows per piece of the pass: a row costs about a microsecond and a piece is the unit of work
+/// stealing, so pieces are kept short (a thread waits at most about one piece at the end of a
+/// block of rows).
+const ROW_GRAIN: usize = 64;
+
 /// What the pass adds up over all particles.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PassTotals {
@@ -256,14 +261,23 @@ pub fn force_pass<
                 .map(|(s, ds, edot)| (&mut s[range.clone()], &mut ds[range.clone()], &mut edot[range.clone()]));
             let bal = balsara.as_mut().map(|b| &mut b[range.clone()]);
             let rows = (&mut out[range.clone()], terms, st, bal);
-            crate::par::for_each_piece(rows, range.len(), &|start, (out, terms, mut st, mut bal)| {
-                for k in 0..out.len() {
+            crate::par::for_each_piece(rows, range.len(), ROW_GRAIN, &|start, (out, terms, mut st, mut bal)| {
+                // The sums of the piece's rows first, then their ends: the pair loop stays compact.
+                let mut sums = [RowSums::default(); ROW_GRAIN];
+                let sums = &mut sums[..out.len()];
+                for (k, o) in sums.iter_mut().enumerate() {
+                    let si = match (&st, STRENGTH) {
+                        (Some((s, _, _)), true) => s[k],
+                        _ => Sym3::ZERO,
+                    };
+                    *o = pair_sum::<K, STRENGTH, VISC, HEAT, GRADV, BALSARA, ART>(inp, nl, lo + start + k, si);
+                }
+                for (k, o) in sums.iter().enumerate() {
                     let i = lo + start + k;
                     let si = match (&st, STRENGTH) {
                         (Some((s, _, _)), true) => s[k],
                         _ => Sym3::ZERO,
                     };
-                    let o = pair_sum::<K, STRENGTH, VISC, HEAT, GRADV, BALSARA, ART>(inp, nl, i, si);
                     let mut de = o.de + o.heat;
                     if let (Some((s, ds, edot)), true) = (st.as_mut(), store) {
                         let g = shear[body[i] as usize];
