@@ -1214,8 +1214,11 @@ impl Solver {
             value,
             reason: reason.to_string(),
         };
-        // The first failing particle, and its first failing quantity, as a sequential scan finds.
-        let bad = (0..p.n_real).into_par_iter().with_min_len(GRAIN).find_map_first(|i| {
+        // One scan for the first particle that fails a scalar check (with its first failing
+        // quantity) and the first with a non-finite S, reported only when no particle fails a
+        // scalar check: what the sequential checks found. Each piece keeps its first failures and
+        // the lower piece wins, so the particle does not depend on the number of threads.
+        let scalar = |i: usize| {
             let x = &p.x[i];
             if !(x.x.is_finite() && x.y.is_finite() && x.z.is_finite()) {
                 return Some((i, "position", x.norm(), "not finite"));
@@ -1239,14 +1242,18 @@ impl Solver {
                 return Some((i, "smoothing_length", p.h[i], "must be finite and positive"));
             }
             None
-        });
+        };
+        let s_bad = |i: usize| p.s.as_ref().is_some_and(|s| !s[i].is_finite()).then_some(i);
+        let (bad, bad_s) = (0..p.n_real)
+            .into_par_iter()
+            .with_min_len(GRAIN)
+            .fold(|| (None, None), |(a, b), i| (a.or_else(|| scalar(i)), b.or_else(|| s_bad(i))))
+            .reduce(|| (None, None), |(a, b), (c, d)| (a.or(c), b.or(d)));
         if let Some((i, quantity, value, reason)) = bad {
             return Err(fail(i, quantity, value, reason));
         }
-        if let Some(s) = &p.s {
-            if let Some(i) = s[..p.n_real].par_iter().with_min_len(GRAIN).position_first(|si| !si.is_finite()) {
-                return Err(fail(i, "deviatoric_stress", s[i].von_mises(), "not finite"));
-            }
+        if let (Some(i), Some(s)) = (bad_s, &p.s) {
+            return Err(fail(i, "deviatoric_stress", s[i].von_mises(), "not finite"));
         }
         if self.dt_initial > 0.0
             && self.dt < DT_COLLAPSE * self.dt_initial
