@@ -220,7 +220,7 @@ pub struct StrengthRows<'a> {
 
 /// Evaluate the pass for every real particle and finish each row's rates at the end of its row:
 /// `out[i]` gets the acceleration, the logarithmic density rate and `de/dt`; with strength the
-/// Jaumann stress rate (paper Eq. 2c, [`jaumann_rate`]) and the effective strain rate of the row
+/// Jaumann stress rate ([`jaumann_rate`], Libersky et al. 1993) and the effective strain rate of the row
 /// are stored (and `S` kicked, see [`RowEnd`]); with `balsara` the new Balsara factors
 /// `f_i = |div v_i| / (|div v_i| + |curl v_i| + 1e-4 c_i/h_i)` (Balsara 1995) go there (the pass
 /// reads the old ones). Returns the totals, added in row order. `STRENGTH`, `VISC`, `HEAT` select
