@@ -793,20 +793,7 @@ impl Solver {
         let p = &self.particles;
         let n = p.n_real;
         let widen = self.list_support() / self.scenario.kernel.support();
-        // Minima and maxima do not depend on the order they are taken in (NaN is ignored by
-        // `min`/`max` either way), so these parallel reductions give a sequential loop's values.
-        let empty = (Vec3::repeat(Real::INFINITY), Vec3::repeat(Real::NEG_INFINITY), 0.0);
-        let (lo, hi, dhmax) = (0..n)
-            .into_par_iter()
-            .with_min_len(GRAIN)
-            .fold(
-                || empty,
-                |(lo, hi, dh): (Vec3, Vec3, Real), i| {
-                    let d = p.x[i] - self.x_build[i];
-                    (lo.inf(&d), hi.sup(&d), dh.max(p.h[i] - widen * self.h_build[i]))
-                },
-            )
-            .reduce(|| empty, |a, b| (a.0.inf(&b.0), a.1.sup(&b.1), a.2.max(b.2)));
+        let (lo, hi, dhmax) = par_bounds(n, |i| (p.x[i] - self.x_build[i], p.h[i] - widen * self.h_build[i]));
         let u = if self.plan.ghosts || self.plan.repulsive {
             // Walls do not move: displacements count in absolute terms.
             Vec3::zeros()
@@ -836,13 +823,7 @@ impl Solver {
         }
         let support = self.scenario.kernel.support();
         let widen = self.list_support() / support;
-        // Minima and maxima, so the parallel reductions give the values of a sequential loop.
-        let empty = (Vec3::repeat(Real::INFINITY), Vec3::repeat(Real::NEG_INFINITY), 0.0);
-        let (lo, hi, hmax) = (0..n)
-            .into_par_iter()
-            .with_min_len(GRAIN)
-            .fold(|| empty, |(lo, hi, hm): (Vec3, Vec3, Real), i| (lo.inf(&p.x[i]), hi.sup(&p.x[i]), hm.max(p.h[i])))
-            .reduce(|| empty, |a, b| (a.0.inf(&b.0), a.1.sup(&b.1), a.2.max(b.2)));
+        let (lo, hi, hmax) = par_bounds(n, |i| (p.x[i], p.h[i]));
         let ext = hi - lo;
         if !(ext.iter().all(|e| e.is_finite()) && hmax.is_finite()) {
             return Real::NAN;
@@ -1283,6 +1264,24 @@ pub const DENSITY_FLOOR_FRACTION: Real = 1e-4;
 
 /// Smoothing-length headroom of the neighbour lists for a variable `h` (see `list_support`).
 pub const H_HEADROOM: Real = 0.1;
+
+/// The componentwise bounds `(min, max)` of `f(i).0` and the largest `f(i).1` (never below 0)
+/// over `0..n`, in parallel. Minima and maxima do not depend on the order they are taken in
+/// (NaN is ignored by `min`/`max` either way), so the result is that of a sequential loop.
+fn par_bounds(n: usize, f: impl Fn(usize) -> (Vec3, Real) + Sync) -> (Vec3, Vec3, Real) {
+    let empty = (Vec3::repeat(Real::INFINITY), Vec3::repeat(Real::NEG_INFINITY), 0.0);
+    (0..n)
+        .into_par_iter()
+        .with_min_len(GRAIN)
+        .fold(
+            || empty,
+            |(lo, hi, m): (Vec3, Vec3, Real), i| {
+                let (v, s) = f(i);
+                (lo.inf(&v), hi.sup(&v), m.max(s))
+            },
+        )
+        .reduce(|| empty, |a, b| (a.0.inf(&b.0), a.1.sup(&b.1), a.2.max(b.2)))
+}
 
 /// Fewest particles per thread's share of the binning in [`Solver::skin_used_local`].
 const BIN_SHARE_MIN: usize = 16 * 1024;
