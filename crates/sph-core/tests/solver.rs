@@ -324,8 +324,14 @@ fn the_colagrossi_landrini_form_keeps_a_density_contact_at_rest() {
 
 /// Every evolved field of two runs, bit for bit, and their neighbour lists.
 fn assert_same_bits(a: &Solver, b: &Solver, what: &str) {
-    assert_eq!(a.step, b.step, "{what}: steps");
     assert_eq!(a.rebuilds, b.rebuilds, "{what}: rebuilds");
+    assert_same_fields(a, b, what);
+    assert_eq!(a.neighbour_list().to_csr(), b.neighbour_list().to_csr(), "{what}: neighbour lists");
+}
+
+/// Every evolved field of two runs, bit for bit (their neighbour lists may differ).
+fn assert_same_fields(a: &Solver, b: &Solver, what: &str) {
+    assert_eq!(a.step, b.step, "{what}: steps");
     assert_eq!(a.pair_interactions, b.pair_interactions, "{what}: pair interactions");
     let (pa, pb) = (&a.particles, &b.particles);
     assert_eq!(pa.n_real, pb.n_real, "{what}: particles");
@@ -337,9 +343,44 @@ fn assert_same_bits(a: &Solver, b: &Solver, what: &str) {
         assert_eq!(pa.rho[i].to_bits(), pb.rho[i].to_bits(), "{what}: density of {i}");
         assert_eq!(pa.h[i].to_bits(), pb.h[i].to_bits(), "{what}: h of {i}");
     }
-    assert_eq!(pa.s, pb.s, "{what}: deviatoric stress");
+    // Real particles only: the ghosts (their parents' mirror images) are made for the particles
+    // near a wall at each rebuild, so their number depends on the skin.
+    assert_eq!(
+        pa.s.as_ref().map(|s| &s[..pa.n_real]),
+        pb.s.as_ref().map(|s| &s[..pb.n_real]),
+        "{what}: deviatoric stress"
+    );
     assert_eq!(a.energy().total.to_bits(), b.energy().total.to_bits(), "{what}: total energy");
-    assert_eq!(a.neighbour_list().to_csr(), b.neighbour_list().to_csr(), "{what}: neighbour lists");
+}
+
+/// The Verlet skin sets only when the lists are rebuilt and how long they are, never a result:
+/// rows are kept in ascending index and the pass skips listed pairs outside the support, so runs
+/// with a thin and a wide skin give the same bits (ghosts, repulsive particles, strength, Benz
+/// `h`; the two-body collision with Monaghan-Lattanzio `h` and summation density).
+#[test]
+fn the_verlet_skin_changes_no_bit() {
+    type Scene = (&'static str, fn(&str) -> String, &'static str);
+    let scenes: [Scene; 2] = [
+        ("bar, benz h", common::bar_on_wall, "smoothing = { scheme = \"benz\", factor = 1.5 }"),
+        (
+            "collision, ML h",
+            common::collision,
+            "density = \"summation\"\nsmoothing = { scheme = \"monaghan_lattanzio\", factor = 1.3 }",
+        ),
+    ];
+    for (name, scene, extra) in scenes {
+        let thin = run_on_threads(&scene(&format!("{extra}\nneighbour_skin = 0.02")), 2);
+        let wide = run_on_threads(&scene(&format!("{extra}\nneighbour_skin = 0.8")), 2);
+        assert!(thin.step > 20, "{name}: too few steps ({})", thin.step);
+        assert!(
+            thin.rebuilds > 2 * wide.rebuilds.max(1),
+            "{name}: the skins should rebuild at different times ({} and {} rebuilds)",
+            thin.rebuilds,
+            wide.rebuilds
+        );
+        assert!(wide.neighbour_list().pairs() > thin.neighbour_list().pairs(), "{name}: lists of equal length");
+        assert_same_fields(&thin, &wide, &format!("{name}, skin 0.02 against 0.8"));
+    }
 }
 
 /// `[sph] neighbour_search = "kd_tree"` (kiddo's kd-tree) lists the same neighbours as the default

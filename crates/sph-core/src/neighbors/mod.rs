@@ -31,6 +31,7 @@
 //! shared, so the lists, and hence the runs, are bit-identical with either search.
 
 pub mod kd_tree;
+pub mod row_sort;
 
 use crate::math::{Real, Vec3};
 use rayon::prelude::*;
@@ -193,8 +194,8 @@ impl NeighbourList {
             .map(|ghosts| {
                 let mut extra = Vec::new();
                 for g in ghosts {
-                    q.for_each_candidate(g, |j, d2| {
-                        if j < rows && d2 >= rad2[j] {
+                    q.for_each_candidate(g, |j, d2, r2j| {
+                        if j < rows && d2 >= r2j {
                             extra.push(((j as u64) << 32) | g as u64);
                         }
                     });
@@ -237,8 +238,9 @@ struct Grid {
     start: Vec<u32>,
     /// Point indices in cell order.
     id: Vec<u32>,
-    /// Their coordinates, in cell order.
-    xs: Vec<[Real; 3]>,
+    /// Their coordinates and squared search radii `[x, y, z, R^2]`, in cell order (one load per
+    /// candidate).
+    xs: Vec<[Real; 4]>,
 }
 
 /// Cells per smallest search radius: a finer grid scans less volume outside the search sphere,
@@ -288,7 +290,13 @@ impl Grid {
             *f += 1;
         }
         drop((key, fill));
-        g.xs = id.par_iter().map(|&i| [x[i as usize].x, x[i as usize].y, x[i as usize].z]).collect();
+        g.xs = id
+            .par_iter()
+            .map(|&i| {
+                let (p, r2) = (x[i as usize], rad2[i as usize]);
+                [p.x, p.y, p.z, r2]
+            })
+            .collect();
         g.start = start;
         g.id = id;
         g
@@ -326,19 +334,19 @@ struct Query<'a> {
 }
 
 impl Query<'_> {
-    /// Call `f(j, |x_ij|^2)` for every `j != i` with `|x_ij|^2 < R_i^2`, in the index's order
-    /// (arbitrary: the callers sort).
+    /// Call `f(j, |x_ij|^2, R_j^2)` for every `j != i` with `|x_ij|^2 < R_i^2`, in the index's
+    /// order (arbitrary: the callers sort).
     #[inline]
-    fn for_each_candidate(&self, i: usize, f: impl FnMut(usize, Real)) {
+    fn for_each_candidate(&self, i: usize, mut f: impl FnMut(usize, Real, Real)) {
         match self.index {
             Index::Grid(g) => self.grid_candidates(g, i, f),
-            Index::Tree(t) => t.for_each_candidate(self.x, i, self.rad2[i], f),
+            Index::Tree(t) => t.for_each_candidate(self.x, i, self.rad2[i], |j, d2| f(j, d2, self.rad2[j])),
         }
     }
 
     /// [`Query::for_each_candidate`] on the cell grid.
     #[inline]
-    fn grid_candidates(&self, g: &Grid, i: usize, mut f: impl FnMut(usize, Real)) {
+    fn grid_candidates(&self, g: &Grid, i: usize, mut f: impl FnMut(usize, Real, Real)) {
         let r2 = self.rad2[i];
         let xi = self.x[i];
         // The scanned box is widened a little so that rounding can never drop a point that the
@@ -370,7 +378,7 @@ impl Query<'_> {
                     if d2 < r2 {
                         let j = g.id[k] as usize;
                         if j != i {
-                            f(j, d2);
+                            f(j, d2, p[3]);
                         }
                     }
                 }
@@ -382,16 +390,17 @@ impl Query<'_> {
     /// push the one-sided pairs `(j, i)` with `j < rows` into `extra`.
     fn fill_rows(&self, first: usize, buf: &mut Vec<u32>, ends: &mut [u32], rows: usize, extra: &mut Vec<u64>) {
         buf.clear();
+        let mut scratch = Vec::new();
         for (k, end) in ends.iter_mut().enumerate() {
             let i = first + k;
             let start = buf.len();
-            self.for_each_candidate(i, |j, d2| {
+            self.for_each_candidate(i, |j, d2, r2j| {
                 buf.push(j as u32);
-                if !self.uniform && j < rows && d2 >= self.rad2[j] {
+                if !self.uniform && j < rows && d2 >= r2j {
                     extra.push(((j as u64) << 32) | i as u64);
                 }
             });
-            buf[start..].sort_unstable();
+            row_sort::sort_row(&mut buf[start..], &mut scratch);
             *end = u32::try_from(buf.len()).expect("chunk of the neighbour list exceeds u32");
         }
         trim(buf);
