@@ -105,7 +105,7 @@ pub(crate) fn load(file: &Path) -> Result<Scenario, ExitCode> {
 
 /// The number of lattice particles a scenario's bodies make.
 pub(crate) fn lattice_particles(sc: &Scenario) -> usize {
-    sc.bodies.iter().map(|b| b.shape.lattice(b.spacing, b.rotation.as_ref()).len()).sum()
+    sc.bodies.iter().map(|b| b.lattice().len()).sum()
 }
 
 /// Start the global thread pool with `--threads N` (none: rayon's default). A zero count is bad

@@ -10,8 +10,8 @@
 //! Geometry. The solver's walls are planes with free-slip mirror ghosts; where two or three walls
 //! meet at right angles the corner ghosts (images through each of them in turn) complete the
 //! mirrored lattice (`gas_at_rest_in_a_closed_box_stays_at_rest`). The elastic column and the Sod
-//! tube run in a *square duct*: four symmetry-plane walls in x and y around a column two (or four)
-//! particles wide, so the whole cross-section is in one-dimensional strain and is measured. The
+//! tube run in a *square duct*: four symmetry-plane walls in x and y around a column two (or
+//! eight) particles wide, so the whole cross-section is in one-dimensional strain and is measured. The
 //! flyer-plate and wave-speed cases keep the *plane-strain slab* they were verified in first: two
 //! particles thick between two parallel ghost walls (x), wide with free surfaces (y); only its
 //! centre is measured, a band the release from the free y faces has not reached at the last
@@ -19,9 +19,9 @@
 //!
 //! The elastic column hits a `unilateral = true` wall (ghost pairs in tension are released: a
 //! rigid wall cannot pull); the Sod tube uses `form = "colagrossi_landrini"` (pair terms in
-//! `(p_i + p_j)/(rho_i rho_j)`, stable at the 8:1 density contact) and Monaghan-Lattanzio `h`.
-//! Cases the solver does not meet yet are `#[ignore]`d with the measured numbers in
-//! docs/verification.md; `cargo test --test verification -- --ignored` runs them.
+//! `(p_i + p_j)/(rho_i rho_j)`, stable at the 8:1 density contact), summation density,
+//! Monaghan-Lattanzio `h` and box lattices with a spacing per axis, chosen so that both star
+//! states are cubic lattices.
 
 use sph_core::material::{Eos, EosModel, StrengthKind, StrengthModel};
 use sph_core::math::Vec3;
@@ -702,9 +702,10 @@ fn sod(file: &str) -> Vec<Check> {
     let tend = sc.end_time;
     let (head, tail, contact, shock) = exact.fronts(tend);
     assert!(lmin.z < 1.2 * head && rmax.z > 1.2 * shock, "{file}: the tube ends are reached by end_time");
-    let (dxl, dxr) = (sc.bodies[0].spacing, sc.bodies[1].spacing);
-    let (hl, hr) = (sc.smoothing.factor * dxl, sc.smoothing.factor * dxr);
-    let band = 4.0 * dxl;
+    // Layers are the lattice planes along z; h is the initial one, `factor` times the mean spacing.
+    let (dzl, dzr) = (sc.bodies[0].lattice_spacing.z, sc.bodies[1].lattice_spacing.z);
+    let (hl, hr) = (sc.smoothing.factor * sc.bodies[0].spacing, sc.smoothing.factor * sc.bodies[1].spacing);
+    let band = 4.0 * sc.bodies[0].lattice_spacing.y;
     let c_max = [
         exact.left,
         exact.right,
@@ -730,8 +731,8 @@ fn sod(file: &str) -> Vec<Check> {
     let body: Vec<usize> = sel.iter().map(|&i| s.particles.body[i] as usize).collect();
     let z_of =
         |which: usize| -> Vec<f64> { z0.iter().zip(&body).filter(|(_, b)| **b == which).map(|(z, _)| *z).collect() };
-    let (idx_l, nl) = layer_index(&z_of(0), dxl);
-    let (idx_r, nr) = layer_index(&z_of(1), dxr);
+    let (idx_l, nl) = layer_index(&z_of(0), dzl);
+    let (idx_r, nr) = layer_index(&z_of(1), dzr);
     let (mut il, mut ir) = (idx_l.into_iter(), idx_r.into_iter());
     let idx: Vec<usize> =
         body.iter().map(|b| if *b == 0 { il.next().unwrap() } else { nl + ir.next().unwrap() }).collect();
@@ -807,12 +808,9 @@ fn sod(file: &str) -> Vec<Check> {
     ]
 }
 
-/// Fails: with the Colagrossi-Landrini form the run is stable (the standard form collapsed at
-/// the 8:1 contact in 9 steps) and the fronts are within 0.32 h, but the left star region is up
-/// to 3.33 % below the exact density (tolerance 3 %), and refining the duct makes it worse
-/// (-10.8 % at half the spacing, the fan's tail under-resolved); docs/verification.md, section 4.
+/// The Sod tube on lattices that are cubic in the star states (docs/verification.md, section 4):
+/// density within 3 % of the exact solution away from the fronts, fronts within 1.5 h.
 #[test]
-#[ignore = "density -3.33 % in the left star region (tolerance 3 %), worse when refined; fronts pass (docs/verification.md)"]
 fn sod_shock_tube() {
     report("sod_shock_tube", &sod("sod_shock_tube.toml"));
 }

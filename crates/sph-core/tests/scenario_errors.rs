@@ -263,3 +263,35 @@ fn neighbour_search_is_parsed_and_a_bad_value_names_file_line_and_key() {
     let default = parse_scenario(&common::bar_on_wall(""), "ok.toml").expect("valid");
     assert_eq!(default.neighbour_search, NeighbourSearch::CellGrid);
 }
+
+/// A spacing per axis `[dx, dy, dz]` is for boxes only, needs three positive numbers, and gives a
+/// box lattice with cells of `dx dy dz` and the mean spacing `(dx dy dz)^(1/3)`.
+#[test]
+fn a_spacing_per_axis_is_checked() {
+    // The bar is a cylinder: one spacing only.
+    let e = error_for("spacing = 0.5e-3", "spacing = [0.5e-3, 0.5e-3, 0.25e-3]");
+    assert_eq!(e.key.as_deref(), Some("body[0].spacing"), "{e}");
+    assert!(e.message.contains("needs a box shape"), "{e}");
+    assert_eq!(e.line, Some(line_of(&common::bar_on_wall(""), "spacing")));
+    let cylinder = "shape = { type = \"cylinder\", base = [0.0, 0.0, 0.0], axis = [0.0, 0.0, 1.0], radius = 1.5e-3, length = 5e-3 }\nspacing = 0.5e-3";
+    let cube = |spacing: &str| {
+        format!(
+            "shape = {{ type = \"box\", min = [-1e-3, -1e-3, 0.0], max = [1e-3, 1e-3, 4e-3] }}\nspacing = {spacing}"
+        )
+    };
+    for (spacing, word) in
+        [("[0.5e-3, -0.5e-3, 0.25e-3]", "positive"), ("[0.5e-3, 0.5e-3]", "3 spacings"), ("\"fine\"", "invalid type")]
+    {
+        let e = error_for(cylinder, &cube(spacing));
+        assert!(e.message.contains(word), "{spacing}: {e}");
+        assert_eq!(e.line, Some(line_of(&common::bar_on_wall(""), "spacing")), "{spacing}: {e}");
+    }
+    let good = common::bar_on_wall("").replacen(cylinder, &cube("[0.5e-3, 0.5e-3, 0.25e-3]"), 1);
+    let sc = parse_scenario(&good, "box.toml").expect("a box with a spacing per axis");
+    let b = &sc.bodies[0];
+    assert_eq!(b.lattice_spacing, sph_core::math::Vec3::new(0.5e-3, 0.5e-3, 0.25e-3));
+    assert!((b.spacing - (0.5e-3f64 * 0.5e-3 * 0.25e-3).cbrt()).abs() < 1e-15);
+    let pts = b.lattice();
+    assert_eq!(pts.len(), 4 * 4 * 16);
+    assert!((pts[16].z - pts[0].z - 0.25e-3).abs() < 1e-15, "layers dz apart");
+}

@@ -20,6 +20,47 @@ fn opt_vec3<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<[Real; 3]>,
     vec3(d).map(Some)
 }
 
+/// A body's lattice spacing as written: one number (a cubic lattice) or `[dx, dy, dz]` (a box
+/// lattice with a spacing per axis).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SpacingFile {
+    /// The same spacing along every axis (m).
+    Cubic(Real),
+    /// A spacing per axis `[dx, dy, dz]` (m).
+    PerAxis([Real; 3]),
+}
+
+impl<'de> Deserialize<'de> for SpacingFile {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = SpacingFile;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a spacing in metres: a number, or [dx, dy, dz] for a box")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<SpacingFile, E> {
+                Ok(SpacingFile::Cubic(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<SpacingFile, E> {
+                Ok(SpacingFile::Cubic(v as Real))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<SpacingFile, E> {
+                Ok(SpacingFile::Cubic(v as Real))
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<SpacingFile, A::Error> {
+                let mut v = Vec::new();
+                while let Some(x) = seq.next_element::<Real>()? {
+                    v.push(x);
+                }
+                <[Real; 3]>::try_from(v.as_slice())
+                    .map(SpacingFile::PerAxis)
+                    .map_err(|_| serde::de::Error::invalid_length(v.len(), &"an array of 3 spacings [dx, dy, dz]"))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
 /// The whole scenario file.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -360,8 +401,8 @@ pub struct BodyFile {
     pub material: String,
     /// Geometry.
     pub shape: ShapeFile,
-    /// Lattice spacing (m).
-    pub spacing: Real,
+    /// Lattice spacing (m): one number, or `[dx, dy, dz]` for a box.
+    pub spacing: SpacingFile,
     /// Initial velocity (m/s).
     #[serde(default, deserialize_with = "opt_vec3")]
     pub velocity: Option<[Real; 3]>,

@@ -3,6 +3,8 @@
 //! The lattice is offset by half a spacing from the shape's reference point (points at
 //! `(i + 1/2) dx`), so a box whose sides are multiples of `dx` is filled exactly and a cylinder or
 //! sphere is symmetric about its axis or centre. Each particle stands for a cube of volume `dx^3`.
+//! A box can also take a spacing per axis `(dx, dy, dz)` ([`Shape::lattice_per_axis`]): a
+//! rectangular lattice whose particles stand for cells of volume `dx dy dz`.
 //! An optional rotation turns the lattice about the shape's reference point (cylinder base centre,
 //! sphere centre, box centre).
 
@@ -61,7 +63,14 @@ impl Shape {
     /// infinity instead of overflowing, so a caller can refuse a huge lattice before allocating it
     /// or looping over it.
     pub fn lattice_size(&self, dx: Real) -> (Real, Real) {
+        self.lattice_size_per_axis(Vec3::repeat(dx))
+    }
+
+    /// [`Shape::lattice_size`] with a spacing per axis (a box uses all three; a cylinder or a
+    /// sphere, which take one spacing, uses `d.x`).
+    pub fn lattice_size_per_axis(&self, d: Vec3) -> (Real, Real) {
         use std::f64::consts::PI;
+        let dx = d.x;
         // `(x / dx).round().max(1)`, as in `lattice`.
         let layers = |x: Real| (x / dx).round().max(1.0);
         match self {
@@ -77,7 +86,7 @@ impl Shape {
                 (4.0 / 3.0 * PI * q * q * q, side * side * side)
             }
             Shape::Box { min, max } => {
-                let n: Real = (max - min).iter().map(|e| layers(*e)).product();
+                let n: Real = (0..3).map(|k| ((max[k] - min[k]) / d[k]).round().max(1.0)).product();
                 (n, n)
             }
         }
@@ -94,6 +103,15 @@ impl Shape {
 
     /// Lattice points filling the shape, rotated by `rotation` about the reference point.
     pub fn lattice(&self, dx: Real, rotation: Option<&Rotation3<Real>>) -> Vec<Vec3> {
+        self.lattice_per_axis(Vec3::repeat(dx), rotation)
+    }
+
+    /// [`Shape::lattice`] with a spacing per axis `d = (dx, dy, dz)`: a box gets `n_k =
+    /// round(extent_k / d_k)` layers along axis `k` at `min_k + (i + 1/2) d_k`; a cylinder or a
+    /// sphere, which take one spacing, uses `d.x` (the scenario reader refuses a spacing per axis
+    /// for them).
+    pub fn lattice_per_axis(&self, d: Vec3, rotation: Option<&Rotation3<Real>>) -> Vec<Vec3> {
+        let dx = d.x;
         let pts = match self {
             Shape::Cylinder { base, axis, radius, length, inner_radius } => {
                 let e3 = *axis;
@@ -135,12 +153,13 @@ impl Shape {
             }
             Shape::Box { min, max } => {
                 let ext = max - min;
-                let n: Vec<i64> = ext.iter().map(|e| ((e / dx).round() as i64).max(1)).collect();
+                let n: Vec<i64> = (0..3).map(|k| ((ext[k] / d[k]).round() as i64).max(1)).collect();
                 let mut out = Vec::with_capacity((n[0] * n[1] * n[2]) as usize);
                 for k in 0..n[2] {
                     for j in 0..n[1] {
                         for i in 0..n[0] {
-                            out.push(min + Vec3::new(i as Real + 0.5, j as Real + 0.5, k as Real + 0.5) * dx);
+                            let cell = Vec3::new(i as Real + 0.5, j as Real + 0.5, k as Real + 0.5);
+                            out.push(min + cell.component_mul(&d));
                         }
                     }
                 }
@@ -165,6 +184,24 @@ pub fn rotation(axis: Vec3, degrees: Real) -> Rotation3<Real> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A spacing per axis: the box is filled exactly, the layers are `d_k` apart, and the cells
+    /// add up to the box's volume.
+    #[test]
+    fn box_with_a_spacing_per_axis_is_filled_exactly() {
+        let s = Shape::Box { min: Vec3::new(0.0, 0.0, -1.0), max: Vec3::new(4.0, 2.0, 0.0) };
+        let d = Vec3::new(0.5, 0.25, 0.125);
+        let p = s.lattice_per_axis(d, None);
+        assert_eq!(p.len(), 8 * 8 * 8);
+        assert_eq!(s.lattice_size_per_axis(d).0, 512.0);
+        assert!((p.len() as Real * d.product() - s.volume()).abs() < 1e-12);
+        assert_eq!(p[0], Vec3::new(0.25, 0.125, -1.0 + 0.0625));
+        assert_eq!(p[1] - p[0], Vec3::new(0.5, 0.0, 0.0));
+        assert_eq!(p[8] - p[0], Vec3::new(0.0, 0.25, 0.0));
+        assert_eq!(p[64] - p[0], Vec3::new(0.0, 0.0, 0.125));
+        // The cubic lattice is the special case of equal spacings.
+        assert_eq!(s.lattice(0.5, None), s.lattice_per_axis(Vec3::repeat(0.5), None));
+    }
 
     #[test]
     fn box_is_filled_exactly() {

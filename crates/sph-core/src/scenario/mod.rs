@@ -80,8 +80,12 @@ pub struct Body {
     pub material: usize,
     /// Shape.
     pub shape: Shape,
-    /// Lattice spacing (m).
+    /// Mean lattice spacing (m): the cube root of a particle's cell volume, `(dx dy dz)^(1/3)`
+    /// (the spacing itself for a cubic lattice). The initial `h` is `factor * spacing`.
     pub spacing: Real,
+    /// Lattice spacing along x, y and z (m): all equal for a cubic lattice; a box may have one
+    /// per axis.
+    pub lattice_spacing: Vec3,
     /// Initial velocity (m/s).
     pub velocity: Vec3,
     /// Initial specific internal energy (J/kg).
@@ -90,6 +94,18 @@ pub struct Body {
     pub rotation: Option<Rotation3<Real>>,
     /// Particles given one by one instead of a lattice (built from arrays, e.g. from Python).
     pub custom: Option<CustomParticles>,
+}
+
+impl Body {
+    /// The lattice points of the shape (before any custom particles are considered).
+    pub fn lattice(&self) -> Vec<Vec3> {
+        self.shape.lattice_per_axis(self.lattice_spacing, self.rotation.as_ref())
+    }
+
+    /// Volume of one lattice cell, `dx dy dz` (m^3).
+    pub fn cell_volume(&self) -> Real {
+        self.lattice_spacing.product()
+    }
 }
 
 /// Particles given explicitly: positions, velocities and volumes (mass = `rho0 * volume`,
@@ -152,6 +168,7 @@ impl Scenario {
             material: mat,
             shape: Shape::Box { min: lo, max: hi + Vec3::repeat(spacing) },
             spacing,
+            lattice_spacing: Vec3::repeat(spacing),
             velocity: Vec3::zeros(),
             internal_energy: 0.0,
             rotation: None,

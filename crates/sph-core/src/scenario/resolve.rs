@@ -316,13 +316,29 @@ impl Ctx<'_> {
                     .unwrap_or_else(|| format!("; defined materials: {}", names.join(", ")));
                 return Err(self.err(&p.key("material"), format!("no material named `{}`{hint}", b.material)));
             };
-            let spacing = self.positive(&p.key("spacing"), b.spacing, "spacing (m)")?;
             let shape = self.shape(&p.key("shape"), &b.shape)?;
+            let lattice_spacing = match b.spacing {
+                SpacingFile::Cubic(s) => Vec3::repeat(self.positive(&p.key("spacing"), s, "spacing (m)")?),
+                SpacingFile::PerAxis(d) => {
+                    if !matches!(shape, Shape::Box { .. }) {
+                        return Err(self.err(
+                            &p.key("spacing"),
+                            "a spacing per axis [dx, dy, dz] needs a box shape; a cylinder or a sphere takes one spacing",
+                        ));
+                    }
+                    let mut v = Vec3::zeros();
+                    for k in 0..3 {
+                        v[k] = self.positive(&p.key("spacing"), d[k], "every spacing of [dx, dy, dz] (m)")?;
+                    }
+                    v
+                }
+            };
+            let spacing = lattice_spacing.product().cbrt();
             // Refused before the lattice is generated: the particle estimate (NaN or infinite when
             // the numbers overflow, hence `exceeds`) and the cells the generator
             // visits, which a thin box, disc, needle or tiny sphere makes far more than its
             // particles.
-            let (estimate, cells) = shape.lattice_size(spacing);
+            let (estimate, cells) = shape.lattice_size_per_axis(lattice_spacing);
             total_estimate += estimate;
             if exceeds(total_estimate, max_particles as Real) {
                 return Err(self.err(
@@ -357,7 +373,7 @@ impl Ctx<'_> {
                 }
                 None => None,
             };
-            if shape.lattice(spacing, rot.as_ref()).is_empty() {
+            if shape.lattice_per_axis(lattice_spacing, rot.as_ref()).is_empty() {
                 return Err(self.err(&p.key("shape"), format!("body `{}` holds no particle at spacing {spacing} m: the shape is smaller than one lattice cell", b.name)));
             }
             bodies.push(Body {
@@ -365,6 +381,7 @@ impl Ctx<'_> {
                 material,
                 shape,
                 spacing,
+                lattice_spacing,
                 velocity,
                 internal_energy,
                 rotation: rot,
@@ -376,11 +393,8 @@ impl Ctx<'_> {
         let max_speed = bodies.iter().map(|b| b.velocity.norm()).fold(0.0, Real::max);
         let mut walls = Vec::new();
         // Each body's lattice, made once for all the walls (bounded by the checks above).
-        let lattices: Vec<Vec<Vec3>> = if raw.wall.is_empty() {
-            Vec::new()
-        } else {
-            bodies.iter().map(|b| b.shape.lattice(b.spacing, b.rotation.as_ref())).collect()
-        };
+        let lattices: Vec<Vec<Vec3>> =
+            if raw.wall.is_empty() { Vec::new() } else { bodies.iter().map(|b| b.lattice()).collect() };
         let mut wall_points = 0.0;
         for (i, w) in raw.wall.iter().enumerate() {
             let p = root.key("wall").index(i);

@@ -191,8 +191,9 @@ impl Solver {
                     }
                 }
                 None => {
-                    for x in body.shape.lattice(body.spacing, body.rotation.as_ref()) {
-                        push(x, body.velocity, body.spacing.powi(3));
+                    let volume = body.cell_volume();
+                    for x in body.lattice() {
+                        push(x, body.velocity, volume);
                     }
                 }
             }

@@ -55,7 +55,7 @@ pub fn exercise(text: &str) -> Outcome {
 }
 
 fn lattice_particles(sc: &Scenario) -> usize {
-    sc.bodies.iter().map(|b| b.shape.lattice(b.spacing, b.rotation.as_ref()).len()).sum()
+    sc.bodies.iter().map(|b| b.lattice().len()).sum()
 }
 
 /// A clear error names the file and says what is wrong.
