@@ -333,7 +333,11 @@ impl Ctx<'_> {
                     v
                 }
             };
-            let spacing = lattice_spacing.product().cbrt();
+            // The mean spacing; exactly the given one for a cubic lattice.
+            let spacing = match b.spacing {
+                SpacingFile::Cubic(_) => lattice_spacing.x,
+                SpacingFile::PerAxis(_) => lattice_spacing.product().cbrt(),
+            };
             // Refused before the lattice is generated: the particle estimate (NaN or infinite when
             // the numbers overflow, hence `exceeds`) and the cells the generator
             // visits, which a thin box, disc, needle or tiny sphere makes far more than its
