@@ -124,3 +124,25 @@ def test_arrays_are_copies() -> None:
     sim.step(20)
     np.testing.assert_array_equal(x, x0)
     assert not np.array_equal(sim.positions, x0)
+
+
+def test_box_with_a_spacing_per_axis_from_a_dict() -> None:
+    # spacing = [dx, dy, dz] (m): a rectangular lattice, cells of dx dy dz, h0 = 1.2 (dx dy dz)^(1/3).
+    base = sph.Simulation.from_toml(CUBE)
+    cube = {"type": "box", "min": [0.0, 0.0, 0.0], "max": [4e-3, 4e-3, 4e-3]}
+    d = {
+        "name": "cube",
+        "end_time": 1e-6,
+        "material": [{"name": "al", "eos": {"type": "mie_gruneisen", "rho0": 2790.0, "c0": 5350.0, "s": 1.34, "gamma0": 2.0}}],
+        "body": [{"name": "cube", "material": "al", "shape": cube, "spacing": [1e-3, 1e-3, 0.5e-3]}],
+    }
+    sim = sph.Simulation.from_dict(d)
+    assert sim.n_particles == 2 * base.n_particles == 128
+    np.testing.assert_allclose(sim.mass, 2790.0 * 0.5e-9, rtol=1e-12)
+    np.testing.assert_allclose(sim.smoothing_length, 1.2 * (0.5e-9) ** (1 / 3), rtol=1e-12)
+    z = np.unique(sim.positions[:, 2])
+    np.testing.assert_allclose(np.diff(z), 0.5e-3, rtol=1e-9)
+    # A cylinder or a sphere takes one spacing.
+    d["body"][0]["shape"] = {"type": "sphere", "center": [0.0, 0.0, 0.0], "radius": 2e-3}
+    with pytest.raises(sph.ConfigError, match=r"body\[0\]\.spacing.*needs a box shape"):
+        sph.Simulation.from_dict(d)
