@@ -137,11 +137,13 @@ fn step(c: &mut Criterion) {
     let mut g = c.benchmark_group("step");
     g.sample_size(10).sampling_mode(SamplingMode::Flat).warm_up_time(Duration::from_secs(1));
     for n in [10_000, 100_000, 1_000_000] {
-        let mut cached: Option<Solver> = None;
         g.measurement_time(Duration::from_secs(if n >= 1_000_000 { 30 } else { 8 }));
         g.throughput(Throughput::Elements(n as u64));
         for t in THREADS {
             let pool = pool(t);
+            // Every thread count starts from the initial cube: the cube is compressed as it steps,
+            // so a solver shared between the two would time the second on a denser state.
+            let mut cached: Option<Solver> = None;
             g.bench_function(BenchmarkId::new(n.to_string(), t), |b| {
                 let s = cached.get_or_insert_with(|| scene::cube(n));
                 pool.install(|| b.iter(|| s.step().expect("stable")))
