@@ -353,22 +353,28 @@ fn assert_same_fields(a: &Solver, b: &Solver, what: &str) {
     assert_eq!(a.energy().total.to_bits(), b.energy().total.to_bits(), "{what}: total energy");
 }
 
+/// A named scene: the scenario builder and the `[sph]` lines to add.
+type Scene = (&'static str, fn(&str) -> String, &'static str);
+
+/// Scenes whose lists are rebuilt with a variable `h`: the bar on the wall (ghost rows, repulsive
+/// particles, strength) with Benz `h`, and the two-body collision with Monaghan-Lattanzio `h` and
+/// summation density.
+const VARIABLE_H_SCENES: [Scene; 2] = [
+    ("bar, benz h", common::bar_on_wall, "smoothing = { scheme = \"benz\", factor = 1.5 }"),
+    (
+        "collision, ML h",
+        common::collision,
+        "density = \"summation\"\nsmoothing = { scheme = \"monaghan_lattanzio\", factor = 1.3 }",
+    ),
+];
+
 /// The Verlet skin sets only when the lists are rebuilt and how long they are, never a result:
 /// rows are kept in ascending index and the pass skips listed pairs outside the support, so runs
 /// with a thin and a wide skin give the same bits (ghosts, repulsive particles, strength, Benz
 /// `h`; the two-body collision with Monaghan-Lattanzio `h` and summation density).
 #[test]
 fn the_verlet_skin_changes_no_bit() {
-    type Scene = (&'static str, fn(&str) -> String, &'static str);
-    let scenes: [Scene; 2] = [
-        ("bar, benz h", common::bar_on_wall, "smoothing = { scheme = \"benz\", factor = 1.5 }"),
-        (
-            "collision, ML h",
-            common::collision,
-            "density = \"summation\"\nsmoothing = { scheme = \"monaghan_lattanzio\", factor = 1.3 }",
-        ),
-    ];
-    for (name, scene, extra) in scenes {
+    for (name, scene, extra) in VARIABLE_H_SCENES {
         let thin = run_on_threads(&scene(&format!("{extra}\nneighbour_skin = 0.02")), 2);
         let wide = run_on_threads(&scene(&format!("{extra}\nneighbour_skin = 0.8")), 2);
         assert!(thin.step > 20, "{name}: too few steps ({})", thin.step);
@@ -390,17 +396,8 @@ fn the_verlet_skin_changes_no_bit() {
 #[test]
 fn kd_tree_and_cell_grid_give_identical_bits() {
     use sph_core::scenario::NeighbourSearch;
-    type Scene = (&'static str, fn(&str) -> String, &'static str);
-    let scenes: [Scene; 3] = [
-        ("bar", common::bar_on_wall, ""),
-        ("bar, benz h", common::bar_on_wall, "smoothing = { scheme = \"benz\", factor = 1.5 }"),
-        (
-            "collision, ML h",
-            common::collision,
-            "density = \"summation\"\nsmoothing = { scheme = \"monaghan_lattanzio\", factor = 1.3 }",
-        ),
-    ];
-    for (name, scene, extra) in scenes {
+    let constant_h: Scene = ("bar", common::bar_on_wall, "");
+    for (name, scene, extra) in std::iter::once(constant_h).chain(VARIABLE_H_SCENES) {
         let grid = run_on_threads(&scene(&format!("{extra}\nneighbour_search = \"cell_grid\"")), 1);
         assert_eq!(grid.scenario.neighbour_search, NeighbourSearch::CellGrid);
         assert!(grid.rebuilds > 1, "{name}: the lists were never rebuilt ({})", grid.rebuilds);

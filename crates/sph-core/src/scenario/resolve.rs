@@ -317,8 +317,12 @@ impl Ctx<'_> {
                 return Err(self.err(&p.key("material"), format!("no material named `{}`{hint}", b.material)));
             };
             let shape = self.shape(&p.key("shape"), &b.shape)?;
-            let lattice_spacing = match b.spacing {
-                SpacingFile::Cubic(s) => Vec3::repeat(self.positive(&p.key("spacing"), s, "spacing (m)")?),
+            // The spacing per axis and the mean spacing, exactly the given one for a cubic lattice.
+            let (lattice_spacing, spacing) = match b.spacing {
+                SpacingFile::Cubic(s) => {
+                    let s = self.positive(&p.key("spacing"), s, "spacing (m)")?;
+                    (Vec3::repeat(s), s)
+                }
                 SpacingFile::PerAxis(d) => {
                     if !matches!(shape, Shape::Box { .. }) {
                         return Err(self.err(
@@ -330,13 +334,8 @@ impl Ctx<'_> {
                     for k in 0..3 {
                         v[k] = self.positive(&p.key("spacing"), d[k], "every spacing of [dx, dy, dz] (m)")?;
                     }
-                    v
+                    (v, v.product().cbrt())
                 }
-            };
-            // The mean spacing; exactly the given one for a cubic lattice.
-            let spacing = match b.spacing {
-                SpacingFile::Cubic(_) => lattice_spacing.x,
-                SpacingFile::PerAxis(_) => lattice_spacing.product().cbrt(),
             };
             // Refused before the lattice is generated: the particle estimate (NaN or infinite when
             // the numbers overflow, hence `exceeds`) and the cells the generator
