@@ -50,6 +50,7 @@ pub mod plan;
 pub mod probe;
 pub mod scenario;
 pub mod solver;
+pub mod taylor_foot;
 
 pub use error::{ConfigError, Error, SimError};
 pub use math::Real;

@@ -27,6 +27,13 @@ pub fn measures(s: &Solver) -> Value {
         m.insert("final_length_m".into(), json!(ext.length));
         m.insert("footprint_radius_m".into(), json!(ext.footprint_radius));
     }
+    if let Some((f, r0)) = taylor_foot(s) {
+        m.insert("foot_radius_m".into(), json!(f.radius));
+        m.insert("foot_radius_ratio".into(), json!(f.radius / r0));
+        m.insert("foot_moment_radius_m".into(), json!(f.moment_radius));
+        m.insert("foot_moment_radius_ratio".into(), json!(f.moment_radius / r0));
+        m.insert("outline_m".into(), json!(f.outline.iter().map(|&(z, q, r)| [z, q, r]).collect::<Vec<_>>()));
+    }
     if let Some(im) = s.impact_measures() {
         if let Value::Object(o) = json!(im) {
             m.extend(o);
@@ -36,6 +43,20 @@ pub fn measures(s: &Solver) -> Value {
         m.insert("fragments".into(), fragments_json(&f));
     }
     Value::Object(m)
+}
+
+/// The foot measures of the Taylor bar (`crate::taylor_foot`) and the bar's initial radius `R0`
+/// (m), when the scene measures a cylindrical bar against its wall.
+fn taylor_foot(s: &Solver) -> Option<(crate::taylor_foot::Foot, crate::math::Real)> {
+    let b = s.scenario.measures.taylor_body?;
+    let r0 = match s.scenario.bodies[b].shape {
+        crate::scenario::Shape::Cylinder { radius, .. } => radius,
+        _ => return None,
+    };
+    let w = s.scenario.walls.first()?;
+    let r = s.particles.body_ranges[b].clone();
+    let p = &s.particles;
+    Some((crate::taylor_foot::foot(&p.x[r.clone()], &p.m[r.clone()], &p.rho[r], &w.point, &w.normal), r0))
 }
 
 /// The fragment summary of `summary.json`: `count` (fragments, dust included),

@@ -19,6 +19,11 @@ import sph
 REPO_ROOT = Path(__file__).resolve().parents[3]
 DATA = Path(__file__).resolve().parent / "data"
 TINY_TAYLOR = DATA / "tiny_taylor.toml"
+# The Taylor-bar measures of summary.json (docs/scenarios.md): the footprint rule and the foot measures.
+TAYLOR_MEASURES = {
+    "length_ratio", "radius_ratio", "final_length_m", "footprint_radius_m",
+    "foot_radius_m", "foot_radius_ratio", "foot_moment_radius_m", "foot_moment_radius_ratio", "outline_m",
+}
 
 # Keys of a summary that depend on the machine or the moment (timings, threads), not on the physics.
 VOLATILE_SUMMARY_KEYS = {"wall_seconds", "pair_interactions_per_second", "threads", "stage_seconds"}

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import sph
-from conftest import CUBE, TINY_TAYLOR, state
+from conftest import CUBE, TAYLOR_MEASURES, TINY_TAYLOR, state
 
 VECTOR_FIELDS = {"positions", "velocities"}
 INT_FIELDS = {"material_id", "body_id"}
@@ -91,7 +91,7 @@ def test_scalars_and_accounts() -> None:
     assert e["kinetic"] == pytest.approx(0.5 * np.sum(sim.mass * np.sum(sim.velocities**2, axis=1)), rel=1e-12)
     assert e["internal"] == pytest.approx(np.sum(sim.mass * sim.internal_energy), rel=1e-12, abs=1e-300)
     assert sim.energy_drift() == pytest.approx((e["total"] - hist["total"][0]) / abs(hist["total"][0]), abs=1e-15)
-    assert sim.measures().keys() == {"length_ratio", "radius_ratio", "final_length_m", "footprint_radius_m"}
+    assert sim.measures().keys() == TAYLOR_MEASURES
     summary = sim.summary()
     assert summary["status"] == "incomplete" and summary["steps"] == 10
     assert summary["units"].startswith("SI")

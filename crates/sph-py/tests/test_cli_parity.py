@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import sph
-from conftest import DATA, TINY_TAYLOR, UNSTABLE, assert_same, physics_summary
+from conftest import DATA, TAYLOR_MEASURES, TINY_TAYLOR, UNSTABLE, assert_same, physics_summary
 
 
 def run_cli(cli: Path, scenario: Path, out: Path) -> subprocess.CompletedProcess:
@@ -40,7 +40,7 @@ def test_summary_matches_cli(sph_cli: Path, tmp_path: Path) -> None:
     py_summary = sim.summary()
     assert py_summary["status"] == "completed"
     assert py_summary["steps"] == 150
-    assert set(py_summary["measures"]) == {"length_ratio", "radius_ratio", "final_length_m", "footprint_radius_m"}
+    assert set(py_summary["measures"]) == TAYLOR_MEASURES
     assert_same(physics_summary(cli_summary), physics_summary(py_summary))
     assert set(cli_summary) == set(py_summary)
 

@@ -153,7 +153,10 @@ impl<'a> Table<'a> {
                 for r in &results {
                     if let Some(o) = r.summary["measures"].as_object() {
                         for (k, v) in o {
-                            if (v.is_number() || v.is_array()) && !m.contains(k) {
+                            // Numbers and pairs of numbers; not lists of points (`outline_m`).
+                            let numeric =
+                                v.is_number() || v.as_array().is_some_and(|a| a.first().is_some_and(Value::is_number));
+                            if numeric && !m.contains(k) {
                                 m.push(k.clone());
                             }
                         }
