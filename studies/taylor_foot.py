@@ -7,7 +7,7 @@ writes (`<out>/<group>/<case>/particles.csv` and `summary.json`) and draws, per 
   coloured by its plastic strain), with the footprint rule's radius, the foot radius (99 % mass
   quantile of the lowest 0.5 mm) and the moment radius marked;
 - `wall_profiles_<metal>.png`: in the lowest 0.5 mm, the areal mass density (mass per unit area
-  of the wall, from the particles' masses in rings of one finest spacing) and the mass-weighted
+  of the wall, from the particles' masses in rings one spacing of the level wide) and the mass-weighted
   plastic strain against r, one curve per level;
 - `outline_<metal>.png`: the outline r(z) (quantile and moment radius per 0.5 mm band) per level;
 and prints a table per metal. Usage:
@@ -93,10 +93,9 @@ def wall_profiles(p, ring):
 
 
 def draw_profiles(metal, cases, pictures):
-    ring = min(dx for dx, _, _ in cases) * 1e-3
     fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4))
     for dx, p, _ in cases:
-        r, sigma, ep = wall_profiles(p, ring)
+        r, sigma, ep = wall_profiles(p, dx * 1e-3)
         a.plot(r * 1e3, sigma, label=f"dx = {dx} mm")
         b.plot(r * 1e3, ep, label=f"dx = {dx} mm")
     a.set_xlabel("r (mm)")
