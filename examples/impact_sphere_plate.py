@@ -119,7 +119,7 @@ def main() -> None:
     snapshots = []
 
     def keep(s: sph.Simulation) -> None:
-        x = s.positions
+        x = s.position
         cut = x[:, 1] < 0.6 * spacing
         snapshots.append((s.time, x[cut], s.plastic_strain[cut]))
         print(f"  t = {s.time * 1e6:6.2f} us, step {s.step_count}, dt = {s.dt:.2e} s")

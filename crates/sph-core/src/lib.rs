@@ -38,6 +38,7 @@
 pub mod boundary;
 pub mod diagnostics;
 pub mod error;
+pub mod fields;
 pub mod fragments;
 pub mod kernel;
 pub mod material;

@@ -5,9 +5,11 @@
 
 use crate::diagnostics::EnergyRecord;
 use crate::error::Error;
+use crate::fields::{self, FieldId, Values};
 use crate::fragments::Fragments;
 use crate::solver::Solver;
 use serde_json::{json, Value};
+use std::fmt::Write as _;
 use std::path::Path;
 
 /// Write `bytes` to `path` atomically (temporary file in the same directory, then rename).
@@ -163,39 +165,56 @@ pub fn energy_csv(history: &[EnergyRecord]) -> String {
     out
 }
 
-/// Column header of `particles.csv`.
-pub const PARTICLES_HEADER: &str = "id,body,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,mass_kg,density_kg_m3,pressure_Pa,internal_energy_J_kg,smoothing_length_m,sound_speed_m_s,plastic_strain,von_mises_Pa,damage";
+/// The fields of `particles.csv` after the row number `id`, in column order; the column names
+/// are [`crate::fields::Field::csv`].
+pub const PARTICLES_FIELDS: [FieldId; 12] = [
+    FieldId::BodyId,
+    FieldId::Position,
+    FieldId::Velocity,
+    FieldId::Mass,
+    FieldId::Density,
+    FieldId::Pressure,
+    FieldId::InternalEnergy,
+    FieldId::SmoothingLength,
+    FieldId::SoundSpeed,
+    FieldId::PlasticStrain,
+    FieldId::VonMisesStress,
+    FieldId::Damage,
+];
 
-/// The real particles as CSV (one row each; strength columns are 0 in a scene without strength,
-/// damage 0 in a scene without a damage model).
+/// Column header of `particles.csv`, from the field table.
+pub fn particles_header() -> String {
+    let mut h = String::from("id");
+    for id in PARTICLES_FIELDS {
+        for c in fields::info(id).csv {
+            h.push(',');
+            h.push_str(c);
+        }
+    }
+    h
+}
+
+/// The real particles as CSV (one row each, the columns of [`PARTICLES_FIELDS`]; a field the
+/// scene does not have is written as 0: strength columns in a scene without strength, damage in a
+/// scene without a damage model).
 pub fn particles_csv(s: &Solver) -> String {
     let p = &s.particles;
+    let columns: Vec<Option<Values>> = PARTICLES_FIELDS.iter().map(|&id| fields::values(id, p, &s.scenario)).collect();
     let mut out = String::with_capacity(p.n_real * 200);
-    out.push_str(PARTICLES_HEADER);
+    out.push_str(&particles_header());
     out.push('\n');
     for i in 0..p.n_real {
-        let eps = p.eps_p.as_ref().map_or(0.0, |e| e[i]);
-        let vm = p.sigma_eff.as_ref().map_or(0.0, |e| e[i]);
-        let d = p.damage.as_ref().map_or(0.0, |e| e[i]);
-        out.push_str(&format!(
-            "{i},{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e}\n",
-            p.body[i],
-            p.x[i].x,
-            p.x[i].y,
-            p.x[i].z,
-            p.v[i].x,
-            p.v[i].y,
-            p.v[i].z,
-            p.m[i],
-            p.rho[i],
-            p.p[i],
-            p.e[i],
-            p.h[i],
-            p.c[i],
-            eps,
-            vm,
-            d
-        ));
+        let _ = write!(out, "{i}");
+        for c in &columns {
+            let _ = match c {
+                Some(Values::Scalar(v)) => write!(out, ",{:e}", v[i]),
+                Some(Values::Vector(v)) => write!(out, ",{:e},{:e},{:e}", v[i].x, v[i].y, v[i].z),
+                Some(Values::SymTensor(_)) => unreachable!("particles.csv has no tensor column"),
+                Some(Values::Index(v)) => write!(out, ",{}", v[i]),
+                None => write!(out, ",{:e}", 0.0),
+            };
+        }
+        out.push('\n');
     }
     out
 }
@@ -215,4 +234,18 @@ pub fn write_run(dir: &Path, s: &Solver, summary: &Value) -> Result<(), Error> {
         write_atomic(&dir.join("probes.csv"), crate::probe::probes_csv(&s.probes).as_bytes())?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn particles_header_from_the_field_table_is_the_files_header() {
+        assert_eq!(
+            particles_header(),
+            "id,body,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,mass_kg,density_kg_m3,pressure_Pa,internal_energy_J_kg,\
+             smoothing_length_m,sound_speed_m_s,plastic_strain,von_mises_Pa,damage"
+        );
+    }
 }

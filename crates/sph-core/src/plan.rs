@@ -185,33 +185,15 @@ impl Plan {
         }
     }
 
-    /// Names of the allocated per-particle fields.
-    pub fn field_names(&self) -> Vec<&'static str> {
-        let mut f = vec![
-            "position",
-            "velocity",
-            "mass",
-            "density",
-            "internal_energy",
-            "smoothing_length",
-            "pressure",
-            "sound_speed",
-            "body",
-        ];
-        if self.strength {
-            f.extend(["deviatoric_stress", "plastic_strain", "von_mises_stress", "velocity_gradient (transient)"]);
-        }
-        if self.fields.temperature {
-            f.push("temperature");
-        }
-        if self.fields.damage {
-            f.push("damage");
-        }
-        if self.artificial_stress.is_some() {
-            f.push("artificial_stress (transient)");
-        }
+    /// Names of the allocated per-particle fields, from the field table ([`crate::fields`]):
+    /// transients of one evaluation are marked, mirror ghosts are listed as extra rows.
+    pub fn field_names(&self) -> Vec<String> {
+        let present =
+            crate::fields::FIELDS.iter().filter(|f| f.presence.holds(self.fields, self.artificial_stress.is_some()));
+        let mut f: Vec<String> =
+            present.map(|f| if f.output { f.name.to_string() } else { format!("{} (transient)", f.name) }).collect();
         if self.ghosts {
-            f.push("ghost rows");
+            f.push("ghost rows".into());
         }
         f
     }

@@ -10,6 +10,7 @@ use crate::error::{Error, Result};
 use crate::xdmf;
 use hdf5::file::LibraryVersion;
 use hdf5::types::VarLenUnicode;
+use sph_core::fields::Values;
 use sph_core::solver::Solver;
 use sph_core::Real;
 use std::collections::BTreeMap;
@@ -19,71 +20,23 @@ use std::path::{Path, PathBuf};
 pub const XDMF_NAME: &str = "snapshots.xdmf";
 
 /// Units of every quantity in a snapshot, as stored in `/meta/units`.
-pub const UNITS: &str = "SI: position m, velocity m/s, mass kg, density kg/m^3, pressure Pa, \
-internal_energy J/kg, smoothing_length m, sound_speed m/s, deviatoric_stress Pa, von_mises_stress Pa, \
-plastic_strain dimensionless, temperature K, time s";
+pub fn units() -> String {
+    sph_core::fields::units_line()
+}
 
+/// One per-particle dataset of a snapshot: a row of the field table of `sph-core`.
+pub use sph_core::fields::Field as FieldInfo;
 /// Storage type of a per-particle dataset.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Kind {
-    /// 64-bit IEEE float.
-    F64,
-    /// 32-bit unsigned integer.
-    U32,
-}
-
-/// One per-particle dataset of a snapshot.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct FieldInfo {
-    /// Dataset name (at the root of the file).
-    pub name: &'static str,
-    /// Units (SI), also stored as the dataset's `units` attribute.
-    pub units: &'static str,
-    /// Components per particle: 1 (dataset shape `(N,)`), 3 or 6 (shape `(N, c)`).
-    pub components: usize,
-    /// Storage type.
-    pub kind: Kind,
-    /// Present only in scenes whose plan allocates it.
-    pub optional: bool,
-    /// What it is.
-    pub description: &'static str,
-}
-
-const fn field(
-    name: &'static str,
-    units: &'static str,
-    components: usize,
-    kind: Kind,
-    optional: bool,
-    description: &'static str,
-) -> FieldInfo {
-    FieldInfo { name, units, components, kind, optional, description }
-}
+pub use sph_core::fields::Kind;
+/// Every per-particle dataset a snapshot can hold, in file order: the output rows of the field
+/// table `sph_core::fields::FIELDS`.
+pub use sph_core::fields::OUTPUT_FIELDS as FIELDS;
 
 /// Name of the dataset holding the vertex list `0..N-1` of the XDMF polyvertex topology.
 pub const CONNECTIVITY: &str = "connectivity";
 
 /// Component order of the deviatoric stress dataset.
 pub const STRESS_COMPONENTS: [&str; 6] = ["xx", "yy", "zz", "xy", "xz", "yz"];
-
-/// Every per-particle dataset a snapshot can hold, in file order.
-pub const FIELDS: &[FieldInfo] = &[
-    field("position", "m", 3, Kind::F64, false, "particle position x, y, z"),
-    field("velocity", "m/s", 3, Kind::F64, false, "particle velocity vx, vy, vz"),
-    field("mass", "kg", 1, Kind::F64, false, "particle mass"),
-    field("density", "kg/m^3", 1, Kind::F64, false, "mass density"),
-    field("pressure", "Pa", 1, Kind::F64, false, "pressure from the equation of state"),
-    field("internal_energy", "J/kg", 1, Kind::F64, false, "specific internal energy"),
-    field("smoothing_length", "m", 1, Kind::F64, false, "smoothing length h"),
-    field("sound_speed", "m/s", 1, Kind::F64, false, "sound speed from the equation of state"),
-    field("deviatoric_stress", "Pa", 6, Kind::F64, true, "deviatoric stress S, components xx yy zz xy xz yz"),
-    field("von_mises_stress", "Pa", 1, Kind::F64, true, "von Mises stress sqrt(3/2 S:S) after the return map"),
-    field("plastic_strain", "1", 1, Kind::F64, true, "effective plastic strain"),
-    field("temperature", "K", 1, Kind::F64, true, "temperature"),
-    field("damage", "1", 1, Kind::F64, true, "scalar damage D, 0 intact to 1 failed (docs/damage.md)"),
-    field("body_id", "1", 1, Kind::U32, false, "index of the body (order of [[body]] in the scenario)"),
-    field("material_id", "1", 1, Kind::U32, false, "index of the material (order of [[material]] in the scenario)"),
-];
 
 /// Look a field up by name.
 pub fn field_info(name: &str) -> Option<&'static FieldInfo> {
@@ -305,47 +258,19 @@ fn string_list(path: &Path, g: &hdf5::Group, name: &str, values: &[String]) -> R
     g.new_dataset_builder().with_data(v.as_slice()).create(name).map(|_| ()).map_err(Error::hdf5(path))
 }
 
-/// The per-particle columns of the solver's real rows, flattened row-major, by field name.
+/// The per-particle columns of the solver's real rows, flattened row-major: every field of the
+/// table that the scene has, in table order.
 fn columns(solver: &Solver) -> Vec<(&'static FieldInfo, Column)> {
-    let p = &solver.particles;
-    let n = p.n_real;
-    let sc = &solver.scenario;
-    let info = |name: &str| field_info(name).expect("known field");
-    let scalar = |v: &[Real]| Column::F64 { data: v[..n].to_vec(), components: 1 };
-    let vec3 = |v: &[sph_core::math::Vec3]| Column::F64 {
-        data: v[..n].iter().flat_map(|x| [x.x, x.y, x.z]).collect(),
-        components: 3,
+    let (p, sc) = (&solver.particles, &solver.scenario);
+    let column = |v: Values| match v {
+        Values::Scalar(v) => Column::F64 { data: v.to_vec(), components: 1 },
+        Values::Vector(v) => Column::F64 { data: v.iter().flat_map(|x| [x.x, x.y, x.z]).collect(), components: 3 },
+        Values::SymTensor(s) => {
+            Column::F64 { data: s.iter().flat_map(|t| [t.xx, t.yy, t.zz, t.xy, t.xz, t.yz]).collect(), components: 6 }
+        }
+        Values::Index(v) => Column::U32(v.into_owned()),
     };
-    let mut out = vec![
-        (info("position"), vec3(&p.x)),
-        (info("velocity"), vec3(&p.v)),
-        (info("mass"), scalar(&p.m)),
-        (info("density"), scalar(&p.rho)),
-        (info("pressure"), scalar(&p.p)),
-        (info("internal_energy"), scalar(&p.e)),
-        (info("smoothing_length"), scalar(&p.h)),
-        (info("sound_speed"), scalar(&p.c)),
-    ];
-    if let Some(s) = &p.s {
-        let data = s[..n].iter().flat_map(|t| [t.xx, t.yy, t.zz, t.xy, t.xz, t.yz]).collect();
-        out.push((info("deviatoric_stress"), Column::F64 { data, components: 6 }));
-    }
-    if let Some(v) = &p.sigma_eff {
-        out.push((info("von_mises_stress"), scalar(v)));
-    }
-    if let Some(v) = &p.eps_p {
-        out.push((info("plastic_strain"), scalar(v)));
-    }
-    if let Some(v) = &p.temperature {
-        out.push((info("temperature"), scalar(v)));
-    }
-    if let Some(v) = &p.damage {
-        out.push((info("damage"), scalar(v)));
-    }
-    out.push((info("body_id"), Column::U32(p.body[..n].to_vec())));
-    let material = p.body[..n].iter().map(|&b| sc.bodies[b as usize].material as u32).collect();
-    out.push((info("material_id"), Column::U32(material)));
-    out
+    FIELDS.iter().filter_map(|f| sph_core::fields::values(f.id, p, sc).map(|v| (f, column(v)))).collect()
 }
 
 /// Write one snapshot of `solver` to `path` (through `path.partial`, renamed when complete);
@@ -395,7 +320,7 @@ pub(crate) fn write_snapshot(path: &Path, solver: &Solver) -> Result<Vec<&'stati
                     .and_then(|d| d.write_raw(data.as_slice()).map(|_| d)),
             }
             .map_err(Error::hdf5(path))?;
-            string_attr(path, &ds, "units", info.units)?;
+            string_attr(path, &ds, "units", info.unit)?;
             if info.name == "deviatoric_stress" {
                 string_attr(path, &ds, "components", &STRESS_COMPONENTS.join(" "))?;
             }
@@ -418,7 +343,7 @@ pub(crate) fn write_snapshot(path: &Path, solver: &Solver) -> Result<Vec<&'stati
         string_dataset(path, &meta, "scenario_name", &sc.name)?;
         string_dataset(path, &meta, "plan", &format!("{}", solver.plan))?;
         string_dataset(path, &meta, "code_version", sph_core::VERSION)?;
-        string_dataset(path, &meta, "units", UNITS)?;
+        string_dataset(path, &meta, "units", &units())?;
         string_list(path, &meta, "body_names", &sc.bodies.iter().map(|b| b.name.clone()).collect::<Vec<_>>())?;
         string_list(path, &meta, "material_names", &sc.materials.iter().map(|m| m.name.clone()).collect::<Vec<_>>())?;
         let body_material: Vec<u32> = sc.bodies.iter().map(|b| b.material as u32).collect();
@@ -550,13 +475,14 @@ pub fn read_snapshot(path: &Path) -> Result<Snapshot> {
     let mut columns = BTreeMap::new();
     for info in FIELDS {
         if !file.link_exists(info.name) {
-            if info.optional {
+            if info.optional() {
                 continue;
             }
             return Err(Error::format(path, format!("no dataset `{}`", info.name)));
         }
         let ds = file.dataset(info.name).map_err(Error::hdf5(path))?;
-        let want: Vec<usize> = if info.components == 1 { vec![n] } else { vec![n, info.components] };
+        let c = info.components();
+        let want: Vec<usize> = if c == 1 { vec![n] } else { vec![n, c] };
         if ds.shape() != want {
             return Err(Error::format(
                 path,
@@ -564,9 +490,7 @@ pub fn read_snapshot(path: &Path) -> Result<Snapshot> {
             ));
         }
         let col = match info.kind {
-            Kind::F64 => {
-                Column::F64 { data: ds.read_raw::<f64>().map_err(Error::hdf5(path))?, components: info.components }
-            }
+            Kind::F64 => Column::F64 { data: ds.read_raw::<f64>().map_err(Error::hdf5(path))?, components: c },
             Kind::U32 => Column::U32(ds.read_raw::<u32>().map_err(Error::hdf5(path))?),
         };
         columns.insert(info.name.to_string(), col);
@@ -597,15 +521,5 @@ mod tests {
         assert_eq!(snapshot_index("snap_0007.h5"), None);
         assert_eq!(snapshot_index("snap_00007.h5.partial"), None);
         assert_eq!(snapshot_index("snapshots.xdmf"), None);
-    }
-
-    #[test]
-    fn field_table_is_consistent() {
-        for f in FIELDS {
-            assert!(matches!(f.components, 1 | 3 | 6), "{}", f.name);
-            assert!(f.kind == Kind::F64 || f.components == 1);
-        }
-        let names: std::collections::BTreeSet<_> = FIELDS.iter().map(|f| f.name).collect();
-        assert_eq!(names.len(), FIELDS.len());
     }
 }

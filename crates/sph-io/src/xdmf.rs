@@ -21,7 +21,7 @@ fn number_type(f: &FieldInfo) -> (&'static str, u32) {
 
 fn data_item(out: &mut String, indent: &str, e: &Entry, f: &FieldInfo) {
     let (nt, prec) = number_type(f);
-    let dims = if f.components == 1 { format!("{}", e.n) } else { format!("{} {}", e.n, f.components) };
+    let dims = if f.components() == 1 { format!("{}", e.n) } else { format!("{} {}", e.n, f.components()) };
     let _ = writeln!(
         out,
         r#"{indent}<DataItem Dimensions="{dims}" NumberType="{nt}" Precision="{prec}" Format="HDF">{}:/{}</DataItem>"#,
@@ -66,7 +66,7 @@ pub(crate) fn document(entries: &[Entry]) -> String {
             }
         }
         for f in e.fields.iter().filter(|f| f.name != "position") {
-            let ty = match f.components {
+            let ty = match f.components() {
                 1 => "Scalar",
                 3 => "Vector",
                 _ => "Matrix",

@@ -159,7 +159,7 @@ fn hdf5_round_trip_is_exact() {
         let units =
             f.dataset(name).unwrap().attr("units").unwrap().read_scalar::<hdf5::types::VarLenUnicode>().unwrap();
         let info = FIELDS.iter().find(|i| i.name == *name).unwrap();
-        assert_eq!(units.as_str(), info.units, "{name} units");
+        assert_eq!(units.as_str(), info.unit, "{name} units");
     }
     let body = f.dataset("body_id").unwrap().read_raw::<u32>().unwrap();
     assert_eq!(body, p.body[..n].to_vec());
@@ -215,6 +215,37 @@ fn optional_columns_are_absent_when_not_allocated() {
 
 /// Snapshots are written at t = 0, after the first step that reaches each multiple of the
 /// interval, and at the end; the final state is not written twice.
+/// Every writer names its fields from the one field table of `sph-core`: the datasets of a
+/// snapshot, the attributes of the XDMF, the plan's field listing and the columns of
+/// `particles.csv` are exactly the table's rows that the scene has, in table order.
+#[test]
+fn every_writer_reads_the_field_table() {
+    use sph_core::fields::{FIELDS as TABLE, OUTPUT_FIELDS};
+    for (k, text) in [scene(""), fluid_scene()].iter().enumerate() {
+        let dir = tmp_dir(&format!("field_table_{k}"));
+        let (s, _) = run_with_snapshots(text, &dir);
+        let has = |f: &&sph_core::fields::Field| f.presence.holds(s.plan.fields, s.plan.artificial_stress.is_some());
+        let want: Vec<&str> = OUTPUT_FIELDS.iter().filter(has).map(|f| f.name).collect();
+        let header = sph_io::read_header(&list_snapshots(&dir).unwrap()[0]).unwrap();
+        assert_eq!(header.fields, want, "HDF5 datasets of scene {k}");
+        let xdmf = std::fs::read_to_string(dir.join(XDMF_NAME)).unwrap();
+        for f in OUTPUT_FIELDS.iter().filter(|f| f.name != "position") {
+            let attribute = format!(r#"<Attribute Name="{}""#, f.name);
+            assert_eq!(xdmf.contains(&attribute), want.contains(&f.name), "XDMF attribute {}", f.name);
+        }
+        let listed: Vec<String> = TABLE.iter().filter(has).map(|f| f.name.to_string()).collect();
+        let plan: Vec<String> = s.plan.field_names().into_iter().map(|f| f.replace(" (transient)", "")).collect();
+        assert_eq!(plan[..listed.len()], listed[..], "plan listing of scene {k}");
+        let csv = sph_core::output::particles_csv(&s);
+        let columns: Vec<&str> = TABLE.iter().flat_map(|f| f.csv.iter().copied()).collect();
+        let mut header: Vec<&str> = csv.lines().next().unwrap().split(',').skip(1).collect();
+        header.sort_unstable();
+        let mut sorted = columns.clone();
+        sorted.sort_unstable();
+        assert_eq!(header, sorted, "particles.csv columns of scene {k}");
+    }
+}
+
 #[test]
 fn snapshots_follow_the_interval() {
     let dir = tmp_dir("schedule");
@@ -329,7 +360,7 @@ fn check_xdmf(dir: &Path) -> usize {
         }
         assert_eq!(names.len(), present.len() - 2, "every dataset but position and connectivity is an attribute");
         for f in FIELDS.iter().filter(|f| present.contains(f.name) && f.name != "position") {
-            let want = match f.components {
+            let want = match f.components() {
                 1 => "Scalar",
                 3 => "Vector",
                 _ => "Matrix",

@@ -6,6 +6,7 @@
 //! the interpreter lock and check for Ctrl-C between steps. Errors map to `sph.ConfigError` and
 //! `sph.SimulationError` (see `python/sph/_errors.py`). SI units throughout.
 
+mod bodies;
 mod convert;
 mod errors;
 mod simulation;

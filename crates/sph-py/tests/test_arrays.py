@@ -8,7 +8,7 @@ import pytest
 import sph
 from conftest import CUBE, TINY_TAYLOR, state
 
-VECTOR_FIELDS = {"positions", "velocities"}
+VECTOR_FIELDS = {"position", "velocity"}
 INT_FIELDS = {"material_id", "body_id"}
 TENSOR_FIELDS = {"deviatoric_stress"}
 
@@ -46,7 +46,7 @@ def test_fields_with_strength() -> None:
     assert sim.plastic_strain.max() > 0.0  # 300 m/s on a wall yields the aluminium
     # Von Mises stress of the deviator: sqrt(3/2 S:S), Pa.
     vm = np.sqrt(1.5 * np.einsum("nij,nij->n", s, s))
-    np.testing.assert_allclose(sim.von_mises, vm, rtol=1e-9, atol=1e-6)
+    np.testing.assert_allclose(sim.von_mises_stress, vm, rtol=1e-9, atol=1e-6)
     np.testing.assert_array_equal(sim.material_id, np.zeros(n, dtype=np.int64))
     np.testing.assert_array_equal(sim.body_id, np.zeros(n, dtype=np.int64))
     assert sim.material_names == ["al2024"] and sim.body_names == ["bar"]
@@ -64,11 +64,11 @@ def test_fields_without_strength() -> None:
     n = sim.n_particles
     assert n == 64
     # Documented: zeros, not None, without strength.
-    for name in ("plastic_strain", "von_mises", "deviatoric_stress"):
+    for name in ("plastic_strain", "von_mises_stress", "deviatoric_stress"):
         assert not np.any(getattr(sim, name)), name
     # A uniformly moving free cube: momentum = M v (kg m/s).
     np.testing.assert_allclose(sim.momentum(), [64 * 2790.0 * 1e-9 * 10.0, 0.0, 0.0], rtol=1e-12)
-    np.testing.assert_allclose(sim.momentum(), (sim.mass[:, None] * sim.velocities).sum(axis=0), rtol=1e-12)
+    np.testing.assert_allclose(sim.momentum(), (sim.mass[:, None] * sim.velocity).sum(axis=0), rtol=1e-12)
 
 
 def test_scalars_and_accounts() -> None:
@@ -88,7 +88,7 @@ def test_scalars_and_accounts() -> None:
     e = sim.energy()
     assert e["step"] == 10 and e["time"] == sim.time
     # Kinetic energy (J) from the arrays.
-    assert e["kinetic"] == pytest.approx(0.5 * np.sum(sim.mass * np.sum(sim.velocities**2, axis=1)), rel=1e-12)
+    assert e["kinetic"] == pytest.approx(0.5 * np.sum(sim.mass * np.sum(sim.velocity**2, axis=1)), rel=1e-12)
     assert e["internal"] == pytest.approx(np.sum(sim.mass * sim.internal_energy), rel=1e-12, abs=1e-300)
     assert sim.energy_drift() == pytest.approx((e["total"] - hist["total"][0]) / abs(hist["total"][0]), abs=1e-15)
     assert sim.measures().keys() == {"length_ratio", "radius_ratio", "final_length_m", "footprint_radius_m"}
@@ -119,11 +119,11 @@ def test_arrays_are_copies() -> None:
     hist["total"][:] = 0.0
     assert np.all(sim.energy_history()["total"] != 0.0)
     # Arrays taken before a step keep the values of that moment.
-    x = sim.positions
+    x = sim.position
     x0 = x.copy()
     sim.step(20)
     np.testing.assert_array_equal(x, x0)
-    assert not np.array_equal(sim.positions, x0)
+    assert not np.array_equal(sim.position, x0)
 
 
 def test_box_with_a_spacing_per_axis_from_a_dict() -> None:
@@ -140,7 +140,7 @@ def test_box_with_a_spacing_per_axis_from_a_dict() -> None:
     assert sim.n_particles == 2 * base.n_particles == 128
     np.testing.assert_allclose(sim.mass, 2790.0 * 0.5e-9, rtol=1e-12)
     np.testing.assert_allclose(sim.smoothing_length, 1.2 * (0.5e-9) ** (1 / 3), rtol=1e-12)
-    z = np.unique(sim.positions[:, 2])
+    z = np.unique(sim.position[:, 2])
     np.testing.assert_allclose(np.diff(z), 0.5e-3, rtol=1e-9)
     # A cylinder or a sphere takes one spacing.
     d["body"][0]["shape"] = {"type": "sphere", "center": [0.0, 0.0, 0.0], "radius": 2e-3}
@@ -204,7 +204,7 @@ def test_damage_is_zero_at_rest_and_one_where_the_bar_is_pulled_apart() -> None:
     sim = sph.Simulation.from_toml(PULLED)
     assert not np.any(sim.damage)
     sim.run()
-    d, z = sim.damage, sim.positions[:, 2]
+    d, z = sim.damage, sim.position[:, 2]
     assert d.shape == (sim.n_particles,) and d.dtype == np.float64
     assert d[np.abs(z) < 0.5e-3].max() == 1.0
     assert d[np.abs(z) > 2.5e-3].max() == 0.0

@@ -53,8 +53,8 @@ def test_summary_matches_cli(sph_cli: Path, tmp_path: Path) -> None:
         np.testing.assert_allclose(py, cli, rtol=1e-12, atol=0.0, err_msg=name)
     # The arrays handed out are those the CLI writes.
     _, particles = read_csv(tmp_path / "cli" / "particles.csv")
-    np.testing.assert_allclose(sim.positions, particles[:, 2:5], rtol=1e-12, atol=0.0)
-    np.testing.assert_allclose(sim.von_mises, particles[:, 15], rtol=1e-12, atol=0.0)
+    np.testing.assert_allclose(sim.position, particles[:, 2:5], rtol=1e-12, atol=0.0)
+    np.testing.assert_allclose(sim.von_mises_stress, particles[:, 15], rtol=1e-12, atol=0.0)
     _, energy = read_csv(tmp_path / "cli" / "energy.csv")
     np.testing.assert_allclose(sim.energy_history()["total"], energy[:, 7], rtol=1e-12, atol=0.0)
 

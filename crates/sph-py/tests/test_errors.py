@@ -124,7 +124,7 @@ def test_last_good_state_after_a_simulation_error() -> None:
     assert e.step >= 1
     assert sim.restore_last_good()
     assert sim.step_count == e.step - 1 and sim.time < e.time
-    for field in (sim.positions, sim.velocities, sim.density, sim.internal_energy, sim.pressure):
+    for field in (sim.position, sim.velocity, sim.density, sim.internal_energy, sim.pressure):
         assert np.all(np.isfinite(field))
     assert np.all(sim.density > 0)
     assert not sim.restore_last_good()  # only once

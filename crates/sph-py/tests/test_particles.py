@@ -23,9 +23,9 @@ def test_particles_reproduce_the_lattice_body() -> None:
     """The particles of a TOML box, given back as arrays, run as the box does."""
     ref = sph.Simulation.from_toml(CUBE)
     custom = sph.Simulation.from_particles(
-        CONFIG, ref.positions, velocities=ref.velocities, volumes=ref.mass / RHO0, material="al", body="cube"
+        CONFIG, ref.position, velocities=ref.velocity, volumes=ref.mass / RHO0, material="al", body="cube"
     )
-    by_mass = sph.Simulation.from_particles(CONFIG, ref.positions, velocities=[10.0, 0.0, 0.0], masses=ref.mass)
+    by_mass = sph.Simulation.from_particles(CONFIG, ref.position, velocities=[10.0, 0.0, 0.0], masses=ref.mass)
     for sim in (custom, by_mass):
         assert sim.n_particles == 64 and sim.material_names == ["al"]
         np.testing.assert_allclose(sim.mass, ref.mass, rtol=1e-14)
@@ -37,8 +37,8 @@ def test_particles_reproduce_the_lattice_body() -> None:
         sim.run()
     for sim in (custom, by_mass):
         assert sim.step_count == ref.step_count
-        np.testing.assert_allclose(sim.positions, ref.positions, rtol=1e-12, atol=1e-15)
-        np.testing.assert_allclose(sim.velocities, ref.velocities, rtol=1e-9, atol=1e-9)
+        np.testing.assert_allclose(sim.position, ref.position, rtol=1e-12, atol=1e-15)
+        np.testing.assert_allclose(sim.velocity, ref.velocity, rtol=1e-9, atol=1e-9)
 
 
 def test_two_bodies_collide_and_conserve_momentum() -> None:
@@ -70,13 +70,13 @@ def test_two_bodies_collide_and_conserve_momentum() -> None:
     np.testing.assert_array_equal(sim.body_id, np.repeat([0, 1], [125, 64]))
     np.testing.assert_array_equal(sim.material_id, np.repeat([0, 1], [125, 64]))
     p0 = sim.momentum()
-    scale = np.sum(sim.mass * np.linalg.norm(sim.velocities, axis=1))  # kg m/s
+    scale = np.sum(sim.mass * np.linalg.norm(sim.velocity, axis=1))  # kg m/s
     np.testing.assert_allclose(p0, [125 * RHO0 * dx**3 * 400.0 - 64 * 8930.0 * dx**3 * 300.0, 64 * 8930.0 * dx**3 * 20.0, 0.0], rtol=1e-12)
     sim.run()
     assert sim.finished and sim.step_count > 20
     # They did collide: the aluminium yielded and the copper slowed down.
     assert sim.plastic_strain[:125].max() > 0.0 and not np.any(sim.plastic_strain[125:])
-    assert sim.velocities[125:, 0].mean() > -300.0 + 10.0
+    assert sim.velocity[125:, 0].mean() > -300.0 + 10.0
     np.testing.assert_allclose(sim.momentum(), p0, rtol=0.0, atol=1e-12 * scale)
 
 
@@ -84,7 +84,7 @@ def test_single_material_is_the_default() -> None:
     x = lattice([0.0, 0.0, 0.0], 3, 1e-3)
     sim = sph.Simulation.from_particles(CONFIG, x, volumes=1e-9)
     assert sim.material_names == ["al"] and sim.body_names == ["body"]
-    np.testing.assert_array_equal(sim.velocities, 0.0)
+    np.testing.assert_array_equal(sim.velocity, 0.0)
     two = {"name": "t", "end_time": 1e-6, "material": [
         {"name": "a", "eos": {"type": "ideal_gas", "gamma": 1.4, "rho0": 1.2}},
         {"name": "b", "eos": {"type": "ideal_gas", "gamma": 1.4, "rho0": 1.2}},

@@ -92,7 +92,7 @@ def test_exception_in_callback_then_resume(reference) -> None:
     # Inspectable: the state after step 37, consistent.
     assert sim.step_count == 37 and sim.time == pytest.approx(37 * 3e-8)
     assert not sim.finished and sim.summary()["status"] == "incomplete"
-    assert np.all(np.isfinite(sim.positions)) and sim.positions.shape == (384, 3)
+    assert np.all(np.isfinite(sim.position)) and sim.position.shape == (384, 3)
     sim.run()
     assert_matches_reference(sim, reference)
 
@@ -144,7 +144,7 @@ def test_sigint_while_stepping_without_the_lock() -> None:
     assert seen_running.is_set()
     n = sim.step_count
     assert 0 < n < 5000000 and not sim.finished
-    assert np.all(np.isfinite(sim.positions))
+    assert np.all(np.isfinite(sim.position))
     assert sim.step(3) == 3 and sim.step_count == n + 3  # still usable
 
 

@@ -168,9 +168,9 @@ pub fn field_values(snap: &Snapshot, name: &str) -> Result<(Vec<f64>, &'static s
         return Ok((component("deviatoric_stress", k).ok_or_else(unknown)?, "Pa"));
     }
     let info =
-        field_info(name).filter(|f| f.components == 1 && f.kind == crate::snapshot::Kind::F64).ok_or_else(unknown)?;
+        field_info(name).filter(|f| f.components() == 1 && f.kind == crate::snapshot::Kind::F64).ok_or_else(unknown)?;
     let (d, _) = snap.f64(name).ok_or_else(unknown)?;
-    Ok((d.to_vec(), info.units))
+    Ok((d.to_vec(), info.unit))
 }
 
 /// An axis-aligned box (m).

@@ -235,10 +235,10 @@ class Simulation:
     # --- particle fields (copies) -------------------------------------------------------------
 
     @property
-    def positions(self) -> _Float64Array:
+    def position(self) -> _Float64Array:
         """Positions, shape (N, 3), float64, m."""
     @property
-    def velocities(self) -> _Float64Array:
+    def velocity(self) -> _Float64Array:
         """Velocities, shape (N, 3), float64, m/s."""
     @property
     def mass(self) -> _Float64Array:
@@ -265,7 +265,7 @@ class Simulation:
         Zeros for particles without strength and in scenes without strength (never None).
         """
     @property
-    def von_mises(self) -> _Float64Array:
+    def von_mises_stress(self) -> _Float64Array:
         """Von Mises equivalent stress after the return map, shape (N,), float64, Pa.
 
         Zeros for particles without strength and in scenes without strength (never None).
