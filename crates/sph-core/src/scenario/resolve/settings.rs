@@ -1,0 +1,142 @@
+//! `[sph]`: kernel-independent settings of the method, each with its default and its checks.
+
+use super::{Ctx, R};
+use crate::math::Real;
+use crate::scenario::file::{SphFile, TimeStepFile};
+use crate::scenario::locate::KeyPath;
+use crate::scenario::{ArtificialStress, Heat, Smoothing, SmoothingScheme, TimeStep, Viscosity};
+
+/// The checked `[sph]` settings that need more than a copy.
+pub(super) struct SphSettings {
+    pub smoothing: Smoothing,
+    pub viscosity: Option<Viscosity>,
+    pub time_step: TimeStep,
+    pub heat: Option<Heat>,
+    pub artificial_stress: Option<ArtificialStress>,
+    pub skin_fraction: Real,
+}
+
+impl Ctx<'_> {
+    /// Check `[sph]`, in the order the keys are documented.
+    pub(super) fn sph_settings(&self, raw: &SphFile) -> R<SphSettings> {
+        Ok(SphSettings {
+            smoothing: self.smoothing(raw)?,
+            viscosity: self.viscosity(raw)?,
+            time_step: self.time_step(raw)?,
+            heat: self.heat(raw)?,
+            artificial_stress: self.artificial_stress(raw)?,
+            skin_fraction: self.skin_fraction(raw)?,
+        })
+    }
+
+    /// `[sph] smoothing`: constant `h` with factor 1.2 unless given; `max_ratio` at least 1 (default 4).
+    fn smoothing(&self, raw: &SphFile) -> R<Smoothing> {
+        let sph = KeyPath::root().key("sph");
+        Ok(match &raw.smoothing {
+            None => Smoothing { scheme: SmoothingScheme::Constant, factor: 1.2, max_ratio: 4.0 },
+            Some(s) => {
+                let p = sph.key("smoothing");
+                let factor = match s.factor {
+                    Some(f) => self.positive(&p.key("factor"), f, "smoothing factor")?,
+                    None => 1.2,
+                };
+                let max_ratio = match s.max_ratio {
+                    Some(r) if r.is_finite() && r >= 1.0 => r,
+                    Some(r) => {
+                        return Err(self.err(&p.key("max_ratio"), format!("max_ratio must be at least 1, got {r}")))
+                    }
+                    None => 4.0,
+                };
+                Smoothing { scheme: s.scheme, factor, max_ratio }
+            }
+        })
+    }
+
+    /// `[sph] viscosity`: alpha = beta = 1 unless given; none when both are zero.
+    fn viscosity(&self, raw: &SphFile) -> R<Option<Viscosity>> {
+        let sph = KeyPath::root().key("sph");
+        Ok(match &raw.viscosity {
+            None => Some(Viscosity { alpha: 1.0, beta: 1.0, balsara: false }),
+            Some(v) => {
+                let p = sph.key("viscosity");
+                let alpha = self.non_negative(&p.key("alpha"), v.alpha, "alpha")?;
+                let beta = self.non_negative(&p.key("beta"), v.beta, "beta")?;
+                (alpha > 0.0 || beta > 0.0).then_some(Viscosity { alpha, beta, balsara: v.balsara.unwrap_or(false) })
+            }
+        })
+    }
+
+    /// `[sph] time_step`: a positive constant `dt`, or CFL with a Courant number in (0, 1) (default 0.3).
+    fn time_step(&self, raw: &SphFile) -> R<TimeStep> {
+        let sph = KeyPath::root().key("sph");
+        Ok(match &raw.time_step {
+            None => TimeStep::Cfl(0.3),
+            Some(TimeStepFile::Constant(c)) => {
+                TimeStep::Constant(self.positive(&sph.key("time_step").key("dt"), c.dt, "dt (s)")?)
+            }
+            Some(TimeStepFile::Cfl(c)) => {
+                let k = c.courant.unwrap_or(0.3);
+                if !(k > 0.0 && k < 1.0) {
+                    return Err(self.err(
+                        &sph.key("time_step").key("courant"),
+                        format!("the Courant number must lie in (0, 1), got {k}"),
+                    ));
+                }
+                TimeStep::Cfl(k)
+            }
+        })
+    }
+
+    /// `[sph] heat`: artificial heat only when the table is given.
+    fn heat(&self, raw: &SphFile) -> R<Option<Heat>> {
+        let sph = KeyPath::root().key("sph");
+        Ok(match &raw.heat {
+            None => None,
+            Some(h) => {
+                let p = sph.key("heat");
+                Some(Heat {
+                    g1: self.non_negative(&p.key("g1"), h.g1, "g1")?,
+                    g2: self.non_negative(&p.key("g2"), h.g2, "g2")?,
+                })
+            }
+        })
+    }
+
+    /// `[sph] artificial_stress`: epsilon positive (default 0.3), exponent at least 1 (default 4).
+    fn artificial_stress(&self, raw: &SphFile) -> R<Option<ArtificialStress>> {
+        let sph = KeyPath::root().key("sph");
+        Ok(match &raw.artificial_stress {
+            None => None,
+            Some(a) => {
+                let p = sph.key("artificial_stress");
+                let epsilon = match a.epsilon {
+                    Some(e) => self.positive(&p.key("epsilon"), e, "artificial stress epsilon")?,
+                    None => 0.3,
+                };
+                let exponent = match a.exponent {
+                    Some(n) if n.is_finite() && n >= 1.0 => n,
+                    Some(n) => {
+                        return Err(self.err(
+                            &p.key("exponent"),
+                            format!("the artificial stress exponent must be at least 1, got {n}"),
+                        ))
+                    }
+                    None => 4.0,
+                };
+                Some(ArtificialStress { epsilon, exponent })
+            }
+        })
+    }
+
+    /// `[sph] neighbour_skin`: a fraction of the search radius in [0, 2] (default 0.15).
+    fn skin_fraction(&self, raw: &SphFile) -> R<Real> {
+        let sph = KeyPath::root().key("sph");
+        Ok(match raw.neighbour_skin {
+            Some(s) if s.is_finite() && (0.0..=2.0).contains(&s) => s,
+            Some(s) => {
+                return Err(self.err(&sph.key("neighbour_skin"), format!("neighbour_skin must lie in [0, 2], got {s}")))
+            }
+            None => 0.15,
+        })
+    }
+}
