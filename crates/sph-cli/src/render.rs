@@ -64,38 +64,98 @@ fn parse_size(s: &str) -> Option<(u32, u32)> {
 
 /// Run `sph render`.
 pub fn render(args: RenderArgs) -> ExitCode {
+    match render_run(&args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(code) => code,
+    }
+}
+
+/// `sph render`, its errors as the exit code (after the message).
+fn render_run(args: &RenderArgs) -> Result<(), ExitCode> {
     let dir = &args.run_dir;
     if !dir.is_dir() {
-        return bad(format!("{}: no such run directory", dir.display()));
+        return Err(bad(format!("{}: no such run directory", dir.display())));
     }
     let Some(size) = parse_size(&args.size) else {
-        return bad(format!("--size `{}`: expected WIDTHxHEIGHT, e.g. 1200x900 (200x150 to 8000x8000)", args.size));
+        return Err(bad(format!(
+            "--size `{}`: expected WIDTHxHEIGHT, e.g. 1200x900 (200x150 to 8000x8000)",
+            args.size
+        )));
     };
-    let mut views = Vec::new();
-    for v in &args.view {
-        match View::parse(v) {
-            Some(view) if !views.contains(&view) => views.push(view),
-            Some(_) => {}
-            None => return bad(format!("--view `{v}`: expected top, side or 3d")),
-        }
-    }
+    let views = parse_views(&args.view)?;
     let range = match args.range.as_slice() {
         [] => None,
         [lo, hi] if lo.is_finite() && hi.is_finite() && lo < hi => Some((*lo, *hi)),
-        _ => return bad("--range: expected MIN,MAX with MIN < MAX"),
+        _ => return Err(bad("--range: expected MIN,MAX with MIN < MAX")),
     };
-    let files = match list_snapshots(dir) {
-        Ok(f) => f,
-        Err(e) => return failed(e),
-    };
+    let files = list_snapshots(dir).map_err(failed)?;
     let out = args.out.clone().unwrap_or_else(|| dir.join("pictures"));
+    let selected = select(args, &files)?;
+    let snaps: Vec<Snapshot> = selected.iter().map(|f| read_snapshot(f)).collect::<Result<_, _>>().map_err(failed)?;
+    let colouring = Colouring::parse(&args.field);
+    // One scale and one colour range for all pictures of a series, so frames compare.
+    let refs: Vec<&Snapshot> = snaps.iter().collect();
+    let bounds = (!refs.is_empty()).then(|| Bounds::of(&refs));
+    let shared_range = shared_range(&colouring, range, &snaps)?;
+    if let Err(e) = std::fs::create_dir_all(&out) {
+        return Err(failed(format!("{}: {e}", out.display())));
+    }
+    for s in &snaps {
+        let stem = s.path.file_stem().and_then(|n| n.to_str()).unwrap_or("snap").to_string();
+        for &view in &views {
+            let pic = Picture { view, colouring: colouring.clone(), size, range: shared_range, bounds };
+            let path = out.join(format!("{stem}_{}_{}.png", view.name(), colouring.name()));
+            if let Err(e) = render::render_snapshot(s, &pic, &path) {
+                return Err(match e {
+                    sph_io::Error::Format { .. } => bad(e),
+                    _ => failed(e),
+                });
+            }
+            println!("{}", path.display());
+        }
+    }
+    let name = snaps
+        .first()
+        .map(|s| s.scenario_name.clone())
+        .unwrap_or_else(|| dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default());
+    let csv = dir.join("energy.csv");
+    if !args.no_energy && csv.exists() {
+        let rows = render::read_energy_csv(&csv).map_err(failed)?;
+        let path = out.join("energy.png");
+        render::render_energy(&rows, &format!("{name}: energy history"), &path, size).map_err(failed)?;
+        println!("{}", path.display());
+    }
+    let csv = dir.join("fragments.csv");
+    if csv.exists() {
+        render_fragments(&csv, &out.join("fragments.png"), &name, size).map_err(failed)?;
+    }
+    Ok(())
+}
+
+/// The `--view` list, each view once.
+fn parse_views(names: &[String]) -> Result<Vec<View>, ExitCode> {
+    let mut views = Vec::new();
+    for v in names {
+        match View::parse(v) {
+            Some(view) if !views.contains(&view) => views.push(view),
+            Some(_) => {}
+            None => return Err(bad(format!("--view `{v}`: expected top, side or 3d"))),
+        }
+    }
+    Ok(views)
+}
+
+/// The snapshots to draw: all, the last, or those of `--snapshot` and the nearest to each
+/// `--time`, in order; none when only the energy history can be drawn.
+fn select<'a>(args: &RenderArgs, files: &'a [PathBuf]) -> Result<Vec<&'a Path>, ExitCode> {
+    let dir = &args.run_dir;
     let mut selected: Vec<&Path> = Vec::new();
     if files.is_empty() {
         if args.no_energy || !dir.join("energy.csv").exists() {
-            return bad(format!(
+            return Err(bad(format!(
                 "{}: no snapshots (snap_*.h5) to draw; `sph run` writes them (set [output] every for a series)",
                 dir.display()
-            ));
+            )));
         }
     } else if args.all {
         selected = files.iter().map(PathBuf::as_path).collect();
@@ -107,21 +167,25 @@ pub fn render(args: RenderArgs) -> ExitCode {
             match files.iter().find(|f| f.file_name().and_then(|n| n.to_str()) == Some(name.as_str())) {
                 Some(f) => selected.push(f),
                 None => {
-                    return bad(format!("--snapshot {k}: no {name} in {} ({} snapshots)", dir.display(), files.len()))
+                    return Err(bad(format!(
+                        "--snapshot {k}: no {name} in {} ({} snapshots)",
+                        dir.display(),
+                        files.len()
+                    )))
                 }
             }
         }
         if !args.time.is_empty() {
             let mut times = Vec::new();
-            for f in &files {
+            for f in files {
                 match read_header(f) {
                     Ok(h) => times.push(h.time),
-                    Err(e) => return failed(e),
+                    Err(e) => return Err(failed(e)),
                 }
             }
             for &t in &args.time {
                 if !t.is_finite() {
-                    return bad(format!("--time {t}: not a time"));
+                    return Err(bad(format!("--time {t}: not a time")));
                 }
                 let k = (0..times.len())
                     .min_by(|&a, &b| (times[a] - t).abs().total_cmp(&(times[b] - t).abs()))
@@ -132,70 +196,30 @@ pub fn render(args: RenderArgs) -> ExitCode {
         selected.sort();
         selected.dedup();
     }
-    let mut snaps: Vec<Snapshot> = Vec::new();
-    for f in &selected {
-        match read_snapshot(f) {
-            Ok(s) => snaps.push(s),
-            Err(e) => return failed(e),
-        }
-    }
-    let colouring = Colouring::parse(&args.field);
-    // One scale and one colour range for all pictures of a series, so frames compare.
-    let refs: Vec<&Snapshot> = snaps.iter().collect();
-    let bounds = (!refs.is_empty()).then(|| Bounds::of(&refs));
-    let mut shared_range = range;
-    if let (Colouring::Field(name), None) = (&colouring, range) {
+    Ok(selected)
+}
+
+/// The colour range shared by every picture of a field: `--range`, or the range over all the
+/// snapshots drawn.
+fn shared_range(
+    colouring: &Colouring,
+    range: Option<(f64, f64)>,
+    snaps: &[Snapshot],
+) -> Result<Option<(f64, f64)>, ExitCode> {
+    let mut shared = range;
+    if let (Colouring::Field(name), None) = (colouring, range) {
         let mut all = Vec::new();
-        for s in &snaps {
+        for s in snaps {
             match render::field_values(s, name) {
                 Ok((v, _)) => all.extend(v),
-                Err(e) => return bad(e),
+                Err(e) => return Err(bad(e)),
             }
         }
         if !snaps.is_empty() {
-            shared_range = Some(render::value_range(&all));
+            shared = Some(render::value_range(&all));
         }
     }
-    if let Err(e) = std::fs::create_dir_all(&out) {
-        return failed(format!("{}: {e}", out.display()));
-    }
-    for s in &snaps {
-        let stem = s.path.file_stem().and_then(|n| n.to_str()).unwrap_or("snap").to_string();
-        for &view in &views {
-            let pic = Picture { view, colouring: colouring.clone(), size, range: shared_range, bounds };
-            let path = out.join(format!("{stem}_{}_{}.png", view.name(), colouring.name()));
-            if let Err(e) = render::render_snapshot(s, &pic, &path) {
-                return match e {
-                    sph_io::Error::Format { .. } => bad(e),
-                    _ => failed(e),
-                };
-            }
-            println!("{}", path.display());
-        }
-    }
-    let name = snaps
-        .first()
-        .map(|s| s.scenario_name.clone())
-        .unwrap_or_else(|| dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default());
-    let csv = dir.join("energy.csv");
-    if !args.no_energy && csv.exists() {
-        let rows = match render::read_energy_csv(&csv) {
-            Ok(r) => r,
-            Err(e) => return failed(e),
-        };
-        let path = out.join("energy.png");
-        if let Err(e) = render::render_energy(&rows, &format!("{name}: energy history"), &path, size) {
-            return failed(e);
-        }
-        println!("{}", path.display());
-    }
-    let csv = dir.join("fragments.csv");
-    if csv.exists() {
-        if let Err(e) = render_fragments(&csv, &out.join("fragments.png"), &name, size) {
-            return failed(e);
-        }
-    }
-    ExitCode::SUCCESS
+    Ok(shared)
 }
 
 /// Draw `fragments.csv` (the run's fragments, `[measures] fragments`) as the cumulative mass

@@ -16,6 +16,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use sph_core::output;
 use sph_core::solver::checkpoint::Checkpoint;
 use sph_core::solver::Solver;
+use sph_core::Real;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -157,27 +158,11 @@ fn execute(mut solver: Solver, dir: &Path, resumed: bool, o: &RunOptions) -> any
     let checkpoint_every = o.checkpoint_every.unwrap_or(end / 10.0);
     let mut next_checkpoint = (solver.time / checkpoint_every).floor() * checkpoint_every + checkpoint_every;
     let mut ck_err = None;
-    let stop = Arc::new(AtomicBool::new(false));
-    {
-        let stop = stop.clone();
-        // A second handler cannot be installed (tests call run once per process); ignore that.
-        let _ = ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst));
-    }
+    let stop = stop_flag();
     if !o.quiet {
-        eprintln!(
-            "sph: {}{} with {} particles ({} repulsive wall particles) on {} threads, to t = {:e} s",
-            if resumed { "resuming " } else { "" },
-            solver.scenario.name,
-            solver.n_particles(),
-            solver.n_repulsive_particles(),
-            threads,
-            end
-        );
+        announce(&solver, resumed, threads);
     }
-    let bar = progress_bar(o.quiet);
-    let plain = !o.quiet && bar.is_none();
-    let mut last_print = Instant::now();
-    let (t0, step0) = (solver.time, solver.step);
+    let mut progress = Progress::new(&solver, o.quiet);
     let mut interrupted = false;
     let result = solver.run(|s| {
         if let Err(e) = snaps.maybe_write(s) {
@@ -191,46 +176,21 @@ fn execute(mut solver: Solver, dir: &Path, resumed: bool, o: &RunOptions) -> any
             }
             next_checkpoint += checkpoint_every;
         }
-        let el = started.elapsed().as_secs_f64().max(1e-9);
-        let frac = ((s.time - t0) / (end - t0)).clamp(1e-12, 1.0);
-        let line = format!(
-            "t = {:.4e} s  step {}  dt = {:.3e} s  {:.0} steps/s",
-            s.time,
-            s.step,
-            s.dt,
-            (s.step - step0) as f64 / el
-        );
-        if let Some(bar) = &bar {
-            bar.set_position((1000.0 * s.time / end) as u64);
-            bar.set_message(line);
-        } else if plain && last_print.elapsed().as_secs_f64() >= 2.0 {
-            last_print = Instant::now();
-            eprintln!("{line}  ({:.1}%, ETA {:.0} s)", 100.0 * s.time / end, el * (1.0 - frac) / frac);
-        }
+        progress.show(s, started);
         if stop.load(Ordering::SeqCst) {
             interrupted = true;
             return false;
         }
         true
     });
-    if let Some(bar) = &bar {
-        bar.finish_and_clear();
-    }
+    progress.finish();
     let wall = started.elapsed().as_secs_f64();
     let (outcome, status, err) = match &result {
         Ok(()) if interrupted => (Outcome::Interrupted, "interrupted", None),
         Ok(()) => (Outcome::Completed, "completed", None),
         Err(e) => (Outcome::Failed, "failed", Some(e.to_string())),
     };
-    // A failed run: keep the failed state for diagnosis, then go back to the last good one, which
-    // becomes the final state of every output below.
-    let restored = if matches!(outcome, Outcome::Failed) {
-        output::write_atomic(&dir.join(FAILED_STATE), output::particles_csv(&solver).as_bytes())
-            .with_context(|| format!("writing the failed state into {}", dir.display()))?;
-        solver.restore_last_good()
-    } else {
-        false
-    };
+    let restored = matches!(outcome, Outcome::Failed) && keep_failed_state(&mut solver, dir)?;
     let mut summary = output::summary(&solver, wall, threads, status, err.as_deref());
     if let (Outcome::Failed, Some(m)) = (&outcome, summary.as_object_mut()) {
         // `final_state`, `failed_step` and `failed_time` come from the solver (as in Python).
@@ -257,42 +217,122 @@ fn execute(mut solver: Solver, dir: &Path, resumed: bool, o: &RunOptions) -> any
                 dir.display()
             );
         }
-        Outcome::Failed => {
-            eprintln!("error: {}", err.unwrap_or_default());
-            let last_snap = sph_io::list_snapshots(dir).ok().and_then(|v| v.last().cloned());
-            let ck = dir.join(CHECKPOINT);
-            let ck = if ck.exists() { format!("; the last checkpoint is {}", ck.display()) } else { String::new() };
-            let snap = last_snap.as_ref().and_then(|p| p.file_name()).map_or("-".into(), |n| n.to_string_lossy());
-            if restored {
-                eprintln!(
-                    "the last good state (step {}, t = {:.6e} s) is in {} (particles.csv and the last snapshot, {snap}); the failed state is in {}{ck}",
-                    solver.step,
-                    solver.time,
-                    dir.display(),
-                    dir.join(FAILED_STATE).display(),
-                );
-            } else {
-                eprintln!(
-                    "the state at the failure is in {} (particles.csv, {FAILED_STATE} and the last snapshot, {snap}; no last good state was kept){ck}",
-                    dir.display(),
-                );
-            }
-        }
-        Outcome::Completed => {
-            if !o.quiet {
-                eprintln!(
-                    "done: {} steps in {:.2} s ({:.3e} pair interactions/s), energy drift {:+.3e}; results in {}",
-                    solver.step,
-                    wall,
-                    solver.pair_interactions as f64 / wall,
-                    solver.energy_drift(),
-                    dir.display()
-                );
-                if let Some(m) = summary.get("measures").and_then(|m| m.as_object()).filter(|m| !m.is_empty()) {
-                    eprintln!("measures: {}", serde_json::to_string(m).unwrap_or_default());
-                }
-            }
-        }
+        Outcome::Failed => report_failure(&solver, dir, &err.unwrap_or_default(), restored),
+        Outcome::Completed if !o.quiet => report_completion(&solver, dir, wall, &summary),
+        Outcome::Completed => {}
     }
     Ok(outcome)
+}
+
+/// A failed run: keep the failed state for diagnosis, then go back to the last good one, which
+/// becomes the final state of every output; true when there was one to go back to.
+fn keep_failed_state(solver: &mut Solver, dir: &Path) -> anyhow::Result<bool> {
+    output::write_atomic(&dir.join(FAILED_STATE), output::particles_csv(solver).as_bytes())
+        .with_context(|| format!("writing the failed state into {}", dir.display()))?;
+    Ok(solver.restore_last_good())
+}
+
+/// A flag set by Ctrl-C: the run stops after the current step and leaves a checkpoint.
+fn stop_flag() -> Arc<AtomicBool> {
+    let stop = Arc::new(AtomicBool::new(false));
+    let flag = stop.clone();
+    // A second handler cannot be installed (tests call run once per process); ignore that.
+    let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
+    stop
+}
+
+/// The first line of a run: scene, particles, threads, end time.
+fn announce(solver: &Solver, resumed: bool, threads: usize) {
+    eprintln!(
+        "sph: {}{} with {} particles ({} repulsive wall particles) on {} threads, to t = {:e} s",
+        if resumed { "resuming " } else { "" },
+        solver.scenario.name,
+        solver.n_particles(),
+        solver.n_repulsive_particles(),
+        threads,
+        solver.scenario.end_time
+    );
+}
+
+/// The progress of a run: a bar on a terminal, a line every 2 s otherwise, nothing when quiet.
+struct Progress {
+    bar: Option<ProgressBar>,
+    plain: bool,
+    last_print: Instant,
+    t0: Real,
+    step0: u64,
+}
+
+impl Progress {
+    fn new(solver: &Solver, quiet: bool) -> Progress {
+        let bar = progress_bar(quiet);
+        let plain = !quiet && bar.is_none();
+        Progress { bar, plain, last_print: Instant::now(), t0: solver.time, step0: solver.step }
+    }
+
+    /// Show the state after a step of a run started at `started`.
+    fn show(&mut self, s: &Solver, started: Instant) {
+        let end = s.scenario.end_time;
+        let el = started.elapsed().as_secs_f64().max(1e-9);
+        let frac = ((s.time - self.t0) / (end - self.t0)).clamp(1e-12, 1.0);
+        let line = format!(
+            "t = {:.4e} s  step {}  dt = {:.3e} s  {:.0} steps/s",
+            s.time,
+            s.step,
+            s.dt,
+            (s.step - self.step0) as f64 / el
+        );
+        if let Some(bar) = &self.bar {
+            bar.set_position((1000.0 * s.time / end) as u64);
+            bar.set_message(line);
+        } else if self.plain && self.last_print.elapsed().as_secs_f64() >= 2.0 {
+            self.last_print = Instant::now();
+            eprintln!("{line}  ({:.1}%, ETA {:.0} s)", 100.0 * s.time / end, el * (1.0 - frac) / frac);
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+    }
+}
+
+/// Say where the states of a failed run are: the last good one (if kept), the failed one, the
+/// last snapshot and checkpoint.
+fn report_failure(solver: &Solver, dir: &Path, err: &str, restored: bool) {
+    eprintln!("error: {err}");
+    let last_snap = sph_io::list_snapshots(dir).ok().and_then(|v| v.last().cloned());
+    let ck = dir.join(CHECKPOINT);
+    let ck = if ck.exists() { format!("; the last checkpoint is {}", ck.display()) } else { String::new() };
+    let snap = last_snap.as_ref().and_then(|p| p.file_name()).map_or("-".into(), |n| n.to_string_lossy());
+    if restored {
+        eprintln!(
+            "the last good state (step {}, t = {:.6e} s) is in {} (particles.csv and the last snapshot, {snap}); the failed state is in {}{ck}",
+            solver.step,
+            solver.time,
+            dir.display(),
+            dir.join(FAILED_STATE).display(),
+        );
+    } else {
+        eprintln!(
+            "the state at the failure is in {} (particles.csv, {FAILED_STATE} and the last snapshot, {snap}; no last good state was kept){ck}",
+            dir.display(),
+        );
+    }
+}
+
+/// The last lines of a completed run: cost, energy drift, measures.
+fn report_completion(solver: &Solver, dir: &Path, wall: f64, summary: &serde_json::Value) {
+    eprintln!(
+        "done: {} steps in {:.2} s ({:.3e} pair interactions/s), energy drift {:+.3e}; results in {}",
+        solver.step,
+        wall,
+        solver.pair_interactions as f64 / wall,
+        solver.energy_drift(),
+        dir.display()
+    );
+    if let Some(m) = summary.get("measures").and_then(|m| m.as_object()).filter(|m| !m.is_empty()) {
+        eprintln!("measures: {}", serde_json::to_string(m).unwrap_or_default());
+    }
 }

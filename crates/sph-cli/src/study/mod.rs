@@ -13,6 +13,7 @@
 //! regenerated, or a study extended, without rerunning what has not changed. The file format is
 //! documented in docs/accuracy-cost.md.
 
+mod case;
 mod edit;
 mod spec;
 mod table;
