@@ -1,5 +1,5 @@
 //! The path a scenario text takes in the fuzz target (`fuzz/fuzz_targets/scenario.rs`) and in the
-//! regression test (`tests/fuzz_regressions.rs`): parse, plan, and build the solver when the scene
+//! regression test (`tests/core/fuzz_regressions.rs`): parse, plan, and build the solver when the scene
 //! is small. Shared by `#[path]` so that both run exactly the same code.
 //!
 //! A refused scenario must carry a clear error (the file named, a non-empty message); anything

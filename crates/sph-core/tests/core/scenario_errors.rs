@@ -1,6 +1,6 @@
 //! Bad input gives a clear error naming the file, the line and the key; never a panic.
 
-mod common;
+use crate::common;
 
 use sph_core::scenario::parse_scenario;
 

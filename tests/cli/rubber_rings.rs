@@ -15,7 +15,7 @@
 //! - the rebound: each ring's centre-of-mass velocity along x reverses sign;
 //! - conservation: linear momentum (zero at the start) and the relative drift of `KE + IE`.
 //!
-//! `cargo test --release -p sph-cli --test rubber_rings -- --nocapture` prints the figures;
+//! `cargo test --release -p sph-cli --test cli rubber_rings:: -- --nocapture` prints the figures;
 //! `RINGS_TRACE=1` also prints their history.
 
 use sph_core::math::Vec3;

@@ -1,6 +1,6 @@
 //! Whole-solver properties: conservation, determinism, and that a scene pays only for what it uses.
 
-mod common;
+use crate::common;
 
 use sph_core::plan::Stage;
 use sph_core::scenario::parse_scenario;

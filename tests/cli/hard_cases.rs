@@ -10,7 +10,7 @@
 //! - the relative energy drift `Solver::energy_drift()` stays within the bound stated per case;
 //! - the physics the case is about happened (its own assertions).
 //!
-//! `cargo test --release -p sph-cli --test hard_cases -- --nocapture` prints one `HARD` line per
+//! `cargo test --release -p sph-cli --test cli hard_cases:: -- --nocapture` prints one `HARD` line per
 //! case with the figures; docs/verification.md ("Hard cases") lists them. The file also checks
 //! that a hard case gives the same bits on 1 and 2 threads, and that a run the health check stops
 //! writes its last good state (`sph run`, exit code 1).

@@ -5,7 +5,7 @@
 //! A file may state what it expects on a first-line comment: `# expect: ok` (parses) or
 //! `# expect: error KEY` (refused, naming KEY; `-` for an error without a key).
 
-#[path = "support/fuzz_path.rs"]
+#[path = "../support/fuzz_path.rs"]
 mod fuzz_path;
 
 use fuzz_path::Outcome;

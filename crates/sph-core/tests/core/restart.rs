@@ -1,6 +1,6 @@
 //! A run resumed from a checkpoint ends with the same bits as an uninterrupted one.
 
-mod common;
+use crate::common;
 
 use sph_core::scenario::parse_scenario;
 use sph_core::solver::checkpoint::Checkpoint;

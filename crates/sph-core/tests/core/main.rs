@@ -1,0 +1,9 @@
+//! The integration tests of `sph-core`, one test binary (one link) with a module per subject.
+//! `cargo test --release -p sph-core --test core SUBJECT::` runs one subject, e.g. `solver::`.
+
+mod common;
+mod fragmentation;
+mod fuzz_regressions;
+mod restart;
+mod scenario_errors;
+mod solver;
