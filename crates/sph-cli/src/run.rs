@@ -145,13 +145,7 @@ fn progress_bar(quiet: bool) -> Option<ProgressBar> {
 fn execute(mut solver: Solver, dir: &Path, resumed: bool, o: &RunOptions) -> anyhow::Result<Outcome> {
     let started = Instant::now();
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    let every = solver.scenario.snapshot_every;
-    let mut snaps = if resumed {
-        sph_io::SnapshotWriter::resume(dir, every, &solver)?
-    } else {
-        sph_io::SnapshotWriter::new(dir, every)?
-    };
-    snaps.maybe_write(&solver)?;
+    let mut snaps = open_snapshots(dir, resumed, &solver)?;
     let mut snap_err = None;
     let threads = rayon::current_num_threads();
     let end = solver.scenario.end_time;
@@ -222,6 +216,19 @@ fn execute(mut solver: Solver, dir: &Path, resumed: bool, o: &RunOptions) -> any
         Outcome::Completed => {}
     }
     Ok(outcome)
+}
+
+/// The snapshot series of the run: a new one, or the one a resumed run continues; the state
+/// now written when due.
+fn open_snapshots(dir: &Path, resumed: bool, solver: &Solver) -> anyhow::Result<sph_io::SnapshotWriter> {
+    let every = solver.scenario.snapshot_every;
+    let mut snaps = if resumed {
+        sph_io::SnapshotWriter::resume(dir, every, solver)?
+    } else {
+        sph_io::SnapshotWriter::new(dir, every)?
+    };
+    snaps.maybe_write(solver)?;
+    Ok(snaps)
 }
 
 /// A failed run: keep the failed state for diagnosis, then go back to the last good one, which
