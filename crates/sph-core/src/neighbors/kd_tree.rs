@@ -2,7 +2,7 @@
 //! over all points (ghosts included), one `within_unsorted` radius query per row.
 //!
 //! kiddo's own distance test (inclusive, in its own summation order) only selects candidates: the
-//! query radius is widened by [`super::QUERY_MARGIN`] and every candidate then passes the exact
+//! query radius is widened by `QUERY_MARGIN` and every candidate then passes the exact
 //! test `|x_ij|^2 < R_i^2` in the brute force's arithmetic, so the rows are those of the cell grid
 //! and of [`super::brute_force`], whatever rounding kiddo does. Points with a non-finite
 //! coordinate are left out of the tree (the exact test can never keep them, and kiddo's build

@@ -1,7 +1,7 @@
 //! The scenario file as written by the user: serde types for the TOML, strict
 //! (`deny_unknown_fields` everywhere; tagged tables are newtype variants around strict structs so
 //! that a misspelt key inside them is still an error). Every key, its unit and its default is
-//! documented in `docs/scenarios.md`. [`super::resolve`] turns this into a checked [`super::Scenario`].
+//! documented in `docs/scenarios.md`. `super::resolve` turns this into a checked [`super::Scenario`].
 
 use crate::kernel::KernelKind;
 use crate::math::Real;

@@ -1,5 +1,5 @@
-//! Scenarios: the TOML file ([`file`]), its strict parsing and checking into a resolved
-//! [`Scenario`] whose names are resolved and whose values are physical ([`resolve`]), and the
+//! Scenarios: the TOML file ([`file`](mod@file)), its strict parsing and checking into a resolved
+//! [`Scenario`] whose names are resolved and whose values are physical (`resolve`), and the
 //! geometry generators ([`geometry`]).
 //!
 //! Every error names the file, the line and the key (see [`crate::error::ConfigError`]).
