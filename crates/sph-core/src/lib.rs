@@ -5,8 +5,9 @@
 //! elastic-perfectly-plastic strength with radial return and plastic work, Mie-Grueneisen,
 //! Tillotson and ideal-gas equations of state, Monaghan artificial viscosity and heat, continuity or
 //! Shepard-normalised summation density, constant, Monaghan-Lattanzio or Benz smoothing length,
-//! constant or CFL time steps, rigid walls of repulsive and mirror ghost particles, and a kd-tree
-//! neighbour search. SI units throughout (m, kg, s, Pa, J/kg, K).
+//! constant or CFL time steps, rigid walls of repulsive and mirror ghost particles, and a cell-grid
+//! neighbour search (or kiddo kd-tree queries giving the same lists). The equations as implemented,
+//! with their sources, are in docs/physics.md. SI units throughout (m, kg, s, Pa, J/kg, K).
 //!
 //! The flow: a TOML text is parsed strictly into a [`scenario::Scenario`]
 //! ([`scenario::parse_scenario`]), the [`plan::Plan`] decides which stages and fields the scene

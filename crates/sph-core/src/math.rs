@@ -151,7 +151,7 @@ impl Mul<Real> for Sym3 {
     }
 }
 
-/// The Jaumann rate of a deviatoric stress (Libersky et al. 1993; PHYSICS.md "Deviatoric stress"):
+/// The Jaumann rate of a deviatoric stress (Libersky et al. 1993; docs/physics.md#stress-rate):
 /// `dS/dt = 2 G (edot - tr(edot)/3 I) + S Omega^T + Omega S`, with `edot = (L + L^T)/2` and
 /// `Omega = (L - L^T)/2` from the velocity gradient `L`.
 #[inline]

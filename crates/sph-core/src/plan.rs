@@ -5,8 +5,12 @@
 //! `h` update; no artificial stress tensor unless `[sph] artificial_stress` is given.
 //! `sph plan FILE.toml` prints it.
 //!
-//! Stages are a closed set (an enum), so the step loop is a plain `match`; the pair loops inside
-//! the stages are monomorphised over the kernel and the fused terms (see `solver::pass`).
+//! Stages are a closed set (an enum), so the step loop is a plain `match`
+//! (`solver::stages::Solver::run_stage`): [`Plan::stages`] is the list that
+//! [`crate::solver::Solver::step`] executes, in its order, and what `sph plan` prints. The pair
+//! loops inside the stages are monomorphised over the kernel and the fused terms (see
+//! `solver::stages::force_pass::pass`). A stage that is needed before and after the force pass
+//! (the smoothing length with the continuity density, the Benz `h`) appears twice.
 
 use crate::kernel::KernelKind;
 use crate::material::DamageModel;
@@ -15,13 +19,18 @@ use crate::particles::Fields;
 use crate::scenario::{ArtificialStress, DensityKind, Scenario, SmoothingScheme, TimeStep};
 use std::fmt;
 
-/// One stage of a time step.
+/// One stage of a time step, in the order of a full list.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Stage {
     /// Choose `dt`.
     TimeStep,
-    /// First half kick of the evolved fields.
+    /// Benz smoothing length: its half kick (before the half kick uses up the density rate) and,
+    /// after the force pass, its final kick.
+    SmoothingLengthBenz,
+    /// First half kick of the evolved fields (and their prediction).
     HalfKick,
+    /// Monaghan-Lattanzio smoothing length, after each density update.
+    SmoothingLengthMl,
     /// Move the particles.
     Drift,
     /// Rebuild the neighbour lists when the skin is used up.
@@ -30,30 +39,32 @@ pub enum Stage {
     Ghosts,
     /// Shepard-normalised summation density.
     SummationDensity,
-    /// Monaghan-Lattanzio smoothing length.
-    SmoothingLengthMl,
     /// Pressure and sound speed.
     Eos,
+    /// Radial return of the predicted deviator (nothing committed).
+    YieldProjection,
     /// Damage from the undamaged state, then the damaged pressure (docs/damage.md).
     Damage,
     /// Artificial stress tensors `R_i` from the principal stresses (opt-in).
     ArtificialStress,
     /// The fused neighbour pass.
     ForcePass,
+    /// Deviatoric stress rate (fused into the row ends of the force pass).
+    StressRate,
     /// Repulsive wall particles.
     RepulsiveWall,
-    /// Deviatoric stress rate.
-    StressRate,
-    /// Benz smoothing-length rate.
-    SmoothingLengthBenz,
     /// Second half kick.
     FinalKick,
     /// Radial return, plastic strain and plastic work.
     RadialReturn,
+    /// The new rates become the current ones.
+    CommitRates,
+    /// Clock and energy accounts.
+    EnergyAccounts,
     /// Health check of the new state.
     HealthCheck,
-    /// Energy accounts.
-    EnergyAccounts,
+    /// Energy history and probes, when a record is due.
+    EnergyRecord,
 }
 
 impl Stage {
@@ -68,16 +79,19 @@ impl Stage {
             Stage::SummationDensity => "summation_density",
             Stage::SmoothingLengthMl => "smoothing_length",
             Stage::Eos => "eos",
+            Stage::YieldProjection => "yield_projection",
             Stage::Damage => "damage",
             Stage::ArtificialStress => "artificial_stress",
             Stage::ForcePass => "force_pass",
             Stage::RepulsiveWall => "repulsive_wall",
             Stage::StressRate => "stress_rate",
-            Stage::SmoothingLengthBenz => "smoothing_length_rate",
+            Stage::SmoothingLengthBenz => "smoothing_length_benz",
             Stage::FinalKick => "final_kick",
             Stage::RadialReturn => "radial_return",
-            Stage::HealthCheck => "health_check",
+            Stage::CommitRates => "commit_rates",
             Stage::EnergyAccounts => "energy_accounts",
+            Stage::HealthCheck => "health_check",
+            Stage::EnergyRecord => "energy_record",
         }
     }
 }
@@ -117,7 +131,54 @@ pub struct Plan {
     pub damage: Vec<(String, Vec<DamageModel>)>,
 }
 
+/// The stages of a step for a scene, in the order they run.
+fn stage_list(sc: &Scenario, strength: bool, ghosts: bool, repulsive: bool, damage: bool) -> Vec<Stage> {
+    let summation = sc.density == DensityKind::Summation;
+    let benz = sc.smoothing.scheme == SmoothingScheme::Benz;
+    let ml = sc.smoothing.scheme == SmoothingScheme::MonaghanLattanzio;
+    let mut stages = vec![Stage::TimeStep];
+    let mut push = |on: bool, stage: Stage| {
+        if on {
+            stages.push(stage);
+        }
+    };
+    push(benz, Stage::SmoothingLengthBenz);
+    push(true, Stage::HalfKick);
+    push(ml && !summation, Stage::SmoothingLengthMl);
+    push(true, Stage::Drift);
+    // The evaluation of the rates at the new positions (`Plan::evaluation_range`).
+    push(true, Stage::Neighbours);
+    push(ghosts && summation, Stage::Ghosts);
+    push(summation, Stage::SummationDensity);
+    push(ml && summation, Stage::SmoothingLengthMl);
+    push(true, Stage::Eos);
+    push(strength, Stage::YieldProjection);
+    push(damage, Stage::Damage);
+    push(ghosts, Stage::Ghosts);
+    push(sc.artificial_stress.is_some(), Stage::ArtificialStress);
+    push(true, Stage::ForcePass);
+    push(strength, Stage::StressRate);
+    push(repulsive, Stage::RepulsiveWall);
+    // The end of the evaluation.
+    push(true, Stage::FinalKick);
+    push(benz, Stage::SmoothingLengthBenz);
+    push(ml && !summation, Stage::SmoothingLengthMl);
+    push(strength, Stage::RadialReturn);
+    for stage in [Stage::CommitRates, Stage::EnergyAccounts, Stage::HealthCheck, Stage::EnergyRecord] {
+        push(true, stage);
+    }
+    stages
+}
+
 impl Plan {
+    /// The positions in [`Plan::stages`] of the evaluation of the rates: the stages after the drift
+    /// and before the final kick, which are also the evaluation that starts a run.
+    pub fn evaluation_range(&self) -> std::ops::Range<usize> {
+        let start = self.stages.iter().position(|s| *s == Stage::Drift).map_or(0, |k| k + 1);
+        let end = self.stages.iter().position(|s| *s == Stage::FinalKick).unwrap_or(self.stages.len());
+        start..end.max(start)
+    }
+
     /// Compose the plan for a scenario.
     pub fn new(sc: &Scenario) -> Plan {
         let strength = sc.materials.iter().any(|m| m.strength.is_some());
@@ -129,43 +190,11 @@ impl Plan {
         });
         let ghosts = sc.walls.iter().any(|w| w.ghosts);
         let repulsive = sc.walls.iter().any(|w| w.repulsive.is_some());
-        let mut stages = vec![Stage::TimeStep, Stage::HalfKick, Stage::Drift, Stage::Neighbours];
-        if ghosts {
-            stages.push(Stage::Ghosts);
-        }
-        if sc.density == DensityKind::Summation {
-            stages.push(Stage::SummationDensity);
-        }
-        if sc.smoothing.scheme == SmoothingScheme::MonaghanLattanzio {
-            stages.push(Stage::SmoothingLengthMl);
-        }
-        stages.push(Stage::Eos);
         let damage: Vec<(String, Vec<DamageModel>)> = (sc.materials.iter())
             .filter(|m| !m.damage.is_empty())
             .map(|m| (m.name.clone(), m.damage.clone()))
             .collect();
-        if !damage.is_empty() {
-            stages.push(Stage::Damage);
-        }
-        if sc.artificial_stress.is_some() {
-            stages.push(Stage::ArtificialStress);
-        }
-        stages.push(Stage::ForcePass);
-        if repulsive {
-            stages.push(Stage::RepulsiveWall);
-        }
-        if strength {
-            stages.push(Stage::StressRate);
-        }
-        if sc.smoothing.scheme == SmoothingScheme::Benz {
-            stages.push(Stage::SmoothingLengthBenz);
-        }
-        stages.push(Stage::FinalKick);
-        if strength {
-            stages.push(Stage::RadialReturn);
-        }
-        stages.push(Stage::HealthCheck);
-        stages.push(Stage::EnergyAccounts);
+        let stages = stage_list(sc, strength, ghosts, repulsive, !damage.is_empty());
         Plan {
             stages,
             fields: Fields { strength, temperature, damage: !damage.is_empty() },
@@ -225,7 +254,7 @@ impl Plan {
         ];
         if self.strength {
             t.push(("momentum, deviatoric stress", "paper Eq. 2a (Libersky et al. 1993)"));
-            t.push(("velocity gradient L", "PHYSICS.md, Libersky et al. 1993"));
+            t.push(("velocity gradient L", "docs/physics.md, Libersky et al. 1993"));
         }
         if self.viscosity {
             t.push(("Monaghan-Gingold viscosity Pi_ij", "Monaghan & Gingold 1983"));
@@ -257,7 +286,7 @@ impl Plan {
                     if self.strength { ", c longitudinal sqrt(c^2 + 4G/3rho)" } else { "" }
                 ),
             },
-            Stage::HalfKick => "v, e, S += dt/2 rates; rho, h by exp(dt/2 d ln/dt) (leapfrog, kick-drift-kick)".into(),
+            Stage::HalfKick => "v, e, S += dt/2 rates; rho by exp(dt/2 d ln rho/dt) (leapfrog, kick-drift-kick)".into(),
             Stage::Drift => "x += dt v^(n+1/2) (paper Eq. 1d)".into(),
             Stage::Neighbours => match self.neighbour_search {
                 NeighbourSearch::CellGrid => "cell grid, Verlet skin, sorted CSR rows".into(),
@@ -268,9 +297,12 @@ impl Plan {
             Stage::Ghosts => {
                 "mirror rows: x, v (free slip), m, rho, p, e, h, S_g = R S R (Libersky et al. 1993)".into()
             }
-            Stage::SummationDensity => "rho = sum m W / sum V W, Shepard-normalised, V = 1/sum W".into(),
+            Stage::SummationDensity => {
+                "rho = sum m W / sum V W over the same material, Shepard-normalised, V = V0 n0 / n, n = sum W (paper section 3.2)".into()
+            }
             Stage::SmoothingLengthMl => "h = kappa (m/rho)^(1/3) (Monaghan & Lattanzio 1985)".into(),
-            Stage::Eos => "p, c per body (Mie-Grueneisen / Tillotson / ideal gas)".into(),
+            Stage::Eos => "p, c per body (Mie-Grueneisen / Tillotson / ideal gas / a user's Eos)".into(),
+            Stage::YieldProjection => "predicted S <- S Y/sigma* where sigma* > Y, nothing committed (Wilkins 1984)".into(),
             Stage::Damage => {
                 let models: Vec<String> = (self.damage.iter())
                     .flat_map(|(mat, ms)| ms.iter().map(move |m| format!("{mat}: {} [{}]", m.name(), m.equation())))
@@ -293,11 +325,14 @@ impl Plan {
                 self.pass_terms().iter().map(|(a, b)| format!("{a} [{b}]")).collect::<Vec<_>>().join("; ")
             ),
             Stage::RepulsiveWall => "D((r0/r)^n1 - (r0/r)^n2) x/r^2 (Monaghan 1994)".into(),
-            Stage::StressRate => "Jaumann: dS/dt = 2G edot' + S Omega^T + Omega S; de += S:edot/rho".into(),
-            Stage::SmoothingLengthBenz => {
-                "dh/dt = -(1/3)(h/rho) drho/dt (Benz 1990), as d ln h = -(1/3) d ln rho".into()
+            Stage::StressRate => {
+                "Jaumann: dS/dt = 2G edot' + S Omega^T + Omega S; de += S:edot/rho; S kicked (row ends of the force pass)"
+                    .into()
             }
-            Stage::FinalKick => "v, e, rho, h, S += dt/2 rates at the new state".into(),
+            Stage::SmoothingLengthBenz => {
+                "dh/dt = -(1/3)(h/rho) drho/dt (Benz 1990), as d ln h = -(1/3) d ln rho; half kick before the pass, final kick after".into()
+            }
+            Stage::FinalKick => "v, e, rho += dt/2 rates at the new state (S at the row ends of the pass)".into(),
             Stage::RadialReturn => {
                 let jc = self.damage.iter().any(|(_, ms)| ms.iter().any(|m| matches!(m, DamageModel::JohnsonCook(_))));
                 format!(
@@ -305,8 +340,12 @@ impl Plan {
                     if jc { "; Johnson-Cook fracture dD = d eps_p / eps_f (Johnson & Cook 1985)" } else { "" }
                 )
             }
-            Stage::HealthCheck => "finite values, positive density and sound speed".into(),
-            Stage::EnergyAccounts => "kinetic, internal, plastic work, viscous dissipation, wall work".into(),
+            Stage::CommitRates => "the new rates replace the half-step state in the rate slots".into(),
+            Stage::EnergyAccounts => {
+                "t += dt; viscous dissipation and wall work by the trapezoid rule (plastic work in the radial return)".into()
+            }
+            Stage::HealthCheck => "finite x, v, e, p, S; finite positive rho, c, h; dt not collapsed below 1e-6 dt0; total energy not grown by 10%".into(),
+            Stage::EnergyRecord => "kinetic, internal, plastic work, viscous dissipation, wall work; probes".into(),
         }
     }
 }

@@ -566,3 +566,130 @@ spacing = 0.5e-3
     s.step().expect("stable");
     assert!((s.dt_initial / solid - want).abs() < 1e-3 * want, "failed/solid dt {}", s.dt_initial / solid);
 }
+
+/// The step runs the plan: every stage the plan lists executes, in the printed order, and only
+/// those, for scenes that exercise every optional stage.
+#[test]
+fn the_printed_plan_is_the_executed_order() {
+    for text in [
+        common::bar_on_wall(""),
+        common::bar_on_wall("smoothing = { scheme = \"benz\", factor = 1.2 }"),
+        common::bar_on_wall("artificial_stress = { epsilon = 0.3, exponent = 4 }"),
+        common::collision("density = \"summation\"\nsmoothing = { scheme = \"monaghan_lattanzio\", factor = 1.3 }"),
+        common::collision(
+            "smoothing = { scheme = \"monaghan_lattanzio\", factor = 1.3 }\nheat = { g1 = 0.1, g2 = 1.0 }",
+        ),
+    ] {
+        let mut s = solver(&text);
+        // The initial evaluation runs the plan's evaluation stages.
+        assert_eq!(s.executed_stages(), &s.plan.stages[s.plan.evaluation_range()]);
+        s.step().expect("stable");
+        assert_eq!(s.executed_stages(), &s.plan.stages[..]);
+        // The printed plan numbers the same stages in the same order.
+        let printed: Vec<String> = (s.plan.to_string().lines())
+            .skip_while(|l| *l != "stages:")
+            .skip(1)
+            .map(|l| l.split_whitespace().nth(1).unwrap_or("").to_string())
+            .collect();
+        let executed: Vec<&str> = s.executed_stages().iter().map(|st| st.name()).collect();
+        assert_eq!(printed, executed);
+    }
+}
+
+/// A stage the plan leaves out does not run: without the health check an energy gained from
+/// nowhere goes through, without the EOS the pressure is never evaluated, without the repulsive wall the bar
+/// falls through it.
+#[test]
+fn a_stage_left_out_of_the_plan_does_not_run() {
+    let mut s = solver(&common::bar_on_wall(""));
+    s.particles.e[0] += 1e7;
+    assert_eq!(s.step().unwrap_err().quantity, "total_energy", "the health check should stop it");
+    let mut s = solver(&common::bar_on_wall(""));
+    s.plan.stages.retain(|st| *st != Stage::HealthCheck);
+    s.particles.e[0] += 1e7;
+    s.step().expect("no health check, no failure");
+    assert!(!s.executed_stages().contains(&Stage::HealthCheck));
+
+    let mut s = solver(&common::bar_on_wall(""));
+    s.plan.stages.retain(|st| *st != Stage::Eos);
+    s.particles.p.iter_mut().for_each(|p| *p = 1234.5);
+    s.step().expect("stable");
+    assert!(s.particles.p[..s.n_particles()].iter().all(|&p| p == 1234.5), "the EOS ran");
+
+    let run_min_z = |drop_wall: bool| {
+        let mut s = solver(&common::bar_on_wall(""));
+        if drop_wall {
+            s.plan.stages.retain(|st| *st != Stage::RepulsiveWall);
+        }
+        s.run(|_| true).expect("stable");
+        (0..s.n_particles()).map(|i| s.particles.x[i].z).fold(f64::INFINITY, f64::min)
+    };
+    assert!(run_min_z(true) < run_min_z(false), "the repulsive wall acted without its stage");
+}
+
+#[path = "../examples/custom_eos.rs"]
+#[allow(dead_code)]
+mod custom_eos;
+
+/// A user's EOS and strength law defined outside the crate (examples/custom_eos.rs) drive the
+/// unchanged solver: the sound speed at rest is the user's `sqrt(K0/rho0)`, not the placeholder
+/// Mie-Grueneisen `c0`; the pressure of the evaluation is the user's; the yield stress is the
+/// user's (no particle's von Mises stress above `Y0 + H eps_p`, and it is above the placeholder's
+/// yield stress somewhere); the temperature field is the model's `T0 + e/C_v`.
+#[test]
+fn a_user_eos_and_strength_law_run_through_the_solver() {
+    use std::sync::atomic::Ordering;
+    let (eos, strength) = custom_eos::models();
+    let (k0, rho0, n) = (eos.k0, eos.rho0, eos.n);
+    let (y0, hardening, t0, cv) = (strength.y0, strength.hardening, strength.t0, strength.cv);
+    let calls = eos.calls.clone();
+    let sc = parse_scenario(custom_eos::SCENE, "custom.toml").unwrap();
+    let mut s = Solver::new(custom_eos::with_user_models(sc, eos, strength));
+    let c_rest = (k0 / rho0).sqrt();
+    assert!(s.particles.c[..s.n_particles()].iter().all(|&c| c == c_rest), "the sound speed is not the user's");
+    assert!(calls.load(Ordering::Relaxed) > 0);
+    s.run(|_| true).expect("stable");
+    assert!(s.step > 10);
+    let p = &s.particles;
+    let (eps, seff, t) = (p.eps_p.as_ref().unwrap(), p.sigma_eff.as_ref().unwrap(), p.temperature.as_ref().unwrap());
+    let mut above_placeholder = false;
+    for i in 0..s.n_particles() {
+        assert!(seff[i] <= (y0 + hardening * eps[i]) * (1.0 + 1e-12), "particle {i} above the user's yield");
+        above_placeholder |= seff[i] > 90e6;
+        assert_eq!(t[i], t0 + p.e[i] / cv, "particle {i}: temperature not the model's");
+    }
+    assert!(above_placeholder, "the placeholder's yield stress held");
+    assert!(s.energy().plastic_work > 0.0);
+    // The pressure the last evaluation used is the user's at some density: invert it.
+    let rho_of = |pr: f64| rho0 * (pr * n / k0 + 1.0).powf(1.0 / n);
+    assert!((0..s.n_particles()).any(|i| (rho_of(p.p[i]) - rho0).abs() > 1.0), "no compression seen");
+    let c_expect = |i: usize| (k0 / rho0 * (rho_of(p.p[i]) / rho0).powf(n - 1.0)).sqrt();
+    for i in 0..s.n_particles() {
+        assert!((p.c[i] - c_expect(i)).abs() < 1e-6 * c_expect(i), "particle {i}: c is not Murnaghan's");
+    }
+}
+
+/// A damage law defined outside the crate drives the particles' damage through the damage stage.
+#[test]
+fn a_user_damage_law_runs_in_the_damage_stage() {
+    use sph_core::material::damage::{CustomDamage, DamageInput, DamageLaw, DamageModel};
+    struct FailFirst;
+    impl DamageLaw for FailFirst {
+        fn update(&self, d: f64, input: &DamageInput) -> f64 {
+            if input.particle == 0 {
+                1.0
+            } else {
+                d
+            }
+        }
+    }
+    let mut sc = parse_scenario(&common::bar_on_wall(""), "test.toml").unwrap();
+    sc.materials[0].damage.push(DamageModel::Custom(CustomDamage::new(FailFirst)));
+    let mut s = Solver::new(sc);
+    assert!(s.plan.stages.contains(&Stage::Damage));
+    s.step().expect("stable");
+    let d = s.particles.damage.as_ref().expect("a damage field");
+    assert_eq!(d[0], 1.0);
+    assert!(d[1..s.n_particles()].iter().all(|&d| d == 0.0));
+    assert_eq!(s.particles.s.as_ref().unwrap()[0], sph_core::math::Sym3::ZERO, "failed material keeps shear");
+}

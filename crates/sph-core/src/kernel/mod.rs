@@ -1,4 +1,4 @@
-//! Smoothing kernels (PHYSICS.md "Kernels").
+//! Smoothing kernels (docs/physics.md#kernels).
 //!
 //! Kernels are zero-sized types implementing [`Kernel`]; the pair loops are generic over them so
 //! that the kernel is inlined into the loop (no virtual call per pair). [`KernelKind`] is the

@@ -5,8 +5,8 @@ pub mod eos;
 pub mod strength;
 
 pub use damage::DamageModel;
-pub use eos::{Eos, EosModel};
-pub use strength::{StrengthKind, StrengthModel, StrengthState};
+pub use eos::{CustomEos, Eos, EosModel};
+pub use strength::{CustomStrength, StrengthKind, StrengthModel, StrengthState};
 
 /// A resolved material: its name, its equation of state, and its strength model if it has one
 /// (a material without strength is a fluid: no deviatoric stress is allocated or evolved for it).

@@ -2,6 +2,7 @@
 //! checkpoint ends with the same bits as an uninterrupted one. Everything derived (plan, walls'
 //! trees, neighbour lists) is rebuilt from the stored state exactly as the running solver had it.
 
+use super::state::{Neighbours, Powers, Rates, Records};
 use super::{Accounts, Solver, StageTimers};
 use crate::boundary::WallState;
 use crate::diagnostics::{EnergyRecord, ImpactFrame, TaylorExtent};
@@ -85,6 +86,7 @@ impl Checkpoint {
 impl Solver {
     /// Capture the evolving state.
     pub fn checkpoint(&self) -> Checkpoint {
+        let (nb, r) = (&self.neighbours, &self.rates);
         Checkpoint {
             format: CHECKPOINT_FORMAT,
             code_version: crate::VERSION.to_string(),
@@ -94,30 +96,30 @@ impl Solver {
             step: self.step,
             particles: self.particles.clone(),
             walls: self.walls.iter().map(|w| w.wall.clone()).collect(),
-            x_build: self.x_build.clone(),
-            h_build: self.h_build.clone(),
-            h0: self.h0.clone(),
-            a: self.a.clone(),
-            dlnrho: self.dlnrho.clone(),
-            de: self.de.clone(),
-            ds: self.ds.clone(),
-            edot_eff: self.edot_eff.clone(),
-            divv: self.divv.clone(),
-            balsara: self.balsara.clone(),
-            volume0_number0: self.volume0_number0.clone(),
-            viscous_power: self.viscous_power,
-            wall_power: self.wall_power,
-            repulsive_potential: self.repulsive_potential,
+            x_build: nb.x_build.clone(),
+            h_build: nb.h_build.clone(),
+            h0: self.consts.h0.clone(),
+            a: r.a.clone(),
+            dlnrho: r.dlnrho.clone(),
+            de: r.de.clone(),
+            ds: r.ds.clone(),
+            edot_eff: r.edot_eff.clone(),
+            divv: r.divv.clone(),
+            balsara: r.balsara.clone(),
+            volume0_number0: self.consts.volume0_number0.clone(),
+            viscous_power: self.power.viscous,
+            wall_power: self.power.wall,
+            repulsive_potential: self.power.repulsive_potential,
             dt: self.dt,
             dt_initial: self.dt_initial,
             accounts: self.accounts,
             history: self.history.clone(),
             probes: self.probes.clone(),
-            next_record: self.next_record,
+            next_record: self.records.next_record,
             pair_interactions: self.pair_interactions,
             rebuilds: self.rebuilds,
-            initial_taylor: self.initial_taylor,
-            impact_frame: self.impact_frame,
+            initial_taylor: self.records.initial_taylor,
+            impact_frame: self.records.impact_frame,
             timers: self.timers,
         }
     }
@@ -132,53 +134,29 @@ impl Solver {
     pub fn restore(scenario: Scenario, ck: Checkpoint) -> Solver {
         let plan = Plan::new(&scenario);
         let walls: Vec<WallState> = ck.walls.into_iter().map(|w| WallState::new(w, &[])).collect();
-        let body_shear = super::body_shear_moduli(&scenario);
-        let rho_floor = super::density_floors(&scenario);
-        let skin = super::skin_length(&scenario, &ck.h0);
+        let skin = super::stages::verlet_skin::skin_length(&scenario, &ck.h0);
         let damage = super::damage::DamageState::new(&scenario, &ck.particles);
-        let mut s = Solver {
-            plan,
-            particles: ck.particles,
-            walls,
-            nl: NeighbourList::default(),
-            x_build: ck.x_build,
-            h_build: ck.h_build,
-            skin,
-            h0: ck.h0,
-            body_shear,
-            rho_floor,
+        let neighbours = Neighbours { nl: NeighbourList::default(), x_build: ck.x_build, h_build: ck.h_build, skin };
+        let mut consts = super::constants(&scenario, ck.h0);
+        consts.volume0_number0 = ck.volume0_number0;
+        let rates = Rates {
             a: ck.a,
-            dlnrho: ck.dlnrho,
             de: ck.de,
+            dlnrho: ck.dlnrho,
             ds: ck.ds,
             edot_eff: ck.edot_eff,
             divv: ck.divv,
             balsara: ck.balsara,
             balsara_next: Vec::new(),
-            h_half: Vec::new(),
-            volume0_number0: ck.volume0_number0,
-            pass_out: Vec::new(),
-            viscous_power: ck.viscous_power,
-            wall_power: ck.wall_power,
-            repulsive_potential: ck.repulsive_potential,
-            time: ck.time,
-            step: ck.step,
-            dt: ck.dt,
-            dt_initial: ck.dt_initial,
-            dt_particle: None,
-            accounts: ck.accounts,
-            history: ck.history,
-            probes: ck.probes,
-            next_record: ck.next_record,
-            pair_interactions: ck.pair_interactions,
-            rebuilds: ck.rebuilds,
-            initial_taylor: ck.initial_taylor,
-            impact_frame: ck.impact_frame,
-            timers: ck.timers,
-            scenario,
-            last_good: Some(Box::default()),
-            damage,
         };
+        let records =
+            Records { initial_taylor: ck.initial_taylor, impact_frame: ck.impact_frame, next_record: ck.next_record };
+        let mut s = Solver::assemble(scenario, plan, ck.particles, walls, neighbours, consts, rates, records, damage);
+        s.power =
+            Powers { viscous: ck.viscous_power, wall: ck.wall_power, repulsive_potential: ck.repulsive_potential };
+        (s.time, s.step, s.dt, s.dt_initial) = (ck.time, ck.step, ck.dt, ck.dt_initial);
+        (s.accounts, s.history, s.probes) = (ck.accounts, ck.history, ck.probes);
+        (s.pair_interactions, s.rebuilds, s.timers) = (ck.pair_interactions, ck.rebuilds, ck.timers);
         s.lists_from_build_state();
         s
     }

@@ -8,10 +8,10 @@
 
 use super::Solver;
 use crate::material::damage::{
-    damaged_pressure, max_principal, young_modulus, DamageModel, FlawSet, GradyKipp, JohnsonCookFracture,
-    PressureCutOff,
+    damaged_pressure, max_principal, young_modulus, CustomDamage, DamageInput, DamageModel, FlawSet, GradyKipp,
+    JohnsonCookFracture, PressureCutOff,
 };
-use crate::material::{Eos, Material, StrengthKind, StrengthModel};
+use crate::material::{Eos, Material, StrengthModel};
 use crate::math::{Real, Sym3};
 use crate::par::{for_each_piece, GRAIN};
 use crate::particles::Particles;
@@ -23,6 +23,8 @@ pub(crate) struct BodyDamage {
     cut_off: Option<PressureCutOff>,
     jc: Option<JohnsonCookFracture>,
     gk: Option<GradyKipp>,
+    /// Users' laws, after the built-ins.
+    custom: Vec<CustomDamage>,
     /// Young's modulus `E = 9KG/(3K+G)` (Pa), `K = rho0 c0^2` of the EOS at rest.
     young: Real,
     /// Crack speed `c_g = 0.4 c_l`, `c_l = sqrt((K + 4G/3)/rho0)` (m/s).
@@ -39,6 +41,7 @@ impl BodyDamage {
                 DamageModel::PressureCutOff(c) => b.cut_off = Some(*c),
                 DamageModel::JohnsonCook(j) => b.jc = Some(*j),
                 DamageModel::GradyKipp(g) => b.gk = Some(*g),
+                DamageModel::Custom(c) => b.custom.push(c.clone()),
             }
         }
         let rho0 = mat.rho0();
@@ -47,9 +50,7 @@ impl BodyDamage {
         let shear = mat.strength.as_ref().map_or(0.0, |s| s.shear_modulus());
         b.young = if shear > 0.0 { young_modulus(bulk, shear) } else { 0.0 };
         b.crack_speed = 0.4 * ((bulk + 4.0 / 3.0 * shear) / rho0).sqrt();
-        if let Some(StrengthKind::JohnsonCook(jc)) = &mat.strength {
-            b.t_range = Some((jc.t_room, jc.t_melt));
-        }
+        b.t_range = mat.strength.as_ref().and_then(|s| s.homologous_range());
         b
     }
 
@@ -102,7 +103,7 @@ impl Solver {
     /// particle's damage is updated from its undamaged pressure and stress (cut-off and
     /// Grady-Kipp), then its pressure becomes the damaged one. Per particle, so the result does
     /// not depend on the number of threads.
-    pub(super) fn damage_stage(&mut self, dt: Real) {
+    pub(crate) fn damage_stage(&mut self, dt: Real) {
         let p = &mut self.particles;
         let (Some(ds), Some(d)) = (self.damage.as_mut(), p.damage.as_mut()) else { return };
         let n = p.n_real;
@@ -123,6 +124,12 @@ impl Solver {
                         let eps = max_principal(&sigma) / bd.young;
                         d[k] = g.update(d[k], eps, flaws.row(i), dt, bd.crack_speed, support * h[i]);
                     }
+                    for law in &bd.custom {
+                        let stress = s.map_or(Sym3::isotropic(-pr[k]), |s| s[i] - Sym3::isotropic(pr[k]));
+                        let input =
+                            DamageInput { pressure: pr[k], stress, dt, support_radius: support * h[i], particle: i };
+                        d[k] = law.0.update(d[k], &input).clamp(d[k], 1.0);
+                    }
                 }
                 pr[k] = damaged_pressure(pr[k], d[k]);
             }
@@ -130,7 +137,7 @@ impl Solver {
     }
 
     /// Damage of row `k` of the pass (ghost rows take their parent's), 0 without damage.
-    pub(super) fn row_damage(&self) -> Vec<Real> {
+    pub(crate) fn row_damage(&self) -> Vec<Real> {
         let p = &self.particles;
         let Some(d) = p.damage.as_ref() else { return Vec::new() };
         (0..p.len()).map(|k| if k < p.n_real { d[k] } else { d[p.ghost_of[k - p.n_real].0 as usize] }).collect()

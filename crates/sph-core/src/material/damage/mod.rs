@@ -27,6 +27,62 @@ pub use grady_kipp::{young_modulus, FlawSet, GradyKipp};
 pub use johnson_cook::JohnsonCookFracture;
 
 use crate::math::{Real, Sym3};
+use std::sync::Arc;
+
+/// What a damage law sees of one particle in the damage stage (the undamaged state).
+#[derive(Clone, Copy, Debug)]
+pub struct DamageInput {
+    /// Undamaged pressure (Pa).
+    pub pressure: Real,
+    /// Undamaged total stress `-p I + S` (Pa).
+    pub stress: Sym3,
+    /// Time step (s).
+    pub dt: Real,
+    /// Kernel support radius `SUPPORT h` (m).
+    pub support_radius: Real,
+    /// Row of the particle.
+    pub particle: usize,
+}
+
+/// A damage law defined outside `sph-core` ([`DamageModel::Custom`]): it updates the particle's
+/// damage `D` in the damage stage, after the built-in models of the material, once per step and
+/// particle (`dt > 0`, `D < 1`). Damage never heals: a result below `d` or above 1 is clamped.
+pub trait DamageLaw {
+    /// The new damage from the current `d` and the undamaged state.
+    fn update(&self, d: Real, input: &DamageInput) -> Real;
+    /// A short name for plans and metadata.
+    fn name(&self) -> &'static str {
+        "custom"
+    }
+    /// The law's equation and source, for `sph plan`.
+    fn equation(&self) -> &'static str {
+        "a user's damage law"
+    }
+}
+
+/// A user's damage law, shared.
+#[derive(Clone)]
+pub struct CustomDamage(pub Arc<dyn DamageLaw + Send + Sync>);
+
+impl CustomDamage {
+    /// Wrap a law.
+    pub fn new(law: impl DamageLaw + Send + Sync + 'static) -> CustomDamage {
+        CustomDamage(Arc::new(law))
+    }
+}
+
+impl std::fmt::Debug for CustomDamage {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "CustomDamage({})", self.0.name())
+    }
+}
+
+/// Two custom laws are equal when they are the same law.
+impl PartialEq for CustomDamage {
+    fn eq(&self, other: &Self) -> bool {
+        Arc::ptr_eq(&self.0, &other.0)
+    }
+}
 
 /// A damage model of a material (a material may name several; they drive one `D`).
 #[derive(Clone, Debug, PartialEq)]
@@ -37,6 +93,8 @@ pub enum DamageModel {
     JohnsonCook(JohnsonCookFracture),
     /// Grady-Kipp tensile fragmentation.
     GradyKipp(GradyKipp),
+    /// A law defined outside `sph-core`.
+    Custom(CustomDamage),
 }
 
 impl DamageModel {
@@ -46,12 +104,14 @@ impl DamageModel {
             DamageModel::PressureCutOff(_) => "pressure_cut_off",
             DamageModel::JohnsonCook(_) => "johnson_cook",
             DamageModel::GradyKipp(_) => "grady_kipp",
+            DamageModel::Custom(c) => c.0.name(),
         }
     }
 
     /// The model's equation and source, for `sph plan`.
     pub fn equation(&self) -> &'static str {
         match self {
+            DamageModel::Custom(c) => c.0.equation(),
             DamageModel::PressureCutOff(_) => "D = 1 where p < -sigma_spall (spall cut-off)",
             DamageModel::JohnsonCook(_) => {
                 "dD = d eps_p / eps_f, eps_f = [D1 + D2 exp(D3 sigma*)][1 + D4 ln eps_dot*][1 + D5 T*] \

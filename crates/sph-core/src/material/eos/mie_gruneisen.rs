@@ -1,4 +1,4 @@
-//! Mie-Grueneisen EOS with a linear `Us = C0 + S up` Hugoniot reference (PHYSICS.md).
+//! Mie-Grueneisen EOS with a linear `Us = C0 + S up` Hugoniot reference (docs/physics.md#equations-of-state).
 //!
 //! With `eta = 1 - rho0/rho`:
 //! - compression (`eta > 0`): `p_H = rho0 C0^2 eta / (1 - S eta)^2`, `p = p_H (1 - Gamma0 eta/2) + Gamma0 rho0 e`;

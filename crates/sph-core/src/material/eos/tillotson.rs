@@ -1,4 +1,4 @@
-//! Tillotson (1962) equation of state for hypervelocity impact (PHYSICS.md, paper Table 6).
+//! Tillotson (1962) equation of state for hypervelocity impact (docs/physics.md#equations-of-state, paper Table 6).
 //!
 //! With `eta = rho/rho0`, `mu = eta - 1`, `w = e/(e0 eta^2) + 1`, `z = 1/eta - 1`:
 //! - compressed (`rho >= rho0`), or expanded with `e <= e_iv`:

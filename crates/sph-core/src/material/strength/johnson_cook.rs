@@ -1,4 +1,5 @@
-//! Johnson & Cook (1983) flow stress (PHYSICS.md; paper Tables 1 and 5):
+//! Johnson & Cook (1983) flow stress (docs/physics.md#strength-models; paper Tables
+//! 1 and 5):
 //! `Y = (A + B eps_p^n)(1 + C ln(edot*))(1 - T*^m)`, with `edot* = max(edot_eff, edot_min)/edot_0`,
 //! `T* = (T - T_room)/(T_melt - T_room)` clamped to `[0, 1]`; at `T* >= 1` the material is melted
 //! and `Y = 0`. The rate factor is clamped at zero so that `Y` is never negative.
@@ -59,6 +60,19 @@ impl StrengthModel for JohnsonCook {
     }
     fn needs_temperature(&self) -> bool {
         true
+    }
+    /// `T = T_initial + e / C_v`.
+    fn temperature(&self, e: Real) -> Option<Real> {
+        Some(self.t_initial + e / self.cv)
+    }
+    fn melt_temperature(&self) -> Option<Real> {
+        Some(self.t_melt)
+    }
+    fn homologous_range(&self) -> Option<(Real, Real)> {
+        Some((self.t_room, self.t_melt))
+    }
+    fn name(&self) -> &'static str {
+        "johnson_cook"
     }
 }
 

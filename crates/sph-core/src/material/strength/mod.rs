@@ -1,5 +1,10 @@
-//! Strength models with von Mises radial return (PHYSICS.md "Deviatoric stress and plasticity";
-//! paper Eqs. 3-4).
+//! Strength models with von Mises radial return (docs/physics.md#strength-models and
+//! #radial-return; paper Eqs. 3-4).
+//!
+//! [`StrengthModel`] is a plug-in: a type defined outside `sph-core` enters a scenario as
+//! [`StrengthKind::Custom`] (see `examples/custom_eos.rs`); the built-ins are selected by name from
+//! the TOML. The strength stages call the model once per particle through the enum (a dynamic call
+//! only for a custom model); the pair loop never sees it.
 //!
 //! A material without strength has no model at all: the planner then allocates no deviatoric
 //! stress and runs no strength stage.
@@ -11,6 +16,7 @@ pub use elastic_plastic::ElasticPerfectlyPlastic;
 pub use johnson_cook::JohnsonCook;
 
 use crate::math::{Real, Sym3};
+use std::sync::Arc;
 
 /// What a yield stress may depend on.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -44,6 +50,26 @@ pub trait StrengthModel {
     fn yield_stress(&self, state: &StrengthState) -> Real;
     /// Whether the yield stress depends on temperature.
     fn needs_temperature(&self) -> bool;
+    /// Temperature from specific internal energy (K), for a model that uses one (`None`
+    /// otherwise); the radial return passes it to [`StrengthModel::yield_stress`] and the damage
+    /// models.
+    fn temperature(&self, _e: Real) -> Option<Real> {
+        None
+    }
+    /// Melting temperature (K), when the model has one: molten material (`T >= T_melt`) has no
+    /// shear stiffness, and the CFL step takes its bulk sound speed.
+    fn melt_temperature(&self) -> Option<Real> {
+        None
+    }
+    /// `(T_room, T_melt)` of the homologous temperature `T* = (T - T_room)/(T_melt - T_room)`
+    /// that Johnson-Cook fracture reads, when the model defines one.
+    fn homologous_range(&self) -> Option<(Real, Real)> {
+        None
+    }
+    /// A short name for plans and metadata.
+    fn name(&self) -> &'static str {
+        "custom"
+    }
     /// Radial return (Wilkins 1984): if the trial von Mises stress `sigma*` exceeds `Y`, scale
     /// `S <- S Y / sigma*`. Returns the effective plastic strain increment of paper Eq. 3,
     /// `(sigma* - Y)/(3 G)` (zero when elastic), and the trial stress `sigma*`.
@@ -59,13 +85,39 @@ pub trait StrengthModel {
     }
 }
 
-/// The strength models a scenario can name.
+/// A user's strength model, shared (cloning a scenario shares the model).
+#[derive(Clone)]
+pub struct CustomStrength(pub Arc<dyn StrengthModel + Send + Sync>);
+
+impl CustomStrength {
+    /// Wrap a model.
+    pub fn new(model: impl StrengthModel + Send + Sync + 'static) -> CustomStrength {
+        CustomStrength(Arc::new(model))
+    }
+}
+
+impl std::fmt::Debug for CustomStrength {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "CustomStrength({})", self.0.name())
+    }
+}
+
+/// Two custom models are equal when they are the same model.
+impl PartialEq for CustomStrength {
+    fn eq(&self, other: &Self) -> bool {
+        Arc::ptr_eq(&self.0, &other.0)
+    }
+}
+
+/// The strength models a scenario can name, and a user's.
 #[derive(Clone, Debug, PartialEq)]
 pub enum StrengthKind {
     /// Linearly elastic, perfectly plastic: constant `Y0`.
     ElasticPerfectlyPlastic(ElasticPerfectlyPlastic),
     /// Johnson & Cook (1983).
     JohnsonCook(JohnsonCook),
+    /// A model defined outside `sph-core`.
+    Custom(CustomStrength),
 }
 
 impl StrengthKind {
@@ -74,36 +126,49 @@ impl StrengthKind {
         match self {
             StrengthKind::ElasticPerfectlyPlastic(_) => "elastic_perfectly_plastic",
             StrengthKind::JohnsonCook(_) => "johnson_cook",
-        }
-    }
-    /// Temperature from specific internal energy, `T = T_initial + e / C_v` (K); `None` for a model
-    /// that does not use temperature.
-    pub fn temperature(&self, e: Real) -> Option<Real> {
-        match self {
-            StrengthKind::JohnsonCook(jc) => Some(jc.t_initial + e / jc.cv),
-            StrengthKind::ElasticPerfectlyPlastic(_) => None,
+            StrengthKind::Custom(m) => m.0.name(),
         }
     }
 }
 
+/// Forward a method to the variant's model.
+macro_rules! strength_forward {
+    ($self:ident, $m:ident => $e:expr) => {
+        match $self {
+            StrengthKind::ElasticPerfectlyPlastic($m) => $e,
+            StrengthKind::JohnsonCook($m) => $e,
+            StrengthKind::Custom(c) => {
+                let $m = &*c.0;
+                $e
+            }
+        }
+    };
+}
+
 impl StrengthModel for StrengthKind {
     fn shear_modulus(&self) -> Real {
-        match self {
-            StrengthKind::ElasticPerfectlyPlastic(m) => m.shear_modulus(),
-            StrengthKind::JohnsonCook(m) => m.shear_modulus(),
-        }
+        strength_forward!(self, m => m.shear_modulus())
     }
     fn yield_stress(&self, state: &StrengthState) -> Real {
-        match self {
-            StrengthKind::ElasticPerfectlyPlastic(m) => m.yield_stress(state),
-            StrengthKind::JohnsonCook(m) => m.yield_stress(state),
-        }
+        strength_forward!(self, m => m.yield_stress(state))
     }
     fn needs_temperature(&self) -> bool {
-        match self {
-            StrengthKind::ElasticPerfectlyPlastic(m) => m.needs_temperature(),
-            StrengthKind::JohnsonCook(m) => m.needs_temperature(),
-        }
+        strength_forward!(self, m => m.needs_temperature())
+    }
+    fn temperature(&self, e: Real) -> Option<Real> {
+        strength_forward!(self, m => m.temperature(e))
+    }
+    fn melt_temperature(&self) -> Option<Real> {
+        strength_forward!(self, m => m.melt_temperature())
+    }
+    fn homologous_range(&self) -> Option<(Real, Real)> {
+        strength_forward!(self, m => m.homologous_range())
+    }
+    fn return_map(&self, s: &mut Sym3, state: &StrengthState) -> (Real, Real) {
+        strength_forward!(self, m => m.return_map(s, state))
+    }
+    fn name(&self) -> &'static str {
+        StrengthKind::name(self)
     }
 }
 

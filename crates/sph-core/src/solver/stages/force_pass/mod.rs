@@ -1,0 +1,202 @@
+//! The force-pass stage (docs/physics.md#pair-terms): the per-particle quotients the pair terms
+//! read (`p/rho^2`, `sigma/rho^2` of the damaged stress, the artificial heat's diffusivity, the
+//! Balsara factors of every row, ghosts included), then the fused pair pass ([`pass`]) picked for
+//! the plan's terms, then what the next evaluation needs of it (`div v` for the artificial heat,
+//! the new Balsara factors) and its totals. The artificial-stress stage before it builds `R_i`.
+
+pub mod pass;
+
+use super::StepCtx;
+use crate::boundary;
+use crate::kernel::{CubicSpline, Kernel, KernelKind, WendlandC2};
+use crate::math::{Real, Sym3, Vec3};
+use crate::neighbors::NeighbourList;
+use crate::par::GRAIN;
+use crate::scenario::FormKind;
+use crate::solver::terms::{artificial_heat, artificial_stress::artificial_stress_tensor};
+use crate::solver::Solver;
+use pass::{force_pass, PassInput, PassOut, PassTotals, RowEnd, StrengthRows};
+use rayon::prelude::*;
+
+/// The per-row quotients of one evaluation (ghost rows included; empty when the term is off).
+struct Quotients {
+    p_rho2: Vec<Real>,
+    sigma_rho2: Vec<Sym3>,
+    q: Vec<Real>,
+    balsara: Vec<Real>,
+    ghost_normal: Vec<Vec3>,
+}
+
+impl Solver {
+    /// The force-pass stage: the pass, then the rows' `div v` and Balsara factors for the next
+    /// evaluation and the totals.
+    pub(crate) fn force_pass_stage(&mut self, ctx: &mut StepCtx) {
+        let totals = self.force_pass(ctx.end);
+        ctx.evaluated = true;
+        let n = self.particles.n_real;
+        if self.plan.heat {
+            // div v = -(drho/dt)/rho, for the next evaluation's artificial heat.
+            let out = &self.half_step.new_rates;
+            (self.rates.divv[..n].par_iter_mut().zip(out).with_min_len(GRAIN)).for_each(|(d, o)| *d = -o.dlnrho);
+        }
+        if self.plan.balsara {
+            std::mem::swap(&mut self.rates.balsara, &mut self.rates.balsara_next);
+        }
+        self.pair_interactions += totals.pairs;
+        self.power.viscous = totals.viscous_power;
+        self.power.wall = totals.wall_power;
+    }
+
+    /// The artificial-stress stage: `R` of every row (ghost rows from their mirrored stress, so
+    /// that `R_g = M R M` follows) and the initial spacing of each row's body.
+    pub(crate) fn artificial_stress_stage(&mut self) {
+        let Some(a) = self.scenario.artificial_stress else { return };
+        let row_damage = self.row_damage();
+        let intact = |k: usize| if row_damage.is_empty() { 1.0 } else { 1.0 - row_damage[k] };
+        let p = &self.particles;
+        let s_rows = p.s.as_deref();
+        self.half_step.art = (0..p.len())
+            .into_par_iter()
+            .map(|k| {
+                let sigma = match s_rows {
+                    Some(s) => s[k] * intact(k) - Sym3::isotropic(p.p[k]),
+                    None => Sym3::isotropic(-p.p[k]),
+                };
+                artificial_stress_tensor(&sigma, p.rho[k], a.epsilon)
+            })
+            .collect();
+        self.half_step.spacing =
+            (0..p.len()).map(|k| self.scenario.bodies[p.body[self.parent(k)] as usize].spacing).collect();
+    }
+
+    /// The real row a row stands for (itself, or a ghost's parent).
+    fn parent(&self, k: usize) -> usize {
+        let p = &self.particles;
+        if k < p.n_real {
+            k
+        } else {
+            p.ghost_of[k - p.n_real].0 as usize
+        }
+    }
+
+    /// The per-row quotients of the pass.
+    fn quotients(&self, row_damage: &[Real]) -> Quotients {
+        let intact = |k: usize| if row_damage.is_empty() { 1.0 } else { 1.0 - row_damage[k] };
+        let p = &self.particles;
+        let n_all = p.len();
+        let p_rho2 = (0..n_all).into_par_iter().with_min_len(GRAIN).map(|i| p.p[i] / (p.rho[i] * p.rho[i])).collect();
+        let sigma_rho2 = match &p.s {
+            Some(s) => (0..n_all)
+                .into_par_iter()
+                .with_min_len(GRAIN)
+                .map(|i| (s[i] * intact(i) - Sym3::isotropic(p.p[i])) * (1.0 / (p.rho[i] * p.rho[i])))
+                .collect(),
+            None => Vec::new(),
+        };
+        let q = match &self.scenario.heat {
+            Some(heat) => (0..n_all)
+                .into_par_iter()
+                .map(|k| {
+                    let i = self.parent(k);
+                    artificial_heat::diffusivity(heat.g1, heat.g2, p.h[i], p.c[i], self.rates.divv[i])
+                })
+                .collect(),
+            None => Vec::new(),
+        };
+        let balsara = if self.plan.balsara {
+            (0..n_all).into_par_iter().map(|k| self.rates.balsara[self.parent(k)]).collect()
+        } else {
+            Vec::new()
+        };
+        // Unilateral walls (and corners with one) pass their normal; a zero normal never releases
+        // a pair (symmetry plane).
+        let frames = boundary::ghost_frames(&self.walls);
+        let ghost_normal = p.ghost_of.iter().map(|&(_, f)| frames[f as usize].unilateral_normal).collect();
+        Quotients { p_rho2, sigma_rho2, q, balsara, ghost_normal }
+    }
+
+    /// The fused pair pass over the current state, the end of each row as `end` says
+    /// ([`pass::force_pass`]): the new rates go to `new_rates`, the deviatoric ones to their
+    /// slots, the new Balsara factors to `balsara_next`.
+    pub(crate) fn force_pass(&mut self, end: RowEnd) -> PassTotals {
+        let row_damage = self.row_damage();
+        let qt = self.quotients(&row_damage);
+        let p = &mut self.particles;
+        let (art, spacing) = (&self.half_step.art, &self.half_step.spacing);
+        let visc =
+            self.scenario.viscosity.unwrap_or(crate::scenario::Viscosity { alpha: 0.0, beta: 0.0, balsara: false });
+        let inp = PassInput {
+            x: &p.x,
+            v: &p.v,
+            m: &p.m,
+            rho: &p.rho,
+            h: &p.h,
+            c: &p.c,
+            p_rho2: &qt.p_rho2,
+            sigma_rho2: &qt.sigma_rho2,
+            e: &p.e,
+            q: &qt.q,
+            balsara: &qt.balsara,
+            art: if self.plan.artificial_stress.is_some() { art } else { &[] },
+            spacing: if self.plan.artificial_stress.is_some() { spacing } else { &[] },
+            art_exponent: self.scenario.artificial_stress.map_or(0.0, |a| a.exponent),
+            ghost_normal: &qt.ghost_normal,
+            colagrossi_landrini: self.scenario.form == FormKind::ColagrossiLandrini,
+            damage: &row_damage,
+            n_real: p.n_real,
+            alpha: visc.alpha,
+            beta: visc.beta,
+        };
+        let pl = &self.plan;
+        let flags = (pl.strength, pl.viscosity, pl.heat, pl.balsara, pl.artificial_stress.is_some());
+        let n = p.n_real;
+        let r = &mut self.rates;
+        let strength = p.s.as_mut().map(|s| StrengthRows {
+            s: &mut s[..n],
+            ds: &mut r.ds[..n],
+            edot: &mut r.edot_eff[..n],
+            shear: &self.consts.body_shear,
+            body: &p.body,
+        });
+        let balsara = if pl.balsara {
+            r.balsara_next.resize(n, 0.0);
+            Some(&mut r.balsara_next[..n])
+        } else {
+            None
+        };
+        let (rows, nl, out) = ((strength, balsara, end), &self.neighbours.nl, &mut self.half_step.new_rates);
+        match self.scenario.kernel {
+            KernelKind::CubicSpline => run_pass::<CubicSpline>(flags, &inp, nl, out, rows),
+            KernelKind::WendlandC2 => run_pass::<WendlandC2>(flags, &inp, nl, out, rows),
+        }
+    }
+}
+
+/// Pick the monomorphised pass for the plan's flags
+/// `(strength, viscosity, heat, balsara, artificial stress)`; `rows` are the rows' deviatoric
+/// state, the new Balsara factors and what the end of a row does.
+fn run_pass<K: Kernel>(
+    flags: (bool, bool, bool, bool, bool),
+    inp: &PassInput<'_>,
+    nl: &NeighbourList,
+    out: &mut Vec<PassOut>,
+    rows: (Option<StrengthRows<'_>>, Option<&mut [Real]>, RowEnd),
+) -> PassTotals {
+    let (st, bal, end) = rows;
+    macro_rules! pick {
+        ($($s:literal $v:literal $h:literal $b:literal),*) => {
+            match flags {
+                $(
+                    ($s, $v, $h, $b, false) => force_pass::<K, $s, $v, $h, { $s || $b }, $b, false>(inp, nl, out, st, bal, end),
+                    ($s, $v, $h, $b, true) => force_pass::<K, $s, $v, $h, { $s || $b }, $b, true>(inp, nl, out, st, bal, end),
+                )*
+            }
+        };
+    }
+    pick!(
+        true true true true, true true true false, true true false true, true true false false,
+        true false true true, true false true false, true false false true, true false false false,
+        false true true true, false true true false, false true false true, false true false false,
+        false false true true, false false true false, false false false true, false false false false
+    )
+}

@@ -1,0 +1,390 @@
+//! The fused neighbour pass: one loop over each real particle's neighbours evaluates, from the
+//! per-pair geometry computed once (`x_ij`, `r`, `h_ij`, `grad_i W_ij`), every term the plan
+//! enables, each an `#[inline]` function of [`crate::solver::terms`]. The loop is generic over the
+//! kernel and over which terms are fused (const generics), so the compiler emits one specialised
+//! loop per combination and there is no virtual call or run-time branch on the configuration per
+//! pair. The equations are in docs/physics.md ("Pair terms") and in each term's file.
+
+use crate::kernel::Kernel;
+use crate::math::{Mat3, Real, Sym3, Vec3};
+use crate::neighbors::NeighbourList;
+use crate::solver::stages::stress_rate;
+use crate::solver::terms::{
+    artificial_heat, artificial_stress, artificial_viscosity, colagrossi_landrini, continuity, energy, momentum,
+    unilateral_contact, velocity_gradient,
+};
+
+/// Read-only per-point inputs of the pass (ghost rows included).
+pub struct PassInput<'a> {
+    /// Positions.
+    pub x: &'a [Vec3],
+    /// Velocities.
+    pub v: &'a [Vec3],
+    /// Masses.
+    pub m: &'a [Real],
+    /// Densities.
+    pub rho: &'a [Real],
+    /// Smoothing lengths.
+    pub h: &'a [Real],
+    /// Sound speeds.
+    pub c: &'a [Real],
+    /// `p/rho^2`.
+    pub p_rho2: &'a [Real],
+    /// `(S - p I)/rho^2` (strength only, else empty).
+    pub sigma_rho2: &'a [Sym3],
+    /// Specific internal energy (heat only, else empty).
+    pub e: &'a [Real],
+    /// Artificial heat coefficient `q_i` (heat only, else empty).
+    pub q: &'a [Real],
+    /// Balsara (1995) shear-limiter factor `f_i` (Balsara only, else empty).
+    pub balsara: &'a [Real],
+    /// Artificial stress `R_i` (the units of `sigma/rho^2`, m^5/(kg s^2); artificial stress only,
+    /// else empty).
+    pub art: &'a [Sym3],
+    /// Initial particle spacing `dp` of each row (m; artificial stress only, else empty).
+    pub spacing: &'a [Real],
+    /// Exponent `n` of `f_ij^n` (artificial stress only).
+    pub art_exponent: Real,
+    /// Wall normal (into the material) of every ghost row `n_real + k`, by `k`, for unilateral
+    /// walls; zero for a symmetry-plane wall (its pairs are never released).
+    pub ghost_normal: &'a [Vec3],
+    /// Colagrossi & Landrini (2003) weights `rho_i/rho_j`, `rho_j/rho_i` on the stress terms
+    /// (`[sph] form = "colagrossi_landrini"`), else 1 ([`colagrossi_landrini`]).
+    pub colagrossi_landrini: bool,
+    /// Damage `D` of every row (ghost rows their parent's; empty without damage): the deviatoric
+    /// stress of row `i` acts as `(1 - D_i) S_i` (docs/damage.md). `sigma_rho2` and `art` are
+    /// already built from the damaged stress; this scales the row's own `S_i` in the deviatoric
+    /// power, so that the power pairs with the momentum term as without damage.
+    pub damage: &'a [Real],
+    /// Number of real rows; `j >= n_real` is a ghost.
+    pub n_real: usize,
+    /// Viscosity coefficients `(alpha, beta)`.
+    pub alpha: Real,
+    /// Quadratic viscosity coefficient.
+    pub beta: Real,
+}
+
+/// The sums of one row over its neighbours. They live only until the end of their row, which
+/// turns them into the row's rates ([`force_pass`]): the velocity gradient of every particle is
+/// never stored.
+#[derive(Clone, Copy, Debug, Default)]
+struct RowSums {
+    /// Acceleration (m/s^2).
+    a: Vec3,
+    /// Continuity rate (kg/m^3/s).
+    drho: Real,
+    /// Pressure + viscosity part of `de/dt` (W/kg).
+    de: Real,
+    /// Viscous heating part of `de/dt` (W/kg).
+    de_visc: Real,
+    /// Deviatoric stress power per unit mass (W/kg, strength only).
+    de_dev: Real,
+    /// Artificial heat `H_i` (W/kg).
+    heat: Real,
+    /// Velocity gradient (strength or Balsara only).
+    l: Mat3,
+    /// The ghost neighbours' share of the power per unit mass `v_i . a_i + de_i/dt` (W/kg).
+    wall_power: Real,
+    /// Neighbour pairs inside the support.
+    pairs: u32,
+}
+
+/// The new rates of one real particle that the step still needs after the pass (the old ones
+/// are kept until the final kick, so these are stored apart).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PassOut {
+    /// Acceleration (m/s^2), without the repulsive walls' share.
+    pub a: Vec3,
+    /// Logarithmic density rate `(drho/dt)/rho` (1/s); `div v = -(drho/dt)/rho`.
+    pub dlnrho: Real,
+    /// `de/dt` (W/kg): pressure and viscous work, artificial heat and deviatoric power.
+    pub de: Real,
+}
+
+/// Rows per piece of the pass: a row costs about a microsecond and a piece is the unit of work
+/// stealing, so pieces are kept short (a thread waits at most about one piece at the end of a
+/// block of rows).
+const ROW_GRAIN: usize = 64;
+
+/// What the pass adds up over all particles.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PassTotals {
+    /// Viscous heating `sum_i m_i (de_i/dt)_visc` (W).
+    pub viscous_power: Real,
+    /// Power of the ghost neighbours on the real particles, `sum_i m_i (v_i . a_i + de_i/dt)_ghosts` (W).
+    pub wall_power: Real,
+    /// Neighbour pairs inside the support.
+    pub pairs: u64,
+}
+
+/// One row's terms of [`PassTotals`], kept for one block of rows and added in row order.
+#[derive(Clone, Copy, Debug, Default)]
+struct RowTerms {
+    viscous_power: Real,
+    wall_power: Real,
+    pairs: u32,
+}
+
+/// What the end of each row does with the row's sums besides writing its [`PassOut`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RowEnd {
+    /// Store the deviatoric rates (`dS/dt`, the effective strain rate) and the new Balsara
+    /// factors: the evaluation of the initial state.
+    Rates,
+    /// The same, and complete the leapfrog's final kick of the deviatoric stress,
+    /// `S^(n+1) = S^(n+1/2) + (dt/2) (dS/dt)^(n+1)`, with `dt/2` the argument and `S^(n+1/2)` read
+    /// from the slot of `dS/dt` (where the half kick left it): the evaluation inside a step.
+    /// A row's `S` is read by no other row, so it is updated in place as soon as its row is done.
+    Kick(Real),
+    /// Only the sums, the [`PassOut`] and the totals (for benchmarks: the state is unchanged).
+    SumsOnly,
+}
+
+/// The deviatoric state of the real rows, read and written by the end of each row (strength
+/// only).
+pub struct StrengthRows<'a> {
+    /// Deviatoric stress `S_i` of the real rows: the predicted `S` at the start of the row, `S^(n+1)`
+    /// after it with [`RowEnd::Kick`].
+    pub s: &'a mut [Sym3],
+    /// The slot of `dS/dt`: `S^(n+1/2)` before the row with [`RowEnd::Kick`], `dS/dt` after it.
+    pub ds: &'a mut [Sym3],
+    /// Effective strain rate `sqrt(2/3 edot' : edot')` (1/s) for the rate-dependent strength.
+    pub edot: &'a mut [Real],
+    /// Shear modulus of each body (Pa; 0 for a fluid, which has no deviatoric rate).
+    pub shear: &'a [Real],
+    /// Body of each real row.
+    pub body: &'a [u32],
+}
+
+/// Mutable rows of one piece at the end of its rows: `(S, dS/dt slot, edot)` and the new Balsara
+/// factors.
+type PieceRows<'r> = (Option<(&'r mut [Sym3], &'r mut [Sym3], &'r mut [Real])>, Option<&'r mut [Real]>);
+
+/// Evaluate the pass for every real particle and finish each row's rates at the end of its row:
+/// `out[i]` gets the acceleration, the logarithmic density rate and `de/dt`; with strength the
+/// Jaumann stress rate ([`stress_rate`]) and the effective strain rate of the row are stored (and
+/// `S` kicked, see [`RowEnd`]); with `balsara` the new Balsara factors
+/// ([`artificial_viscosity::balsara_factor`]) go there (the pass reads the old ones). Returns the
+/// totals, added in row order. `STRENGTH`, `VISC`, `HEAT` select the fused terms; `GRADV`
+/// computes the velocity gradient (always with strength, and for the Balsara switch); `BALSARA`
+/// scales `Pi_ij` by `(f_i + f_j)/2`; `ART` adds the artificial stress.
+#[allow(clippy::too_many_arguments)]
+pub fn force_pass<
+    K: Kernel,
+    const STRENGTH: bool,
+    const VISC: bool,
+    const HEAT: bool,
+    const GRADV: bool,
+    const BALSARA: bool,
+    const ART: bool,
+>(
+    inp: &PassInput<'_>,
+    nl: &NeighbourList,
+    out: &mut Vec<PassOut>,
+    strength: Option<StrengthRows<'_>>,
+    balsara: Option<&mut [Real]>,
+    end: RowEnd,
+) -> PassTotals {
+    let n = inp.n_real;
+    out.resize(n, PassOut::default());
+    let (shear, body) = strength.as_ref().map_or((&[][..], &[][..]), |st| (st.shear, st.body));
+    let mut strength = strength.map(|st| (st.s, st.ds, st.edot));
+    let mut balsara = balsara;
+    let mut totals = PassTotals::default();
+    crate::par::ordered_blocks(
+        n,
+        RowTerms::default(),
+        &mut totals,
+        |range, terms: &mut [RowTerms]| {
+            let lo = range.start;
+            let st = strength
+                .as_mut()
+                .map(|(s, ds, edot)| (&mut s[range.clone()], &mut ds[range.clone()], &mut edot[range.clone()]));
+            let bal = balsara.as_mut().map(|b| &mut b[range.clone()]);
+            let rows = (&mut out[range.clone()], terms, st, bal);
+            crate::par::for_each_piece(rows, range.len(), ROW_GRAIN, &|start, (out, terms, st, bal)| {
+                // The sums of the piece's rows first, then their ends: the pair loop stays compact.
+                let mut sums = [RowSums::default(); ROW_GRAIN];
+                let sums = &mut sums[..out.len()];
+                for (k, o) in sums.iter_mut().enumerate() {
+                    let si = match (&st, STRENGTH) {
+                        (Some((s, _, _)), true) if inp.damage.is_empty() => s[k],
+                        (Some((s, _, _)), true) => s[k] * (1.0 - inp.damage[lo + start + k]),
+                        _ => Sym3::ZERO,
+                    };
+                    *o = pair_sum::<K, STRENGTH, VISC, HEAT, GRADV, BALSARA, ART>(inp, nl, lo + start + k, si);
+                }
+                let mut rows = (st, bal);
+                for (k, o) in sums.iter().enumerate() {
+                    let i = lo + start + k;
+                    (out[k], terms[k]) = row_end::<STRENGTH>(inp, o, i, k, &mut rows, (shear, body), end);
+                }
+            });
+        },
+        |t, r| {
+            t.viscous_power += r.viscous_power;
+            t.wall_power += r.wall_power;
+            t.pairs += r.pairs as u64;
+        },
+    );
+    totals
+}
+
+/// The end of row `i` (`k` within its piece): the stress rate and the kick of `S`, the Balsara
+/// factor, the row's [`PassOut`] and its terms of the totals.
+#[inline(always)]
+fn row_end<const STRENGTH: bool>(
+    inp: &PassInput<'_>,
+    o: &RowSums,
+    i: usize,
+    k: usize,
+    (st, bal): &mut PieceRows<'_>,
+    (shear, body): (&[Real], &[u32]),
+    end: RowEnd,
+) -> (PassOut, RowTerms) {
+    let store = end != RowEnd::SumsOnly;
+    let si = match (&st, STRENGTH) {
+        (Some((s, _, _)), true) => s[k],
+        _ => Sym3::ZERO,
+    };
+    let mut de = o.de + o.heat;
+    if let (Some((s, ds, edot)), true) = (st.as_mut(), store) {
+        let (d, r, power) = stress_rate::row_rates(&si, &o.l, shear[body[i] as usize], o.de_dev);
+        de += power;
+        if let RowEnd::Kick(half) = end {
+            s[k] = ds[k] + d * half;
+        }
+        ds[k] = d;
+        edot[k] = r;
+    }
+    if let (Some(b), true) = (bal.as_mut(), store) {
+        // Balsara (1995), lagged by one step.
+        b[k] = artificial_viscosity::balsara_factor(&o.l, inp.c[i], inp.h[i]);
+    }
+    let out = PassOut { a: o.a, dlnrho: o.drho / inp.rho[i], de };
+    let terms = RowTerms { viscous_power: inp.m[i] * o.de_visc, wall_power: inp.m[i] * o.wall_power, pairs: o.pairs };
+    (out, terms)
+}
+
+/// The geometry of a pair, computed once and shared by every term.
+struct Pair {
+    dx: Vec3,
+    r2: Real,
+    r: Real,
+    hij: Real,
+    eta2: Real,
+    gw: Vec3,
+    dv: Vec3,
+    vdotg: Real,
+    mj: Real,
+    rhoj: Real,
+}
+
+/// The geometry of the pair `(i, j)` (`xi`, `vi`, `hi` of `i`): `None` outside the support (or
+/// at zero distance).
+#[inline(always)]
+fn pair_geometry<K: Kernel>(inp: &PassInput<'_>, xi: Vec3, vi: Vec3, hi: Real, j: usize) -> Option<Pair> {
+    let dx = xi - inp.x[j];
+    let r2 = dx.norm_squared();
+    let hij = 0.5 * (hi + inp.h[j]);
+    let rc = K::SUPPORT * hij;
+    if r2 >= rc * rc || r2 == 0.0 {
+        return None;
+    }
+    let r = r2.sqrt();
+    let gw = dx * (K::dw_dr(r, hij) / r);
+    let dv = vi - inp.v[j];
+    let vdotg = dv.dot(&gw);
+    let (mj, rhoj) = (inp.m[j], inp.rho[j]);
+    Some(Pair { dx, r2, r, hij, eta2: 0.01 * hij * hij, gw, dv, vdotg, mj, rhoj })
+}
+
+/// The sums of row `i` over its neighbours: the terms of [`crate::solver::terms`] composed on the
+/// pair geometry, in the order (and with the arithmetic) that fixes the bits of every result.
+#[inline(always)]
+fn pair_sum<
+    K: Kernel,
+    const STRENGTH: bool,
+    const VISC: bool,
+    const HEAT: bool,
+    const GRADV: bool,
+    const BALSARA: bool,
+    const ART: bool,
+>(
+    inp: &PassInput<'_>,
+    nl: &NeighbourList,
+    i: usize,
+    si: Sym3,
+) -> RowSums {
+    let xi = inp.x[i];
+    let vi = inp.v[i];
+    let hi = inp.h[i];
+    let rhoi = inp.rho[i];
+    let ci = inp.c[i];
+    let pri = inp.p_rho2[i];
+    let sri = if STRENGTH { inp.sigma_rho2[i] } else { Sym3::ZERO };
+    let (ei, qi) = if HEAT { (inp.e[i], inp.q[i]) } else { (0.0, 0.0) };
+    let (ri, dpi) = if ART { (inp.art[i], inp.spacing[i]) } else { (Sym3::ZERO, 0.0) };
+    let n_int = artificial_stress::integer_exponent(inp.art_exponent);
+    let mut o = RowSums::default();
+    for &j in nl.row(i) {
+        let j = j as usize;
+        let Some(Pair { dx, r2, r, hij, eta2, gw, dv, vdotg, mj, rhoj }) = pair_geometry::<K>(inp, xi, vi, hi, j)
+        else {
+            continue;
+        };
+        o.pairs += 1;
+        let pi_ij = if VISC {
+            let (ab, c, rho) = ((inp.alpha, inp.beta), (ci, inp.c), (rhoi, rhoj));
+            artificial_viscosity::monaghan_gingold::<BALSARA>((i, j, inp.balsara), dv, dx, r2, eta2, hij, ab, c, rho)
+        } else {
+            0.0
+        };
+        let (wi, wj) = colagrossi_landrini::weights(inp.colagrossi_landrini, rhoi, rhoj);
+        let prj = inp.p_rho2[j];
+        let pair_stress = if STRENGTH { momentum::pair_stress(sri, inp.sigma_rho2[j], wi, wj) } else { Sym3::ZERO };
+        let mut da = if STRENGTH {
+            momentum::with_stress(pair_stress, gw, mj, pi_ij)
+        } else {
+            momentum::pressure_only(pri, prj, wi, wj, gw, mj, pi_ij)
+        };
+        if j >= inp.n_real {
+            let n = inp.ghost_normal[j - inp.n_real];
+            let normal_stress = if STRENGTH {
+                unilateral_contact::normal_stress(n, &pair_stress)
+            } else {
+                unilateral_contact::normal_pressure(pri, prj, wi, wj)
+            };
+            if unilateral_contact::releases(normal_stress, da, n) {
+                continue;
+            }
+        }
+        let mut de_pair = energy::pressure_work(inp.colagrossi_landrini, mj, pri, prj, wi, pi_ij, vdotg);
+        if ART {
+            let (dp, n) = ((dpi, inp.spacing[j]), (n_int, inp.art_exponent));
+            let t = artificial_stress::force::<K>(r, hij, dp, n, ri, inp.art[j], gw, mj);
+            da += t;
+            de_pair -= artificial_stress::work(dv, t);
+        }
+        let mut de_wall = de_pair;
+        o.a += da;
+        o.drho += continuity::pair(mj, wi, vdotg);
+        o.de_visc += artificial_viscosity::heating(mj, pi_ij, vdotg);
+        if GRADV {
+            velocity_gradient::accumulate(&mut o.l, dv, gw, mj, rhoj);
+        }
+        if STRENGTH {
+            let dev = energy::deviatoric_power(mj, wi, dv, &si, gw, rhoi);
+            o.de_dev += dev;
+            de_wall += dev;
+        }
+        if HEAT {
+            o.heat += artificial_heat::pair(mj, (qi, inp.q[j]), (ei, inp.e[j]), (rhoi, rhoj), dx, gw, r2, eta2);
+        }
+        o.de += de_pair;
+        if j >= inp.n_real {
+            o.wall_power += vi.dot(&da) + de_wall;
+        }
+    }
+    o
+}

@@ -1,0 +1,128 @@
+//! Summation density (docs/physics.md#summation-density; paper section 3.2), Shepard-normalised,
+//! over neighbours of the same material:
+//!
+//! `rho_i = sum_j m_j W_ij / sum_j V_j W_ij`, `V_j = V0_j n0_j / n_j`, `n_j = sum_k W_jk`,
+//!
+//! `V0 n0` the initial volume times the initial number density of each particle.
+
+use crate::kernel::{CubicSpline, Kernel, KernelKind, WendlandC2};
+use crate::math::{Real, Vec3};
+use crate::neighbors::NeighbourList;
+use crate::solver::Solver;
+use rayon::prelude::*;
+
+impl Solver {
+    /// The summation-density stage (with mirror ghosts, the ghost stage before it has refreshed
+    /// their positions).
+    pub(crate) fn summation_density_stage(&mut self) {
+        if self.consts.volume0_number0.is_empty() {
+            self.consts.volume0_number0 = self.initial_volume_number();
+        }
+        let p = &self.particles;
+        let mat = self.point_materials();
+        let v0n0 = &self.consts.volume0_number0;
+        let nl = &self.neighbours.nl;
+        let rho = match self.scenario.kernel {
+            KernelKind::CubicSpline => {
+                summation_density::<CubicSpline>(&p.x, &p.m, &p.h, p.n_real, &p.ghost_of, &mat, v0n0, nl)
+            }
+            KernelKind::WendlandC2 => {
+                summation_density::<WendlandC2>(&p.x, &p.m, &p.h, p.n_real, &p.ghost_of, &mat, v0n0, nl)
+            }
+        };
+        self.particles.rho[..rho.len()].copy_from_slice(&rho);
+    }
+
+    /// Material index of each real row.
+    fn point_materials(&self) -> Vec<u32> {
+        let p = &self.particles;
+        p.body[..p.n_real].iter().map(|&b| self.scenario.bodies[b as usize].material as u32).collect()
+    }
+
+    /// `V0 n0` of every real particle at the start: lattice volume times number density.
+    fn initial_volume_number(&self) -> Vec<Real> {
+        let p = &self.particles;
+        let mat = self.point_materials();
+        let nl = &self.neighbours.nl;
+        let n0 = match self.scenario.kernel {
+            KernelKind::CubicSpline => number_density::<CubicSpline>(&p.x, &p.h, p.n_real, &p.ghost_of, &mat, nl),
+            KernelKind::WendlandC2 => number_density::<WendlandC2>(&p.x, &p.h, p.n_real, &p.ghost_of, &mat, nl),
+        };
+        (0..p.n_real).map(|i| p.m[i] / p.rho[i] * n0[i]).collect()
+    }
+}
+
+/// Number density `n_i = sum_j W_ij` (self term included) of the real rows, over neighbours of the
+/// same material.
+pub fn number_density<K: Kernel>(
+    x: &[Vec3],
+    h: &[Real],
+    n_real: usize,
+    ghost_of: &[(u32, u16)],
+    material: &[u32],
+    nl: &NeighbourList,
+) -> Vec<Real> {
+    (0..n_real)
+        .into_par_iter()
+        .map(|i| same_material_sum::<K>(x, h, n_real, ghost_of, material, nl, i, &|_| 1.0))
+        .collect()
+}
+
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn same_material_sum<K: Kernel>(
+    x: &[Vec3],
+    h: &[Real],
+    n_real: usize,
+    ghost_of: &[(u32, u16)],
+    material: &[u32],
+    nl: &NeighbourList,
+    i: usize,
+    f: &dyn Fn(usize) -> Real,
+) -> Real {
+    let mut acc = f(i) * K::w(0.0, h[i]);
+    for &j in nl.row(i) {
+        let j = j as usize;
+        let pj = if j < n_real { j } else { ghost_of[j - n_real].0 as usize };
+        if material[pj] == material[i] {
+            acc += f(j) * K::w((x[i] - x[j]).norm(), 0.5 * (h[i] + h[j]));
+        }
+    }
+    acc
+}
+
+/// Shepard-normalised summation density (paper section 3.2):
+/// `rho_i = sum_j m_j W_ij / sum_j V_j W_ij` over neighbours of the same material (self terms
+/// included, `W_ij = W(r, h_ij)`), with the particle volume `V_j = V0_j n0_j / n_j` from the number
+/// density `n_j = sum_k W_jk` now and at the start (`V0 n0` is `volume0_number0`). At the start
+/// `V = V0` and the density is exactly `rho0`; under a compression by a factor `c` the volumes
+/// shrink by `1/c` and the density grows by `c`; the normalisation corrects the kernel deficiency at
+/// free surfaces.
+///
+/// With `V_j = m_j/rho_j` of the previous densities (the form of the paper, section 3.2) numerator and
+/// denominator grow together under compression, and a body of uniform particle mass keeps its
+/// initial density whatever the motion. Only neighbours of the same material count: across an
+/// interface of materials of different density a mixed sum would smear the density jump into a
+/// spurious pressure. `ghost_of` maps ghost rows (`n_real..`) to their parents.
+#[allow(clippy::too_many_arguments)]
+pub fn summation_density<K: Kernel>(
+    x: &[Vec3],
+    m: &[Real],
+    h: &[Real],
+    n_real: usize,
+    ghost_of: &[(u32, u16)],
+    material: &[u32],
+    volume0_number0: &[Real],
+    nl: &NeighbourList,
+) -> Vec<Real> {
+    let number = number_density::<K>(x, h, n_real, ghost_of, material, nl);
+    let parent = |j: usize| if j < n_real { j } else { ghost_of[j - n_real].0 as usize };
+    let volume = |j: usize| volume0_number0[parent(j)] / number[parent(j)];
+    (0..n_real)
+        .into_par_iter()
+        .map(|i| {
+            let mass = same_material_sum::<K>(x, h, n_real, ghost_of, material, nl, i, &|j| m[j]);
+            mass / same_material_sum::<K>(x, h, n_real, ghost_of, material, nl, i, &volume)
+        })
+        .collect()
+}

@@ -1,0 +1,99 @@
+//! The named parts of a [`super::Solver`]'s state besides the particle fields
+//! ([`crate::particles::Particles`]) and the public clock and accounts.
+
+use super::stages::force_pass::pass::PassOut;
+use crate::diagnostics::{ImpactFrame, TaylorExtent};
+use crate::math::{Real, Sym3, Vec3};
+use crate::neighbors::NeighbourList;
+
+/// Rates of the real particles at the current state.
+///
+/// During a step the half kick consumes `a`, `de`, `dlnrho` and `ds`, and their slots hold the
+/// half-step state that the final kick starts from instead: `v^(n+1/2)`, `e^(n+1/2)`,
+/// `rho^(n+1/2)` and `S^(n+1/2)` (see [`super::stages::kick_drift`]); the new rates wait in
+/// [`HalfStep::new_rates`] (and `ds` is refilled by the pass) until
+/// [`crate::plan::Stage::CommitRates`]. No copy of the state is made for the half step.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Rates {
+    /// Acceleration (m/s^2); `v^(n+1/2)` during a step.
+    pub(crate) a: Vec<Vec3>,
+    /// `de/dt` (W/kg); `e^(n+1/2)` during a step.
+    pub(crate) de: Vec<Real>,
+    /// `(drho/dt)/rho`: the logarithmic density rate (also drives the Benz h); `rho^(n+1/2)` during
+    /// a step.
+    pub(crate) dlnrho: Vec<Real>,
+    /// Jaumann rate of the deviatoric stress (strength only); `S^(n+1/2)` during a step.
+    pub(crate) ds: Vec<Sym3>,
+    /// Effective strain rate (1/s) for the rate-dependent strength.
+    pub(crate) edot_eff: Vec<Real>,
+    /// `div v` of the previous evaluation, for the artificial heat's diffusivity (heat only).
+    pub(crate) divv: Vec<Real>,
+    /// Balsara factor of each real particle, from the previous evaluation (Balsara only).
+    pub(crate) balsara: Vec<Real>,
+    /// The Balsara factors being evaluated (the pass reads the previous ones).
+    pub(crate) balsara_next: Vec<Real>,
+}
+
+/// What lives only inside a step: the new rates until the final kick has used the old ones, the
+/// Benz `h^(n+1/2)`, the artificial stress of the evaluation.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct HalfStep {
+    /// The new rates of the pass, until [`crate::plan::Stage::CommitRates`].
+    pub(crate) new_rates: Vec<PassOut>,
+    /// `h^(n+1/2)` during a step (Benz smoothing length only).
+    pub(crate) h_half: Vec<Real>,
+    /// Artificial stress `R` of every row of the evaluation (artificial stress only).
+    pub(crate) art: Vec<Sym3>,
+    /// Initial particle spacing of every row of the evaluation (artificial stress only).
+    pub(crate) spacing: Vec<Real>,
+}
+
+/// The neighbour lists and the state they were built at (the Verlet skin).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Neighbours {
+    /// The lists.
+    pub(crate) nl: NeighbourList,
+    /// Positions of the real particles at the last rebuild.
+    pub(crate) x_build: Vec<Vec3>,
+    /// Smoothing lengths of the real particles at the last rebuild.
+    pub(crate) h_build: Vec<Real>,
+    /// The Verlet skin (m).
+    pub(crate) skin: Real,
+}
+
+/// Constants of the run per body or per particle, fixed at the start.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Constants {
+    /// Initial smoothing length of each real particle (m).
+    pub(crate) h0: Vec<Real>,
+    /// Shear modulus of each body (Pa; 0 for a fluid).
+    pub(crate) body_shear: Vec<Real>,
+    /// Density floor of each body (kg/m^3).
+    pub(crate) rho_floor: Vec<Real>,
+    /// Melting temperature of each body's strength model, when it has one (K).
+    pub(crate) t_melt: Vec<Option<Real>>,
+    /// Summation density: initial volume times initial number density of each real particle.
+    pub(crate) volume0_number0: Vec<Real>,
+}
+
+/// The powers of the last evaluation, integrated into the accounts by the trapezoid rule.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Powers {
+    /// Viscous heating (W).
+    pub(crate) viscous: Real,
+    /// Power of the ghost neighbours on the real particles (W).
+    pub(crate) wall: Real,
+    /// Potential energy of the repulsive wall particles (J), `sum m U(r)`.
+    pub(crate) repulsive_potential: Real,
+}
+
+/// The scenario's measures' reference states and the time of the next energy record.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Records {
+    /// The Taylor bar at the start.
+    pub(crate) initial_taylor: Option<TaylorExtent>,
+    /// The crater's frame of reference.
+    pub(crate) impact_frame: Option<ImpactFrame>,
+    /// Time of the next energy record (s).
+    pub(crate) next_record: Real,
+}
