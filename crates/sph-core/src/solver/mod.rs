@@ -264,7 +264,7 @@ impl Solver {
     }
 
     /// The evaluation that starts a run: the plan's evaluation stages
-    /// ([`Plan::evaluation_stages`]), their rates stored at once.
+    /// ([`Plan::evaluation_range`]), their rates stored at once.
     fn initial_evaluation(&mut self) {
         self.trace.clear();
         let mut ctx = StepCtx::initial();
