@@ -146,15 +146,18 @@ macro_rules! strength_forward {
 }
 
 impl StrengthModel for StrengthKind {
+    #[inline]
     fn shear_modulus(&self) -> Real {
         strength_forward!(self, m => m.shear_modulus())
     }
+    #[inline]
     fn yield_stress(&self, state: &StrengthState) -> Real {
         strength_forward!(self, m => m.yield_stress(state))
     }
     fn needs_temperature(&self) -> bool {
         strength_forward!(self, m => m.needs_temperature())
     }
+    #[inline]
     fn temperature(&self, e: Real) -> Option<Real> {
         strength_forward!(self, m => m.temperature(e))
     }
@@ -164,6 +167,7 @@ impl StrengthModel for StrengthKind {
     fn homologous_range(&self) -> Option<(Real, Real)> {
         strength_forward!(self, m => m.homologous_range())
     }
+    #[inline]
     fn return_map(&self, s: &mut Sym3, state: &StrengthState) -> (Real, Real) {
         strength_forward!(self, m => m.return_map(s, state))
     }

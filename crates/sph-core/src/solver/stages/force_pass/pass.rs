@@ -156,10 +156,6 @@ pub struct StrengthRows<'a> {
     pub body: &'a [u32],
 }
 
-/// Mutable rows of one piece at the end of its rows: `(S, dS/dt slot, edot)` and the new Balsara
-/// factors.
-type PieceRows<'r> = (Option<(&'r mut [Sym3], &'r mut [Sym3], &'r mut [Real])>, Option<&'r mut [Real]>);
-
 /// Evaluate the pass for every real particle and finish each row's rates at the end of its row:
 /// `out[i]` gets the acceleration, the logarithmic density rate and `de/dt`; with strength the
 /// Jaumann stress rate ([`stress_rate`]) and the effective strain rate of the row are stored (and
@@ -214,10 +210,34 @@ pub fn force_pass<
                     };
                     *o = pair_sum::<K, STRENGTH, VISC, HEAT, GRADV, BALSARA, ART>(inp, nl, lo + start + k, si);
                 }
-                let mut rows = (st, bal);
+                let (mut st, mut bal) = (st, bal);
+                let store = end != RowEnd::SumsOnly;
                 for (k, o) in sums.iter().enumerate() {
                     let i = lo + start + k;
-                    (out[k], terms[k]) = row_end::<STRENGTH>(inp, o, i, k, &mut rows, (shear, body), end);
+                    let si = match (&st, STRENGTH) {
+                        (Some((s, _, _)), true) => s[k],
+                        _ => Sym3::ZERO,
+                    };
+                    let mut de = o.de + o.heat;
+                    if let (Some((s, ds, edot)), true) = (st.as_mut(), store) {
+                        let (d, r, power) = stress_rate::row_rates(&si, &o.l, shear[body[i] as usize], o.de_dev);
+                        de += power;
+                        if let RowEnd::Kick(half) = end {
+                            s[k] = ds[k] + d * half;
+                        }
+                        ds[k] = d;
+                        edot[k] = r;
+                    }
+                    if let (Some(b), true) = (bal.as_mut(), store) {
+                        // Balsara (1995), lagged by one step.
+                        b[k] = artificial_viscosity::balsara_factor(&o.l, inp.c[i], inp.h[i]);
+                    }
+                    out[k] = PassOut { a: o.a, dlnrho: o.drho / inp.rho[i], de };
+                    terms[k] = RowTerms {
+                        viscous_power: inp.m[i] * o.de_visc,
+                        wall_power: inp.m[i] * o.wall_power,
+                        pairs: o.pairs,
+                    };
                 }
             });
         },
@@ -228,75 +248,6 @@ pub fn force_pass<
         },
     );
     totals
-}
-
-/// The end of row `i` (`k` within its piece): the stress rate and the kick of `S`, the Balsara
-/// factor, the row's [`PassOut`] and its terms of the totals.
-#[inline(always)]
-fn row_end<const STRENGTH: bool>(
-    inp: &PassInput<'_>,
-    o: &RowSums,
-    i: usize,
-    k: usize,
-    (st, bal): &mut PieceRows<'_>,
-    (shear, body): (&[Real], &[u32]),
-    end: RowEnd,
-) -> (PassOut, RowTerms) {
-    let store = end != RowEnd::SumsOnly;
-    let si = match (&st, STRENGTH) {
-        (Some((s, _, _)), true) => s[k],
-        _ => Sym3::ZERO,
-    };
-    let mut de = o.de + o.heat;
-    if let (Some((s, ds, edot)), true) = (st.as_mut(), store) {
-        let (d, r, power) = stress_rate::row_rates(&si, &o.l, shear[body[i] as usize], o.de_dev);
-        de += power;
-        if let RowEnd::Kick(half) = end {
-            s[k] = ds[k] + d * half;
-        }
-        ds[k] = d;
-        edot[k] = r;
-    }
-    if let (Some(b), true) = (bal.as_mut(), store) {
-        // Balsara (1995), lagged by one step.
-        b[k] = artificial_viscosity::balsara_factor(&o.l, inp.c[i], inp.h[i]);
-    }
-    let out = PassOut { a: o.a, dlnrho: o.drho / inp.rho[i], de };
-    let terms = RowTerms { viscous_power: inp.m[i] * o.de_visc, wall_power: inp.m[i] * o.wall_power, pairs: o.pairs };
-    (out, terms)
-}
-
-/// The geometry of a pair, computed once and shared by every term.
-struct Pair {
-    dx: Vec3,
-    r2: Real,
-    r: Real,
-    hij: Real,
-    eta2: Real,
-    gw: Vec3,
-    dv: Vec3,
-    vdotg: Real,
-    mj: Real,
-    rhoj: Real,
-}
-
-/// The geometry of the pair `(i, j)` (`xi`, `vi`, `hi` of `i`): `None` outside the support (or
-/// at zero distance).
-#[inline(always)]
-fn pair_geometry<K: Kernel>(inp: &PassInput<'_>, xi: Vec3, vi: Vec3, hi: Real, j: usize) -> Option<Pair> {
-    let dx = xi - inp.x[j];
-    let r2 = dx.norm_squared();
-    let hij = 0.5 * (hi + inp.h[j]);
-    let rc = K::SUPPORT * hij;
-    if r2 >= rc * rc || r2 == 0.0 {
-        return None;
-    }
-    let r = r2.sqrt();
-    let gw = dx * (K::dw_dr(r, hij) / r);
-    let dv = vi - inp.v[j];
-    let vdotg = dv.dot(&gw);
-    let (mj, rhoj) = (inp.m[j], inp.rho[j]);
-    Some(Pair { dx, r2, r, hij, eta2: 0.01 * hij * hij, gw, dv, vdotg, mj, rhoj })
 }
 
 /// The sums of row `i` over its neighbours: the terms of [`crate::solver::terms`] composed on the
@@ -329,11 +280,21 @@ fn pair_sum<
     let mut o = RowSums::default();
     for &j in nl.row(i) {
         let j = j as usize;
-        let Some(Pair { dx, r2, r, hij, eta2, gw, dv, vdotg, mj, rhoj }) = pair_geometry::<K>(inp, xi, vi, hi, j)
-        else {
+        let dx = xi - inp.x[j];
+        let r2 = dx.norm_squared();
+        let hij = 0.5 * (hi + inp.h[j]);
+        let rc = K::SUPPORT * hij;
+        if r2 >= rc * rc || r2 == 0.0 {
             continue;
-        };
+        }
         o.pairs += 1;
+        let r = r2.sqrt();
+        let gw = dx * (K::dw_dr(r, hij) / r);
+        let dv = vi - inp.v[j];
+        let vdotg = dv.dot(&gw);
+        let mj = inp.m[j];
+        let rhoj = inp.rho[j];
+        let eta2 = 0.01 * hij * hij;
         let pi_ij = if VISC {
             let (ab, c, rho) = ((inp.alpha, inp.beta), (ci, inp.c), (rhoi, rhoj));
             artificial_viscosity::monaghan_gingold::<BALSARA>((i, j, inp.balsara), dv, dx, r2, eta2, hij, ab, c, rho)
@@ -342,16 +303,15 @@ fn pair_sum<
         };
         let (wi, wj) = colagrossi_landrini::weights(inp.colagrossi_landrini, rhoi, rhoj);
         let prj = inp.p_rho2[j];
-        let pair_stress = if STRENGTH { momentum::pair_stress(sri, inp.sigma_rho2[j], wi, wj) } else { Sym3::ZERO };
         let mut da = if STRENGTH {
-            momentum::with_stress(pair_stress, gw, mj, pi_ij)
+            momentum::with_stress(momentum::pair_stress(sri, inp.sigma_rho2[j], wi, wj), gw, mj, pi_ij)
         } else {
             momentum::pressure_only(pri, prj, wi, wj, gw, mj, pi_ij)
         };
         if j >= inp.n_real {
             let n = inp.ghost_normal[j - inp.n_real];
             let normal_stress = if STRENGTH {
-                unilateral_contact::normal_stress(n, &pair_stress)
+                unilateral_contact::normal_stress(n, &momentum::pair_stress(sri, inp.sigma_rho2[j], wi, wj))
             } else {
                 unilateral_contact::normal_pressure(pri, prj, wi, wj)
             };
