@@ -11,33 +11,21 @@
 
 use crate::math::{Mat3, Real, Vec3};
 
-/// `Pi_ij` of one pair `(i, j)` (m^5/(kg s^2)); 0 for a receding pair. With `BALSARA` the
-/// value is scaled by [`balsara_weight`] of the rows' factors in `balsara`. The neighbour's sound
-/// speed `c[j]` and factor are read only for an approaching pair.
+/// `Pi_ij` of an approaching pair (`vx = v_ij . x_ij < 0`; the caller tests it) (m^5/(kg s^2)),
+/// before the Balsara weight.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub fn monaghan_gingold<const BALSARA: bool>(
-    (i, j, balsara): (usize, usize, &[Real]),
-    dv: Vec3,
-    dx: Vec3,
+pub fn monaghan_gingold(
+    vx: Real,
     r2: Real,
     eta2: Real,
     hij: Real,
     (alpha, beta): (Real, Real),
-    (ci, c): (Real, &[Real]),
+    (ci, cj): (Real, Real),
     (rhoi, rhoj): (Real, Real),
 ) -> Real {
-    let vx = dv.dot(&dx);
-    if vx < 0.0 {
-        let phi = hij * vx / (r2 + eta2);
-        let mut pi_ij = (-alpha * 0.5 * (ci + c[j]) * phi + beta * phi * phi) / (0.5 * (rhoi + rhoj));
-        if BALSARA {
-            pi_ij *= balsara_weight(balsara[i], balsara[j]);
-        }
-        pi_ij
-    } else {
-        0.0
-    }
+    let phi = hij * vx / (r2 + eta2);
+    (-alpha * 0.5 * (ci + cj) * phi + beta * phi * phi) / (0.5 * (rhoi + rhoj))
 }
 
 /// The Balsara weight of a pair, `(f_i + f_j)/2`.

@@ -295,12 +295,17 @@ fn pair_sum<
         let mj = inp.m[j];
         let rhoj = inp.rho[j];
         let eta2 = 0.01 * hij * hij;
-        let pi_ij = if VISC {
-            let (ab, c, rho) = ((inp.alpha, inp.beta), (ci, inp.c), (rhoi, rhoj));
-            artificial_viscosity::monaghan_gingold::<BALSARA>((i, j, inp.balsara), dv, dx, r2, eta2, hij, ab, c, rho)
-        } else {
-            0.0
-        };
+        let mut pi_ij = 0.0;
+        if VISC {
+            let vx = dv.dot(&dx);
+            if vx < 0.0 {
+                let (ab, c, rho) = ((inp.alpha, inp.beta), (ci, inp.c[j]), (rhoi, rhoj));
+                pi_ij = artificial_viscosity::monaghan_gingold(vx, r2, eta2, hij, ab, c, rho);
+                if BALSARA {
+                    pi_ij *= artificial_viscosity::balsara_weight(inp.balsara[i], inp.balsara[j]);
+                }
+            }
+        }
         let (wi, wj) = colagrossi_landrini::weights(inp.colagrossi_landrini, rhoi, rhoj);
         let prj = inp.p_rho2[j];
         let mut da = if STRENGTH {
