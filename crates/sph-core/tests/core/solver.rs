@@ -627,7 +627,7 @@ fn a_stage_left_out_of_the_plan_does_not_run() {
     assert!(run_min_z(true) < run_min_z(false), "the repulsive wall acted without its stage");
 }
 
-#[path = "../examples/custom_eos.rs"]
+#[path = "../../examples/custom_eos.rs"]
 #[allow(dead_code)]
 mod custom_eos;
 
