@@ -16,8 +16,9 @@
 //!
 //! In compact notation, with `w_ij = rho_i/rho_j`: `sigma_i/(rho_i rho_j) = (sigma_i/rho_i^2) w_ij`
 //! and `sigma_j/(rho_i rho_j) = (sigma_j/rho_j^2)/w_ij`, which is how the pass evaluates it: the
-//! other terms take the weights `(w_i, w_j)` this function returns. A runtime switch, as it costs
-//! one well-predicted branch per pair.
+//! other terms take the weights `(w_i, w_j)` this function returns. A run-time switch of the
+//! scenario; the pass branches on it once per row and runs a pair loop specialised for the form,
+//! so that no pair picks its weights at run time.
 
 use crate::math::Real;
 

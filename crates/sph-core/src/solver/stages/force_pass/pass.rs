@@ -208,7 +208,13 @@ pub fn force_pass<
                         (Some((s, _, _)), true) => s[k] * (1.0 - inp.damage[lo + start + k]),
                         _ => Sym3::ZERO,
                     };
-                    *o = pair_sum::<K, STRENGTH, VISC, HEAT, GRADV, BALSARA, ART>(inp, nl, lo + start + k, si);
+                    // The form picks one of two loops per row, so that no pair selects its weights
+                    // at run time (see `pair_sum`).
+                    *o = if inp.colagrossi_landrini {
+                        pair_sum::<K, STRENGTH, VISC, HEAT, GRADV, BALSARA, ART, true>(inp, nl, lo + start + k, si)
+                    } else {
+                        pair_sum::<K, STRENGTH, VISC, HEAT, GRADV, BALSARA, ART, false>(inp, nl, lo + start + k, si)
+                    };
                 }
                 let (mut st, mut bal) = (st, bal);
                 let store = end != RowEnd::SumsOnly;
@@ -252,6 +258,13 @@ pub fn force_pass<
 
 /// The sums of row `i` over its neighbours: the terms of [`crate::solver::terms`] composed on the
 /// pair geometry, in the order (and with the arithmetic) that fixes the bits of every result.
+///
+/// `CL` is the Colagrossi-Landrini form (`inp.colagrossi_landrini`, which the caller branches on
+/// once per row). It is a const parameter for speed, not for the arithmetic: with the form a run-time
+/// flag inside the loop, LLVM speculated both weight divisions `rho_i/rho_j`, `rho_j/rho_i` into one
+/// packed division and picked `(w_i, w_j)` with a bit-mask blend, which put the division's latency
+/// on the path of every later term of every pair (6-10 % slower than the single loop of main, with
+/// 0.7 % more instructions); with the flag known the standard form has no division there at all.
 #[inline(always)]
 fn pair_sum<
     K: Kernel,
@@ -261,6 +274,7 @@ fn pair_sum<
     const GRADV: bool,
     const BALSARA: bool,
     const ART: bool,
+    const CL: bool,
 >(
     inp: &PassInput<'_>,
     nl: &NeighbourList,
@@ -306,7 +320,7 @@ fn pair_sum<
                 }
             }
         }
-        let (wi, wj) = colagrossi_landrini::weights(inp.colagrossi_landrini, rhoi, rhoj);
+        let (wi, wj) = colagrossi_landrini::weights(CL, rhoi, rhoj);
         let prj = inp.p_rho2[j];
         let mut da = if STRENGTH {
             momentum::with_stress(momentum::pair_stress(sri, inp.sigma_rho2[j], wi, wj), gw, mj, pi_ij)
@@ -324,7 +338,7 @@ fn pair_sum<
                 continue;
             }
         }
-        let mut de_pair = energy::pressure_work(inp.colagrossi_landrini, mj, pri, prj, wi, pi_ij, vdotg);
+        let mut de_pair = energy::pressure_work(CL, mj, pri, prj, wi, pi_ij, vdotg);
         if ART {
             let (dp, n) = ((dpi, inp.spacing[j]), (n_int, inp.art_exponent));
             let t = artificial_stress::force::<K>(r, hij, dp, n, ri, inp.art[j], gw, mj);
