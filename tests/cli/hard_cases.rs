@@ -43,11 +43,15 @@ fn assert_all_finite(s: &Solver) {
             ("h", p.h[i]),
         ];
         for (q, v) in vals {
-            assert!(v.is_finite(), "step {}: particle {i} (body {}): {q} = {v}", s.step, p.body[i]);
+            assert!(v.is_finite(), "step {}: particle {i} (body {}): {q} = {v}", s.clock.step, p.body[i]);
         }
-        assert!(p.rho[i] > 0.0 && p.h[i] > 0.0 && p.c[i] > 0.0, "step {}: particle {i}: rho, h or c <= 0", s.step);
+        assert!(
+            p.rho[i] > 0.0 && p.h[i] > 0.0 && p.c[i] > 0.0,
+            "step {}: particle {i}: rho, h or c <= 0",
+            s.clock.step
+        );
         if let Some(sd) = &p.s {
-            assert!(sd[i].is_finite(), "step {}: particle {i}: S not finite", s.step);
+            assert!(sd[i].is_finite(), "step {}: particle {i}: S not finite", s.clock.step);
         }
     }
 }
@@ -80,8 +84,8 @@ fn report(case: &str, s: &Solver, wall: f64, dp: f64, extra: &str) {
     println!(
         "HARD {case} | {} particles, {} steps, t = {:.3e} s | momentum error {dp:.2e} | energy drift {:+.3e} | {extra} | {wall:.2} s",
         s.n_particles(),
-        s.step,
-        s.time,
+        s.clock.step,
+        s.clock.time,
         s.energy_drift(),
     );
 }
@@ -216,7 +220,7 @@ fn spall_puts_the_plate_in_tension_and_fails_it_at_the_spall_plane() {
                 plate.clone().filter(|&i| damage[i] >= 1.0 && p.x[i].y.abs() < 2e-3).map(|i| p.x[i].z).collect();
             if !central.is_empty() {
                 first_failures = central;
-                first_time = Some(s.time);
+                first_time = Some(s.clock.time);
             }
         }
     });
@@ -257,7 +261,7 @@ fn particle_without_neighbours_moves_ballistically() {
     let (p0, scale) = (s.momentum(), momentum_scale(&s));
     let wall = run_checked(&mut s, |_| {});
     let p = &s.particles;
-    let dx = (p.x[i] - (x0 + v0 * s.time)).norm();
+    let dx = (p.x[i] - (x0 + v0 * s.clock.time)).norm();
     let dp = momentum_error(&s, p0, scale, &[0, 1, 2]);
     report(
         "isolated_particle",
@@ -269,7 +273,12 @@ fn particle_without_neighbours_moves_ballistically() {
     assert_eq!(p.v[i], v0, "velocity changed");
     assert_eq!(p.rho[i], rho0, "density changed");
     assert_eq!(p.e[i], e0, "energy changed");
-    assert!(dx < 1e-12 * (x0.norm() + v0.norm() * s.time), "position {:?} vs {:?}", p.x[i], x0 + v0 * s.time);
+    assert!(
+        dx < 1e-12 * (x0.norm() + v0.norm() * s.clock.time),
+        "position {:?} vs {:?}",
+        p.x[i],
+        x0 + v0 * s.clock.time
+    );
     // The rest of the scene did collide.
     assert!(s.particles.body_ranges[0].clone().any(|k| s.particles.v[k].norm() > 10.0));
     assert!(dp < MOMENTUM_TOL, "momentum error {dp:e}");
@@ -300,15 +309,15 @@ fn particles_a_kilometre_away_do_not_break_the_neighbour_search() {
             p.x[bullet].z,
             p.v[bullet].norm(),
             (p.v[far] - vf0).norm(),
-            s.rebuilds,
-            s.dt
+            s.counters.rebuilds,
+            s.clock.dt
         ),
     );
     assert!(span > 999.0);
     assert_eq!(p.v[far], vf0);
-    assert!((p.x[far] - (xf0 + vf0 * s.time)).norm() < 1e-9 * xf0.norm());
+    assert!((p.x[far] - (xf0 + vf0 * s.clock.time)).norm() < 1e-9 * xf0.norm());
     assert!(p.x[bullet].z > 10.0 * p.h[bullet], "the bullet did not leave the block");
-    assert!(s.step >= 300, "stopped after {} steps", s.step);
+    assert!(s.clock.step >= 300, "stopped after {} steps", s.clock.step);
     assert!(wall < 30.0, "took {wall} s");
     assert!(dp < MOMENTUM_TOL, "momentum error {dp:e}");
     assert!(s.energy_drift().abs() < 0.02, "energy drift {:e}", s.energy_drift());
@@ -437,7 +446,7 @@ fn hard_case_is_bit_identical_on_one_and_two_threads() {
         })
     };
     let (a, b) = (run(1), run(2));
-    assert_eq!(a.step, b.step);
+    assert_eq!(a.clock.step, b.clock.step);
     let (pa, pb) = (&a.particles, &b.particles);
     for i in 0..pa.n_real {
         assert_eq!(pa.x[i], pb.x[i], "x of particle {i}");

@@ -175,13 +175,13 @@ fn run(artificial_stress: bool) -> Outcome {
     let mut t_closest = 0.0;
     let mut off_circle_max: f64 = 0.0;
     let result = s.run(|s| {
-        if s.time >= next {
+        if s.clock.time >= next {
             next += sample;
             let x = &s.particles.x;
             let d = min_distance(x, &rings[0], &rings[1]) / dx;
             if d < closest {
                 closest = d;
-                t_closest = s.time;
+                t_closest = s.clock.time;
             }
             let oc = off_circle(s, &rings[0]).max(off_circle(s, &rings[1]));
             off_circle_max = off_circle_max.max(oc);
@@ -189,12 +189,12 @@ fn run(artificial_stress: bool) -> Outcome {
                 let (v0, v1) = (com(s, &rings[0]).1.x, com(s, &rings[1]).1.x);
                 println!(
                     "t = {:.3e} s  gap/dx = {d:.3}  vx = ({v0:+.3}, {v1:+.3}) m/s  off-circle = {:.2} mm  clump/dx = {:.3}  drift = {:+.2e}",
-                    s.time,
+                    s.clock.time,
                     oc * 1e3,
                     min_self_distance(x, &rings[0]) / dx,
                     s.energy_drift()
                 );
-                if (s.time / 1e-3).fract() < sample / 1e-3 {
+                if (s.clock.time / 1e-3).fract() < sample / 1e-3 {
                     print!("{}", picture(x, &rings));
                 }
             }
@@ -233,7 +233,7 @@ fn run(artificial_stress: bool) -> Outcome {
                     && p.p[i].is_finite()
             })
             && p.s.as_ref().is_some_and(|s| s[..n].iter().all(|t| t.is_finite())),
-        steps: s.step,
+        steps: s.clock.step,
         seconds: started.elapsed().as_secs_f64(),
     };
     println!("artificial stress {}: {out:#?}", if artificial_stress { "on" } else { "off" });

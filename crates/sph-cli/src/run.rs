@@ -150,7 +150,7 @@ fn execute(mut solver: Solver, dir: &Path, resumed: bool, o: &RunOptions) -> any
     let threads = rayon::current_num_threads();
     let end = solver.scenario.end_time;
     let checkpoint_every = o.checkpoint_every.unwrap_or(end / 10.0);
-    let mut next_checkpoint = (solver.time / checkpoint_every).floor() * checkpoint_every + checkpoint_every;
+    let mut next_checkpoint = (solver.clock.time / checkpoint_every).floor() * checkpoint_every + checkpoint_every;
     let mut ck_err = None;
     let stop = stop_flag();
     if !o.quiet {
@@ -163,7 +163,7 @@ fn execute(mut solver: Solver, dir: &Path, resumed: bool, o: &RunOptions) -> any
             snap_err = Some(e);
             return false;
         }
-        if s.time >= next_checkpoint && !s.finished() {
+        if s.clock.time >= next_checkpoint && !s.finished() {
             if let Err(e) = write_checkpoint(dir, s) {
                 ck_err = Some(e);
                 return false;
@@ -205,8 +205,8 @@ fn execute(mut solver: Solver, dir: &Path, resumed: bool, o: &RunOptions) -> any
             write_checkpoint(dir, &solver)?;
             eprintln!(
                 "interrupted at t = {:.4e} s (step {}); the state is in {}; continue with: sph run --resume {}",
-                solver.time,
-                solver.step,
+                solver.clock.time,
+                solver.clock.step,
                 dir.display(),
                 dir.display()
             );
@@ -274,27 +274,27 @@ impl Progress {
     fn new(solver: &Solver, quiet: bool) -> Progress {
         let bar = progress_bar(quiet);
         let plain = !quiet && bar.is_none();
-        Progress { bar, plain, last_print: Instant::now(), t0: solver.time, step0: solver.step }
+        Progress { bar, plain, last_print: Instant::now(), t0: solver.clock.time, step0: solver.clock.step }
     }
 
     /// Show the state after a step of a run started at `started`.
     fn show(&mut self, s: &Solver, started: Instant) {
         let end = s.scenario.end_time;
         let el = started.elapsed().as_secs_f64().max(1e-9);
-        let frac = ((s.time - self.t0) / (end - self.t0)).clamp(1e-12, 1.0);
+        let frac = ((s.clock.time - self.t0) / (end - self.t0)).clamp(1e-12, 1.0);
         let line = format!(
             "t = {:.4e} s  step {}  dt = {:.3e} s  {:.0} steps/s",
-            s.time,
-            s.step,
-            s.dt,
-            (s.step - self.step0) as f64 / el
+            s.clock.time,
+            s.clock.step,
+            s.clock.dt,
+            (s.clock.step - self.step0) as f64 / el
         );
         if let Some(bar) = &self.bar {
-            bar.set_position((1000.0 * s.time / end) as u64);
+            bar.set_position((1000.0 * s.clock.time / end) as u64);
             bar.set_message(line);
         } else if self.plain && self.last_print.elapsed().as_secs_f64() >= 2.0 {
             self.last_print = Instant::now();
-            eprintln!("{line}  ({:.1}%, ETA {:.0} s)", 100.0 * s.time / end, el * (1.0 - frac) / frac);
+            eprintln!("{line}  ({:.1}%, ETA {:.0} s)", 100.0 * s.clock.time / end, el * (1.0 - frac) / frac);
         }
     }
 
@@ -316,8 +316,8 @@ fn report_failure(solver: &Solver, dir: &Path, err: &str, restored: bool) {
     if restored {
         eprintln!(
             "the last good state (step {}, t = {:.6e} s) is in {} (particles.csv and the last snapshot, {snap}); the failed state is in {}{ck}",
-            solver.step,
-            solver.time,
+            solver.clock.step,
+            solver.clock.time,
             dir.display(),
             dir.join(FAILED_STATE).display(),
         );
@@ -333,9 +333,9 @@ fn report_failure(solver: &Solver, dir: &Path, err: &str, restored: bool) {
 fn report_completion(solver: &Solver, dir: &Path, wall: f64, summary: &serde_json::Value) {
     eprintln!(
         "done: {} steps in {:.2} s ({:.3e} pair interactions/s), energy drift {:+.3e}; results in {}",
-        solver.step,
+        solver.clock.step,
         wall,
-        solver.pair_interactions as f64 / wall,
+        solver.counters.pair_interactions as f64 / wall,
         solver.energy_drift(),
         dir.display()
     );

@@ -47,7 +47,7 @@ fn main() {
         };
         let setup = t0.elapsed().as_secs_f64();
         let hwm_setup = vm_hwm();
-        let (timers0, pairs0, rebuilds0) = (s.timers, s.pair_interactions, s.rebuilds);
+        let (timers0, pairs0, rebuilds0) = (s.counters.timers, s.counters.pair_interactions, s.counters.rebuilds);
         let t1 = Instant::now();
         let c1 = cpu_seconds();
         for _ in 0..steps {
@@ -60,13 +60,13 @@ fn main() {
         let pass_pairs: u64 = (0..5).map(|_| s.pair_pass()).sum();
         let (pass_wall, pass_cpu) = (t2.elapsed().as_secs_f64(), cpu_seconds() - c2);
         let np = s.n_particles() as f64;
-        let t = s.timers;
+        let t = s.counters.timers;
         let nb = t.neighbours - timers0.neighbours;
         let pass = t.force_pass - timers0.force_pass;
         let eos = t.eos_and_ghosts - timers0.eos_and_ghosts;
         let rates = t.rates - timers0.rates;
         let integrate = t.integrate - timers0.integrate;
-        let pairs = (s.pair_interactions - pairs0) as f64;
+        let pairs = (s.counters.pair_interactions - pairs0) as f64;
         println!(
             "{{\"particles\": {}, \"threads\": {threads}, \"steps\": {steps}, \"rebuilds\": {}, \"setup_seconds\": {setup:.3}, \
               \"seconds_per_step\": {:.5}, \"cpu_seconds_per_step\": {:.5}, \"neighbours_seconds\": {nb:.4}, \"pass_seconds\": {pass:.4}, \
@@ -76,7 +76,7 @@ fn main() {
              \"pairs_per_particle\": {:.1}, \"list_entries_per_particle\": {:.1}, \"list_bytes_per_particle\": {:.1}, \
              \"peak_rss_bytes_per_particle_setup\": {:.1}, \"peak_rss_bytes_per_particle\": {:.1}}}",
             s.n_particles(),
-            s.rebuilds - rebuilds0,
+            s.counters.rebuilds - rebuilds0,
             wall / steps as f64,
             cpu / steps as f64,
             nb / wall,

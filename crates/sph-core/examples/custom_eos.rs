@@ -131,7 +131,7 @@ fn main() {
     let eps_max = p.eps_p.as_ref().map_or(0.0, |e| e[..p.n_real].iter().cloned().fold(0.0, Real::max));
     println!(
         "{} steps; EOS slices evaluated {}; peak pressure {:.3e} Pa; peak plastic strain {:.4}; plastic work {:.3e} J",
-        solver.step,
+        solver.clock.step,
         calls.load(Ordering::Relaxed),
         p_max,
         eps_max,

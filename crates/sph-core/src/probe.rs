@@ -248,8 +248,8 @@ region = { type = "sphere", center = [0.0, 0.0, 0.0], radius = 1.7e-3 }
             }
         }
         let last = s.probes[0].records.last().unwrap();
-        assert_eq!(last.time, s.time);
-        assert!((last.position - (x0 + v * s.time)).norm() < 1e-12, "{:?}", last.position);
+        assert_eq!(last.time, s.clock.time);
+        assert!((last.position - (x0 + v * s.clock.time)).norm() < 1e-12, "{:?}", last.position);
         let csv = probes_csv(&s.probes);
         let mut lines = csv.lines();
         assert_eq!(lines.next(), Some(PROBES_HEADER));

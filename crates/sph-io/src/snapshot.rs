@@ -138,7 +138,7 @@ impl SnapshotWriter {
             let header = read_header(&path)?;
             let expected = snapshot_name(k);
             let name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default().to_string();
-            if header.step > solver.step || name != expected || k != w.entries.len() {
+            if header.step > solver.clock.step || name != expected || k != w.entries.len() {
                 std::fs::remove_file(&path).map_err(Error::io(&path))?;
                 continue;
             }
@@ -180,7 +180,7 @@ impl SnapshotWriter {
     /// True when the solver's time has reached the next output time.
     pub fn due(&self, solver: &Solver) -> bool {
         match self.every {
-            Some(every) => solver.time >= self.next_k as Real * every - 1e-9 * every,
+            Some(every) => solver.clock.time >= self.next_k as Real * every - 1e-9 * every,
             None => false,
         }
     }
@@ -206,15 +206,21 @@ impl SnapshotWriter {
     /// step twice writes once and returns the same path.
     pub fn write(&mut self, solver: &Solver) -> Result<PathBuf> {
         if let Some(last) = self.entries.last() {
-            if last.step == solver.step && last.time == solver.time {
+            if last.step == solver.clock.step && last.time == solver.clock.time {
                 return Ok(self.dir.join(&last.file));
             }
         }
         let name = snapshot_name(self.entries.len());
         let path = self.dir.join(&name);
         let fields = write_snapshot(&path, solver)?;
-        self.entries.push(Entry { file: name, time: solver.time, step: solver.step, n: solver.n_particles(), fields });
-        self.advance_past(solver.time);
+        self.entries.push(Entry {
+            file: name,
+            time: solver.clock.time,
+            step: solver.clock.step,
+            n: solver.n_particles(),
+            fields,
+        });
+        self.advance_past(solver.clock.time);
         self.write_xdmf()?;
         Ok(path)
     }

@@ -129,8 +129,8 @@ fn hdf5_round_trip_is_exact() {
     assert!(p.eps_p.as_ref().unwrap().iter().any(|&e| e > 0.0) || p.s.as_ref().unwrap().iter().any(|t| t.xy != 0.0));
 
     let f = hdf5::File::open(&path).unwrap();
-    assert_eq!(f.attr("time").unwrap().read_scalar::<f64>().unwrap().to_bits(), s.time.to_bits());
-    assert_eq!(f.attr("step").unwrap().read_scalar::<u64>().unwrap(), s.step);
+    assert_eq!(f.attr("time").unwrap().read_scalar::<f64>().unwrap().to_bits(), s.clock.time.to_bits());
+    assert_eq!(f.attr("step").unwrap().read_scalar::<u64>().unwrap(), s.clock.step);
     let vec3 = |v: &[sph_core::math::Vec3]| v[..n].iter().flat_map(|x| [x.x, x.y, x.z]).collect::<Vec<_>>();
     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
     let expect: Vec<(&str, Vec<f64>, Vec<usize>)> = vec![
@@ -186,7 +186,7 @@ fn hdf5_round_trip_is_exact() {
     // The crate's own reader agrees.
     let snap = read_snapshot(&path).unwrap();
     assert_eq!(snap.n, n);
-    assert_eq!(snap.step, s.step);
+    assert_eq!(snap.step, s.clock.step);
     for (name, want, _) in &expect {
         assert_eq!(bits(snap.f64(name).unwrap().0), bits(want), "{name} via read_snapshot");
     }
@@ -206,7 +206,7 @@ fn optional_columns_are_absent_when_not_allocated() {
     for name in ["deviatoric_stress", "von_mises_stress", "plastic_strain", "temperature", "damage"] {
         assert!(!f.link_exists(name), "{name} should not exist");
     }
-    assert_eq!(f.attr("step").unwrap().read_scalar::<u64>().unwrap(), s.step);
+    assert_eq!(f.attr("step").unwrap().read_scalar::<u64>().unwrap(), s.clock.step);
     let snap = read_snapshot(&snaps[0]).unwrap();
     assert_eq!(snap.n, s.n_particles());
     assert!(snap.f64("temperature").is_none());
@@ -253,10 +253,10 @@ fn snapshots_follow_the_interval() {
     let (s, w) = run_with_snapshots(&scene(&format!("[output]\nevery = {every:e}")), &dir);
     // The expected times, from an independent run of the same scene recording every step's time.
     let mut r = solver(&scene(""));
-    let mut times = vec![r.time];
+    let mut times = vec![r.clock.time];
     while !r.finished() {
         r.step().unwrap();
-        times.push(r.time);
+        times.push(r.clock.time);
     }
     let mut want = vec![0.0];
     let mut k = 1u32;
@@ -268,8 +268,8 @@ fn snapshots_follow_the_interval() {
             }
         }
     }
-    if *want.last().unwrap() != s.time {
-        want.push(s.time);
+    if *want.last().unwrap() != s.clock.time {
+        want.push(s.clock.time);
     }
     assert!(want.len() >= 4, "the test should cover several intervals: {want:?}");
     assert_eq!(w.times(), want);
@@ -404,7 +404,7 @@ fn resume_keeps_earlier_snapshots() {
     assert!(all.len() >= 4);
     // A solver stopped at the step of the second snapshot.
     let mut s = solver(&text);
-    while s.time < all[1] {
+    while s.clock.time < all[1] {
         s.step().unwrap();
     }
     // A snapshot the interrupted run was writing when it was killed.

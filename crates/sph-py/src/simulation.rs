@@ -165,17 +165,17 @@ impl Simulation {
     /// Simulated time (s).
     #[getter]
     fn time(&self) -> f64 {
-        self.solver.time
+        self.solver.clock.time
     }
     /// Steps taken.
     #[getter]
     fn step_count(&self) -> u64 {
-        self.solver.step
+        self.solver.clock.step
     }
     /// The last time step (s; 0 before the first step).
     #[getter]
     fn dt(&self) -> f64 {
-        self.solver.dt
+        self.solver.clock.dt
     }
     /// End time of the scenario (s).
     #[getter]
@@ -385,9 +385,9 @@ impl Simulation {
             "<sph.Simulation '{}': {} particles, t = {:.6e} s of {:.6e} s, step {}, {}>",
             s.scenario.name,
             s.n_particles(),
-            s.time,
+            s.clock.time,
             s.scenario.end_time,
-            s.step,
+            s.clock.step,
             status
         )
     }

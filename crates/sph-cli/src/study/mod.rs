@@ -226,7 +226,7 @@ fn run_case(dir: &Path, text: &str, sc: Scenario, tag: &str, threads: usize, qui
     let result = solver.run(|s| {
         if !quiet && last.elapsed().as_secs_f64() > 15.0 {
             last = Instant::now();
-            eprintln!("{tag}: t = {:.3e} s ({:.0} %), step {}", s.time, 100.0 * s.time / end, s.step);
+            eprintln!("{tag}: t = {:.3e} s ({:.0} %), step {}", s.clock.time, 100.0 * s.clock.time / end, s.clock.step);
         }
         true
     });
@@ -243,7 +243,7 @@ fn run_case(dir: &Path, text: &str, sc: Scenario, tag: &str, threads: usize, qui
         match &err {
             None => eprintln!(
                 "{tag}: {} steps in {wall:.1} s, energy drift {:+.2e}, {m}",
-                solver.step,
+                solver.clock.step,
                 solver.energy_drift()
             ),
             Some(e) => eprintln!("{tag}: {e}"),

@@ -72,7 +72,7 @@ fn elastic_wave(file: &str) -> Vec<Check> {
     println!(
         "{file}: {} particles, {} steps; front at {:.3} mm at t = {:.4} us",
         s.n_particles(),
-        s.step,
+        s.clock.step,
         zs.last().expect("positions") * 1e3,
         t.last().expect("times") * 1e6
     );
@@ -127,7 +127,7 @@ fn column_on_wall(file: &str) -> Vec<Check> {
     let mut rec: Vec<(f64, f64)> = vec![(0.0, -v0)];
     run_with(&mut s, &[], |s| {
         let v = sel.iter().map(|&i| s.particles.v[i].z).sum::<f64>() / sel.len() as f64;
-        rec.push((s.time, v));
+        rec.push((s.clock.time, v));
     });
     let mid: Vec<&(f64, f64)> = rec.iter().filter(|r| r.0 > 0.25 * tc && r.0 < 0.75 * tc).collect();
     let a0 = slope(&mid.iter().map(|r| r.0).collect::<Vec<_>>(), &mid.iter().map(|r| r.1).collect::<Vec<_>>());
@@ -148,7 +148,7 @@ fn column_on_wall(file: &str) -> Vec<Check> {
     println!(
         "{file}: {} particles, {} steps; plateau deceleration {:.4e} m/s^2 (1D: c_L v0 / L = {:.4e}); after the pulse the wall pulls with up to {:.2} a0; band kinetic energy at the end: centre of mass {:.3}, vibration {:.3} of the initial",
         s.n_particles(),
-        s.step,
+        s.clock.step,
         a0,
         cl * v0 / length,
         pull / a0,

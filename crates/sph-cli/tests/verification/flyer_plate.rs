@@ -80,7 +80,7 @@ fn flyer_plate(file: &str) -> Vec<Check> {
     println!(
         "{file}: {} particles, {} steps; plateau over {} layers from z = {:.3} to {:.3} mm, shock at {:.3} mm, contact {:.3} mm",
         s.n_particles(),
-        s.step,
+        s.clock.step,
         plateau.len(),
         plateau[0].z * 1e3,
         plateau[plateau.len() - 1].z * 1e3,

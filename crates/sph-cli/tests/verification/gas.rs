@@ -30,7 +30,7 @@ fn gas_at_rest_in_a_closed_box_stays_at_rest() {
     let drho_max = sn.rho.iter().map(|r| (r - rho0).abs()).fold(0.0, f64::max);
     println!(
         "VERIFY {file} | rest after {} steps | max |v| {v_max:.3e} m/s (c {c0:.3}) | max |x - x0| {dx_max:.3e} m | max |rho - rho0| {drho_max:.3e} kg/m^3 | tolerance 1e-9 of c, dx, rho0",
-        s.step
+        s.clock.step
     );
     assert!(v_max <= 1e-9 * c0, "{file}: the gas moves: |v| = {v_max:e} m/s");
     assert!(dx_max <= 1e-9 * dx, "{file}: a particle moved by {dx_max:e} m");
@@ -168,7 +168,7 @@ fn sod(file: &str) -> Vec<Check> {
     println!(
         "{file}: {} particles, {} steps; {} of {} layers away from the fronts; worst density error at z = {:.4} m (exact {:.5})",
         s.n_particles(),
-        s.step,
+        s.clock.step,
         away.len(),
         l.len(),
         worst_z,

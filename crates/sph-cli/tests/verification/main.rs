@@ -64,7 +64,7 @@ struct Snap {
 fn snap(s: &Solver) -> Snap {
     let p = &s.particles;
     let n = p.n_real;
-    Snap { t: s.time, x: p.x[..n].to_vec(), v: p.v[..n].to_vec(), p: p.p[..n].to_vec(), rho: p.rho[..n].to_vec() }
+    Snap { t: s.clock.time, x: p.x[..n].to_vec(), v: p.v[..n].to_vec(), p: p.p[..n].to_vec(), rho: p.rho[..n].to_vec() }
 }
 
 /// Run to the end, taking a snapshot at the first step at or past each of `times`, and calling
@@ -74,7 +74,7 @@ fn run_with(s: &mut Solver, times: &[f64], mut each: impl FnMut(&Solver)) -> Vec
     let mut k = 0;
     s.run(|s| {
         each(s);
-        while k < times.len() && s.time >= times[k] * (1.0 - 1e-9) {
+        while k < times.len() && s.clock.time >= times[k] * (1.0 - 1e-9) {
             out.push(snap(s));
             k += 1;
         }

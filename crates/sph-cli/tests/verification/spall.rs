@@ -164,7 +164,7 @@ fn spall(file: &str) -> SpallChecks {
         if first.is_none() {
             let f: Vec<usize> = target.clone().filter(|&i| has_failed(s, i)).collect();
             if !f.is_empty() {
-                first = Some((s.time, f));
+                first = Some((s.clock.time, f));
             }
         }
         true
@@ -205,7 +205,7 @@ fn spall(file: &str) -> SpallChecks {
     println!(
         "{file}: {} particles, {} steps; u_fs: arrival {:.4} us, plateau {:.2} m/s (v = {v}), first minimum {:.2} m/s at {:.4} us; pull-back {:.2} m/s; first failure {:.4} us",
         s.n_particles(),
-        s.step,
+        s.clock.step,
         pb.t_a * 1e6,
         pb.u_max,
         pb.u_min,

@@ -92,8 +92,8 @@ impl Solver {
             code_version: crate::VERSION.to_string(),
             scenario_source: self.scenario.source.clone(),
             scenario_file: self.scenario.file.clone(),
-            time: self.time,
-            step: self.step,
+            time: self.clock.time,
+            step: self.clock.step,
             particles: self.particles.clone(),
             walls: self.walls.iter().map(|w| w.wall.clone()).collect(),
             x_build: nb.x_build.clone(),
@@ -110,17 +110,17 @@ impl Solver {
             viscous_power: self.power.viscous,
             wall_power: self.power.wall,
             repulsive_potential: self.power.repulsive_potential,
-            dt: self.dt,
-            dt_initial: self.dt_initial,
+            dt: self.clock.dt,
+            dt_initial: self.clock.dt_initial,
             accounts: self.accounts,
             history: self.history.clone(),
             probes: self.probes.clone(),
             next_record: self.records.next_record,
-            pair_interactions: self.pair_interactions,
-            rebuilds: self.rebuilds,
+            pair_interactions: self.counters.pair_interactions,
+            rebuilds: self.counters.rebuilds,
             initial_taylor: self.records.initial_taylor,
             impact_frame: self.records.impact_frame,
-            timers: self.timers,
+            timers: self.counters.timers,
         }
     }
 
@@ -154,9 +154,10 @@ impl Solver {
         let mut s = Solver::assemble(scenario, plan, ck.particles, walls, neighbours, consts, rates, records, damage);
         s.power =
             Powers { viscous: ck.viscous_power, wall: ck.wall_power, repulsive_potential: ck.repulsive_potential };
-        (s.time, s.step, s.dt, s.dt_initial) = (ck.time, ck.step, ck.dt, ck.dt_initial);
+        (s.clock.time, s.clock.step, s.clock.dt, s.clock.dt_initial) = (ck.time, ck.step, ck.dt, ck.dt_initial);
         (s.accounts, s.history, s.probes) = (ck.accounts, ck.history, ck.probes);
-        (s.pair_interactions, s.rebuilds, s.timers) = (ck.pair_interactions, ck.rebuilds, ck.timers);
+        (s.counters.pair_interactions, s.counters.rebuilds, s.counters.timers) =
+            (ck.pair_interactions, ck.rebuilds, ck.timers);
         s.lists_from_build_state();
         s
     }

@@ -48,10 +48,10 @@ impl Solver {
     pub fn restore_last_good(&mut self) -> bool {
         let Some(lg) = self.last_good.as_mut().filter(|l| l.valid) else { return false };
         std::mem::swap(&mut self.particles, &mut lg.particles);
-        std::mem::swap(&mut self.time, &mut lg.time);
-        std::mem::swap(&mut self.step, &mut lg.step);
-        std::mem::swap(&mut self.dt, &mut lg.dt);
-        std::mem::swap(&mut self.dt_particle, &mut lg.dt_particle);
+        std::mem::swap(&mut self.clock.time, &mut lg.time);
+        std::mem::swap(&mut self.clock.step, &mut lg.step);
+        std::mem::swap(&mut self.clock.dt, &mut lg.dt);
+        std::mem::swap(&mut self.clock.dt_particle, &mut lg.dt_particle);
         std::mem::swap(&mut self.accounts, &mut lg.accounts);
         std::mem::swap(&mut self.power.repulsive_potential, &mut lg.repulsive_potential);
         lg.valid = false;
@@ -68,10 +68,10 @@ impl Solver {
     pub(crate) fn save_last_good(&mut self) {
         if let Some(lg) = self.last_good.as_mut() {
             lg.particles.copy_from(&self.particles);
-            lg.time = self.time;
-            lg.step = self.step;
-            lg.dt = self.dt;
-            lg.dt_particle = self.dt_particle;
+            lg.time = self.clock.time;
+            lg.step = self.clock.step;
+            lg.dt = self.clock.dt;
+            lg.dt_particle = self.clock.dt_particle;
             lg.accounts = self.accounts;
             lg.repulsive_potential = self.power.repulsive_potential;
             lg.valid = true;

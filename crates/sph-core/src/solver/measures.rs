@@ -17,8 +17,8 @@ impl Solver {
         // Ghost work is accumulated; the repulsive particles' share is their potential, exact.
         let wall_work = a.wall_work + self.power.repulsive_potential;
         EnergyRecord {
-            time: self.time,
-            step: self.step,
+            time: self.clock.time,
+            step: self.clock.step,
             kinetic,
             internal,
             plastic_work: a.plastic_work,
@@ -74,7 +74,7 @@ impl Solver {
     pub(crate) fn record_energy(&mut self) {
         let rec = self.energy();
         self.history.push(rec);
-        crate::probe::record_all(&mut self.probes, self.time, &self.particles);
-        self.records.next_record = self.time + self.scenario.energy_every;
+        crate::probe::record_all(&mut self.probes, self.clock.time, &self.particles);
+        self.records.next_record = self.clock.time + self.scenario.energy_every;
     }
 }

@@ -72,11 +72,37 @@ pub struct StageTimers {
     pub integrate: f64,
 }
 
+/// The run's clock: where it is in simulated time and steps.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Clock {
+    /// Simulated time (s).
+    pub time: Real,
+    /// Steps taken.
+    pub step: u64,
+    /// The last time step (s).
+    pub dt: Real,
+    /// The first time step (s).
+    pub dt_initial: Real,
+    /// The particle that set the last CFL step.
+    pub dt_particle: Option<usize>,
+}
+
+/// What the run has cost so far (for reports; not part of the physics).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Counters {
+    /// Neighbour pairs evaluated in all passes.
+    pub pair_interactions: u64,
+    /// Neighbour-list rebuilds.
+    pub rebuilds: u64,
+    /// Time spent per stage.
+    pub timers: StageTimers,
+}
+
 /// A running simulation: its state, grouped into named parts, and the loop over its plan.
 ///
 /// The public fields are the run's identity (`scenario`, `plan`), its particle fields
-/// (`particles`), its clock (`time`, `step`, `dt`, `dt_initial`, `dt_particle`) and its accounts
-/// and records (`accounts`, `history`, `probes`, `pair_interactions`, `rebuilds`, `timers`), read
+/// (`particles`), its [`Clock`], its accounts and records (`accounts`, `history`, `probes`) and
+/// its [`Counters`] (pairs, rebuilds, stage timers), read
 /// by the writers, the command line and the Python bindings. The rest is private, in parts:
 /// the rates (which hold the half-step state during a step), what lives only inside a step, the
 /// neighbour lists, the run's constants, the powers of the last evaluation, the measures'
@@ -88,28 +114,16 @@ pub struct Solver {
     pub plan: Plan,
     /// Particle fields.
     pub particles: Particles,
-    /// Simulated time (s).
-    pub time: Real,
-    /// Steps taken.
-    pub step: u64,
-    /// The last time step (s).
-    pub dt: Real,
-    /// The first time step (s).
-    pub dt_initial: Real,
-    /// The particle that set the last CFL step.
-    pub dt_particle: Option<usize>,
+    /// Simulated time, steps and time step.
+    pub clock: Clock,
     /// Cumulative accounts.
     pub accounts: Accounts,
     /// Energy history.
     pub history: Vec<EnergyRecord>,
     /// Velocity probes, recorded with the energy history (`crate::probe`).
     pub probes: Vec<crate::probe::ProbeState>,
-    /// Neighbour pairs evaluated in all passes.
-    pub pair_interactions: u64,
-    /// Neighbour-list rebuilds.
-    pub rebuilds: u64,
-    /// Time spent per stage.
-    pub timers: StageTimers,
+    /// Pairs evaluated, rebuilds and time per stage.
+    pub counters: Counters,
     walls: Vec<WallState>,
     neighbours: Neighbours,
     consts: Constants,
@@ -240,17 +254,11 @@ impl Solver {
             scenario,
             plan,
             particles,
-            time: 0.0,
-            step: 0,
-            dt: 0.0,
-            dt_initial: 0.0,
-            dt_particle: None,
+            clock: Clock::default(),
             accounts: Accounts::default(),
             history: Vec::new(),
             probes: Vec::new(),
-            pair_interactions: 0,
-            rebuilds: 0,
-            timers: StageTimers::default(),
+            counters: Counters::default(),
             walls,
             neighbours,
             rates,
@@ -309,7 +317,8 @@ impl Solver {
 
     /// True once the end time or the step limit is reached.
     pub fn finished(&self) -> bool {
-        self.time >= self.scenario.end_time * (1.0 - 1e-12) || self.scenario.max_steps.is_some_and(|m| self.step >= m)
+        self.clock.time >= self.scenario.end_time * (1.0 - 1e-12)
+            || self.scenario.max_steps.is_some_and(|m| self.clock.step >= m)
     }
 
     /// Number of real particles.

@@ -38,14 +38,14 @@ fn restore_last_good_gives_back_the_previous_step() {
     let mut s = Solver::new(parse_scenario(CUBE, "cube.toml").unwrap());
     s.step().unwrap();
     s.step().unwrap();
-    let (x1, t1) = (s.particles.x.clone(), s.time);
+    let (x1, t1) = (s.particles.x.clone(), s.clock.time);
     let cap = s.last_good.as_ref().unwrap().particles.x.capacity();
     s.step().unwrap();
     assert_eq!(s.last_good.as_ref().unwrap().particles.x.capacity(), cap, "the buffers were reallocated");
     assert_eq!(s.last_good_step(), Some(2));
     let failed_x = s.particles.x.clone();
     assert!(s.restore_last_good());
-    assert_eq!((s.step, s.time), (2, t1));
+    assert_eq!((s.clock.step, s.clock.time), (2, t1));
     assert_eq!(s.particles.x, x1);
     let (fp, fstep, _) = s.failed_particles().unwrap();
     assert_eq!((fp.x.clone(), fstep), (failed_x, 3));

@@ -133,10 +133,10 @@ fn stretch(rate: Real) -> Outcome {
         peak_tension = Real::max(peak_tension, tension);
         if t_fail.is_none() && d >= 0.5 {
             let (t0, d0) = previous;
-            t_fail = Some(t0 + (0.5 - d0) / (d - d0) * (s.time - t0));
+            t_fail = Some(t0 + (0.5 - d0) / (d - d0) * (s.clock.time - t0));
         }
-        previous = (s.time, d);
-        if t_fail.is_some_and(|t| s.time >= 1.3 * t) {
+        previous = (s.clock.time, d);
+        if t_fail.is_some_and(|t| s.clock.time >= 1.3 * t) {
             break;
         }
     }

@@ -7,12 +7,12 @@ use sph_core::solver::checkpoint::Checkpoint;
 use sph_core::solver::Solver;
 
 fn assert_same(a: &Solver, b: &Solver) {
-    assert_eq!(a.step, b.step);
-    assert_eq!(a.time.to_bits(), b.time.to_bits());
+    assert_eq!(a.clock.step, b.clock.step);
+    assert_eq!(a.clock.time.to_bits(), b.clock.time.to_bits());
     assert_eq!(a.particles, b.particles);
     assert_eq!(a.history, b.history);
     assert_eq!(a.probes, b.probes);
-    assert_eq!(a.pair_interactions, b.pair_interactions);
+    assert_eq!(a.counters.pair_interactions, b.counters.pair_interactions);
     assert_eq!(a.energy().total.to_bits(), b.energy().total.to_bits());
 }
 
@@ -39,8 +39,8 @@ fn resume_gives_the_same_bits_as_an_uninterrupted_run() {
         whole.run(|_| true).unwrap();
 
         let mut first = Solver::new(sc);
-        let half = whole.step / 2;
-        while first.step < half {
+        let half = whole.clock.step / 2;
+        while first.clock.step < half {
             first.step().unwrap();
         }
         let bytes = first.checkpoint().to_bytes();

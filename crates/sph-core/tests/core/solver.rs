@@ -24,7 +24,7 @@ fn linear_momentum_is_conserved_without_a_wall() {
         let p0 = s.momentum();
         let scale: f64 = (0..s.n_particles()).map(|i| s.particles.m[i] * s.particles.v[i].norm()).sum();
         s.run(|_| true).expect("stable");
-        assert!(s.step > 20, "too few steps ({})", s.step);
+        assert!(s.clock.step > 20, "too few steps ({})", s.clock.step);
         let dp = (s.momentum() - p0).norm();
         assert!(dp < 1e-12 * scale, "[{extra}] momentum changed by {dp:e} (scale {scale:e})");
         // The bodies really did interact: the plate moves.
@@ -69,7 +69,7 @@ fn one_and_two_threads_give_identical_bits() {
     ] {
         let a = run_on_threads(&text, 1);
         let b = run_on_threads(&text, 2);
-        assert_eq!(a.step, b.step);
+        assert_eq!(a.clock.step, b.clock.step);
         let (pa, pb) = (&a.particles, &b.particles);
         for i in 0..pa.n_real {
             assert_eq!(pa.x[i], pb.x[i], "position of {i}");
@@ -80,7 +80,7 @@ fn one_and_two_threads_give_identical_bits() {
         }
         assert_eq!(pa.s, pb.s);
         assert_eq!(pa.damage, pb.damage);
-        assert_eq!(a.pair_interactions, b.pair_interactions);
+        assert_eq!(a.counters.pair_interactions, b.counters.pair_interactions);
         assert_eq!(a.energy().total.to_bits(), b.energy().total.to_bits());
     }
 }
@@ -244,8 +244,8 @@ fn a_unilateral_wall_does_not_hold_a_body_that_leaves() {
     let free = run_on_threads(&cube_leaving_the_wall(true), 1);
     let glued = run_on_threads(&cube_leaving_the_wall(false), 1);
     let (pf, pg) = (free.momentum().z, glued.momentum().z);
-    println!("momentum: initial {p0:e}, unilateral {pf:e}, mirror {pg:e} after {} steps", free.step);
-    assert!(free.step > 10);
+    println!("momentum: initial {p0:e}, unilateral {pf:e}, mirror {pg:e} after {} steps", free.clock.step);
+    assert!(free.clock.step > 10);
     // The released foot rings and may touch the wall again (a push is allowed): within 1 %.
     assert!((pf - p0).abs() < 1e-2 * p0, "the unilateral wall held the cube: {pf} vs {p0}");
     assert!(pg < 0.97 * p0, "the mirror wall should hold the cube back: {pg} vs {p0}");
@@ -327,15 +327,15 @@ fn the_colagrossi_landrini_form_keeps_a_density_contact_at_rest() {
 
 /// Every evolved field of two runs, bit for bit, and their neighbour lists.
 fn assert_same_bits(a: &Solver, b: &Solver, what: &str) {
-    assert_eq!(a.rebuilds, b.rebuilds, "{what}: rebuilds");
+    assert_eq!(a.counters.rebuilds, b.counters.rebuilds, "{what}: rebuilds");
     assert_same_fields(a, b, what);
     assert_eq!(a.neighbour_list().to_csr(), b.neighbour_list().to_csr(), "{what}: neighbour lists");
 }
 
 /// Every evolved field of two runs, bit for bit (their neighbour lists may differ).
 fn assert_same_fields(a: &Solver, b: &Solver, what: &str) {
-    assert_eq!(a.step, b.step, "{what}: steps");
-    assert_eq!(a.pair_interactions, b.pair_interactions, "{what}: pair interactions");
+    assert_eq!(a.clock.step, b.clock.step, "{what}: steps");
+    assert_eq!(a.counters.pair_interactions, b.counters.pair_interactions, "{what}: pair interactions");
     let (pa, pb) = (&a.particles, &b.particles);
     assert_eq!(pa.n_real, pb.n_real, "{what}: particles");
     let bits = |v: &sph_core::math::Vec3| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()];
@@ -380,12 +380,12 @@ fn the_verlet_skin_changes_no_bit() {
     for (name, scene, extra) in VARIABLE_H_SCENES {
         let thin = run_on_threads(&scene(&format!("{extra}\nneighbour_skin = 0.02")), 2);
         let wide = run_on_threads(&scene(&format!("{extra}\nneighbour_skin = 0.8")), 2);
-        assert!(thin.step > 20, "{name}: too few steps ({})", thin.step);
+        assert!(thin.clock.step > 20, "{name}: too few steps ({})", thin.clock.step);
         assert!(
-            thin.rebuilds > 2 * wide.rebuilds.max(1),
+            thin.counters.rebuilds > 2 * wide.counters.rebuilds.max(1),
             "{name}: the skins should rebuild at different times ({} and {} rebuilds)",
-            thin.rebuilds,
-            wide.rebuilds
+            thin.counters.rebuilds,
+            wide.counters.rebuilds
         );
         assert!(wide.neighbour_list().pairs() > thin.neighbour_list().pairs(), "{name}: lists of equal length");
         assert_same_fields(&thin, &wide, &format!("{name}, skin 0.02 against 0.8"));
@@ -403,8 +403,8 @@ fn kd_tree_and_cell_grid_give_identical_bits() {
     for (name, scene, extra) in std::iter::once(constant_h).chain(VARIABLE_H_SCENES) {
         let grid = run_on_threads(&scene(&format!("{extra}\nneighbour_search = \"cell_grid\"")), 1);
         assert_eq!(grid.scenario.neighbour_search, NeighbourSearch::CellGrid);
-        assert!(grid.rebuilds > 1, "{name}: the lists were never rebuilt ({})", grid.rebuilds);
-        assert!(grid.step > 20, "{name}: too few steps ({})", grid.step);
+        assert!(grid.counters.rebuilds > 1, "{name}: the lists were never rebuilt ({})", grid.counters.rebuilds);
+        assert!(grid.clock.step > 20, "{name}: too few steps ({})", grid.clock.step);
         for threads in [1, 2] {
             let kd = run_on_threads(&scene(&format!("{extra}\nneighbour_search = \"kd_tree\"")), threads);
             assert_eq!(kd.scenario.neighbour_search, NeighbourSearch::KdTree);
@@ -465,7 +465,7 @@ fn no_damage_model_fails_material_at_rest() {
         let mut s = solver(&pulled_bar(model, 0.0, 1e-5));
         assert!(s.plan.stages.contains(&Stage::Damage), "{model}: the plan has no damage stage");
         s.run(|_| true).expect("stable");
-        assert_eq!(s.step, 1000, "{model}");
+        assert_eq!(s.clock.step, 1000, "{model}");
         let d = s.particles.damage.as_ref().expect("damage allocated");
         assert!(d.iter().all(|&d| d == 0.0), "{model}: material at rest was damaged");
     }
@@ -551,7 +551,7 @@ spacing = 0.5e-3
     let dt = |t0: f64| {
         let mut s = solver(&cube(t0));
         s.step().expect("stable");
-        s.dt_initial
+        s.clock.dt_initial
     };
     let (solid, molten) = (dt(300.0), dt(900.0));
     let want = (1.0 + 4.0 * 28.6e9 / (3.0 * 2785.0 * 5328.0 * 5328.0_f64)).sqrt();
@@ -564,7 +564,7 @@ spacing = 0.5e-3
     );
     s.particles.damage.as_mut().expect("damage allocated").fill(1.0);
     s.step().expect("stable");
-    assert!((s.dt_initial / solid - want).abs() < 1e-3 * want, "failed/solid dt {}", s.dt_initial / solid);
+    assert!((s.clock.dt_initial / solid - want).abs() < 1e-3 * want, "failed/solid dt {}", s.clock.dt_initial / solid);
 }
 
 /// The step runs the plan: every stage the plan lists executes, in the printed order, and only
@@ -649,7 +649,7 @@ fn a_user_eos_and_strength_law_run_through_the_solver() {
     assert!(s.particles.c[..s.n_particles()].iter().all(|&c| c == c_rest), "the sound speed is not the user's");
     assert!(calls.load(Ordering::Relaxed) > 0);
     s.run(|_| true).expect("stable");
-    assert!(s.step > 10);
+    assert!(s.clock.step > 10);
     let p = &s.particles;
     let (eps, seff, t) = (p.eps_p.as_ref().unwrap(), p.sigma_eff.as_ref().unwrap(), p.temperature.as_ref().unwrap());
     let mut above_placeholder = false;

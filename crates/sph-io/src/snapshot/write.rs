@@ -78,12 +78,12 @@ fn write_attributes(path: &Path, file: &hdf5::File, solver: &Solver) -> Result<(
     file.new_attr::<f64>()
         .shape(())
         .create("time")
-        .and_then(|a| a.write_scalar(&solver.time))
+        .and_then(|a| a.write_scalar(&solver.clock.time))
         .map_err(Error::hdf5(path))?;
     file.new_attr::<u64>()
         .shape(())
         .create("step")
-        .and_then(|a| a.write_scalar(&solver.step))
+        .and_then(|a| a.write_scalar(&solver.clock.step))
         .map_err(Error::hdf5(path))?;
     file.new_attr::<u64>()
         .shape(())

@@ -67,14 +67,20 @@ fn next_after(t: f64, dt: f64) -> f64 {
 fn chunk(solver: &mut Solver, t: &Targets, has_cb: bool, next_time: Option<f64>, taken: &mut u64) -> Chunk {
     let started = Instant::now();
     loop {
-        if solver.finished() || t.max_steps.is_some_and(|m| *taken >= m) || t.until.is_some_and(|u| solver.time >= u) {
+        if solver.finished()
+            || t.max_steps.is_some_and(|m| *taken >= m)
+            || t.until.is_some_and(|u| solver.clock.time >= u)
+        {
             return Chunk::Done;
         }
         if let Err(e) = solver.step() {
             return Chunk::Failed(e);
         }
         *taken += 1;
-        if has_cb && (t.every.is_some_and(|k| solver.step % k == 0) || next_time.is_some_and(|u| solver.time >= u)) {
+        if has_cb
+            && (t.every.is_some_and(|k| solver.clock.step % k == 0)
+                || next_time.is_some_and(|u| solver.clock.time >= u))
+        {
             return Chunk::Callback;
         }
         if started.elapsed() >= SIGNAL_CHECK_INTERVAL {
@@ -97,7 +103,7 @@ impl Simulation {
         if has_cb && t.every.is_none() && t.every_time.is_none() {
             t.every = Some(1);
         }
-        let t0 = slf.try_borrow()?.solver.time;
+        let t0 = slf.try_borrow()?.solver.clock.time;
         let mut next_time = t.every_time.map(|dt| next_after(t0, dt));
         let mut taken = 0u64;
         loop {
@@ -123,7 +129,7 @@ impl Simulation {
                 Chunk::Failed(e) => return Err(errors::simulation_error(py, &e, false)),
                 Chunk::Callback => {
                     if let (Some(dt), Some(nt)) = (t.every_time, next_time.as_mut()) {
-                        *nt = next_after(slf.try_borrow()?.solver.time, dt);
+                        *nt = next_after(slf.try_borrow()?.solver.clock.time, dt);
                     }
                     let cb = callback.expect("a callback is due only when one is given");
                     let answer = cb.call1((slf,))?;

@@ -11,8 +11,8 @@ use crate::solver::Solver;
 impl Solver {
     /// The energy-accounts stage.
     pub(crate) fn energy_accounts(&mut self, ctx: &StepCtx) {
-        self.time += ctx.dt;
-        self.step += 1;
+        self.clock.time += ctx.dt;
+        self.clock.step += 1;
         let (old, half) = (ctx.old_power, ctx.half);
         self.accounts.viscous_dissipation += half * (old.0 + self.power.viscous);
         self.accounts.wall_work -= half * (old.1 + self.power.wall);
@@ -20,7 +20,7 @@ impl Solver {
 
     /// The energy-record stage: record when due (and at the end).
     pub(crate) fn energy_record(&mut self, dt: Real) {
-        if self.time + 1e-12 * dt >= self.records.next_record || self.time >= self.scenario.end_time {
+        if self.clock.time + 1e-12 * dt >= self.records.next_record || self.clock.time >= self.scenario.end_time {
             self.record_energy();
         }
     }

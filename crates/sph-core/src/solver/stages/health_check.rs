@@ -61,8 +61,8 @@ impl Solver {
 
     fn failure(&self, i: usize, quantity: &str, value: Real, reason: &str) -> SimError {
         SimError {
-            step: self.step,
-            time: self.time,
+            step: self.clock.step,
+            time: self.clock.time,
             particle: i,
             body: self.scenario.bodies[self.particles.body[i] as usize].name.clone(),
             quantity: quantity.to_string(),
@@ -90,12 +90,12 @@ impl Solver {
         if let (Some(i), Some(s)) = (bad_s, &p.s) {
             return Err(self.failure(i, "deviatoric_stress", s[i].von_mises(), "not finite"));
         }
-        if self.dt_initial > 0.0
-            && self.dt < DT_COLLAPSE * self.dt_initial
-            && self.time < self.scenario.end_time * (1.0 - 1e-9)
+        if self.clock.dt_initial > 0.0
+            && self.clock.dt < DT_COLLAPSE * self.clock.dt_initial
+            && self.clock.time < self.scenario.end_time * (1.0 - 1e-9)
         {
-            let i = self.dt_particle.unwrap_or(0);
-            return Err(self.failure(i, "time_step", self.dt, "collapsed below 1e-6 of the initial step"));
+            let i = self.clock.dt_particle.unwrap_or(0);
+            return Err(self.failure(i, "time_step", self.clock.dt, "collapsed below 1e-6 of the initial step"));
         }
         let first = self.history.first().map_or(0.0, |r| r.total);
         let total = self.energy().total;

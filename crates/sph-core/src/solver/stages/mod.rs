@@ -77,7 +77,7 @@ impl Solver {
             Stage::EnergyRecord => self.energy_record(ctx.dt),
         }
         let elapsed = t0.elapsed().as_secs_f64();
-        let t = &mut self.timers;
+        let t = &mut self.counters.timers;
         *match stage {
             Stage::Neighbours => &mut t.neighbours,
             Stage::Ghosts | Stage::Eos | Stage::YieldProjection | Stage::Damage => &mut t.eos_and_ghosts,

@@ -55,7 +55,7 @@ impl Solver {
         nb.h_build.clear();
         nb.h_build.extend_from_slice(&self.particles.h[..n]);
         self.lists_from_build_state();
-        self.rebuilds += 1;
+        self.counters.rebuilds += 1;
     }
 
     /// Build the neighbour lists from the positions and smoothing lengths recorded at the last

@@ -20,15 +20,15 @@ impl Solver {
     /// context (`dt/2`, the pass's kick of `S`).
     pub(crate) fn time_step(&mut self, ctx: &mut StepCtx) {
         let (mut dt, who) = self.choose_dt();
-        self.dt_particle = who;
-        if self.step == 0 {
-            self.dt_initial = dt;
+        self.clock.dt_particle = who;
+        if self.clock.step == 0 {
+            self.clock.dt_initial = dt;
         }
-        let remaining = self.scenario.end_time - self.time;
+        let remaining = self.scenario.end_time - self.clock.time;
         if remaining > 0.0 && dt > remaining {
             dt = remaining;
         }
-        self.dt = dt;
+        self.clock.dt = dt;
         ctx.dt = dt;
         ctx.half = 0.5 * dt;
         ctx.end = super::force_pass::pass::RowEnd::Kick(ctx.half);

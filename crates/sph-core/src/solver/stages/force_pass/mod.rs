@@ -42,7 +42,7 @@ impl Solver {
         if self.plan.balsara {
             std::mem::swap(&mut self.rates.balsara, &mut self.rates.balsara_next);
         }
-        self.pair_interactions += totals.pairs;
+        self.counters.pair_interactions += totals.pairs;
         self.power.viscous = totals.viscous_power;
         self.power.wall = totals.wall_power;
     }
