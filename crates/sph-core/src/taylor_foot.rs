@@ -213,14 +213,11 @@ mod tests {
         }
     }
 
-    /// A thin sheet squeezed out along the wall (0.5 % of the lowest band's mass, out to twice
-    /// the radius) leaves the foot radius within 1 %.
-    #[test]
-    fn a_thin_sheet_along_the_wall_does_not_move_the_foot_radius() {
-        let r = 4.0e-3;
-        let dx = 0.2e-3;
+    /// The foot of a lattice cylinder of radius `r` and two layers (all in the lowest band), and
+    /// of the same with a thin ring along the wall at `2r` holding 0.5 % of the band's mass.
+    fn with_and_without_sheet(r: Real, dx: Real) -> (Foot, Foot) {
         let (mut x, mut m, mut rho) = lattice(r, 0.4e-3, dx, false);
-        let base = foot(&x, &m, &rho, &Vec3::zeros(), &Vec3::new(0.0, 0.0, 1.0)).radius;
+        let base = foot(&x, &m, &rho, &Vec3::zeros(), &Vec3::new(0.0, 0.0, 1.0));
         let band_mass: Real = m.iter().sum();
         let sheet = 40;
         for k in 0..sheet {
@@ -229,8 +226,15 @@ mod tests {
             m.push(0.005 * band_mass / sheet as Real);
             rho.push(rho[0]);
         }
-        let with_sheet = foot(&x, &m, &rho, &Vec3::zeros(), &Vec3::new(0.0, 0.0, 1.0)).radius;
-        assert!((with_sheet - base).abs() < 0.01 * base, "{with_sheet} against {base}");
+        (base, foot(&x, &m, &rho, &Vec3::zeros(), &Vec3::new(0.0, 0.0, 1.0)))
+    }
+
+    /// A thin sheet squeezed out along the wall (0.5 % of the lowest band's mass, out to twice
+    /// the radius) leaves the foot radius within 1 %.
+    #[test]
+    fn a_thin_sheet_along_the_wall_does_not_move_the_foot_radius() {
+        let (base, sheet) = with_and_without_sheet(4.0e-3, 0.2e-3);
+        assert!((sheet.radius - base.radius).abs() < 0.01 * base.radius, "{} against {}", sheet.radius, base.radius);
     }
 
     /// The moment radius of a lattice cylinder is its radius within 1 % from 6 particles per
@@ -251,22 +255,12 @@ mod tests {
     }
 
     /// The moment radius weighs a thin sheet along the wall with its `r^2`: 0.5 % of the band's
-    /// mass at twice the radius raises it by about 1 % (`sqrt(1 + 0.005 * 4 * 2) / sqrt(1.005)`).
+    /// mass at twice the radius raises it by about 1.7 % (`sqrt((1 + 0.005 * 8) / 1.005)`).
     #[test]
     fn a_thin_sheet_moves_the_moment_radius_by_its_polar_moment() {
-        let r = 4.0e-3;
-        let dx = 0.2e-3;
-        let (mut x, mut m, mut rho) = lattice(r, 0.4e-3, dx, false);
-        let base = foot(&x, &m, &rho, &Vec3::zeros(), &Vec3::new(0.0, 0.0, 1.0)).moment_radius;
-        let band_mass: Real = m.iter().sum();
-        for k in 0..40 {
-            let a = k as Real / 40.0 * std::f64::consts::TAU;
-            x.push(Vec3::new(2.0 * r * a.cos(), 2.0 * r * a.sin(), 0.5 * dx));
-            m.push(0.005 * band_mass / 40.0);
-            rho.push(rho[0]);
-        }
-        let with_sheet = foot(&x, &m, &rho, &Vec3::zeros(), &Vec3::new(0.0, 0.0, 1.0)).moment_radius;
+        let (base, sheet) = with_and_without_sheet(4.0e-3, 0.2e-3);
         let expected = ((1.0 + 0.005 * 8.0) / 1.005 as Real).sqrt();
-        assert!((with_sheet / base - expected).abs() < 2e-3, "{} against {expected}", with_sheet / base);
+        let ratio = sheet.moment_radius / base.moment_radius;
+        assert!((ratio - expected).abs() < 2e-3, "{ratio} against {expected}");
     }
 }

@@ -3,6 +3,7 @@
 //! (`reference/lagrangian_1d.rs`).
 
 use super::*;
+use crate::reference::lagrangian_1d::{solve, Material, Slab};
 
 // ---------------------------------------------------------------------------------------------
 // 6. Spall: a symmetric flyer-plate impact with the pressure cut-off damage model
@@ -138,25 +139,8 @@ fn spall(file: &str) -> SpallChecks {
     );
 
     // The continuum reference: the same slabs and material on a grid ten times finer.
-    let mat = &sc.materials[sc.bodies[1].material];
-    let strength = mat.strength.as_ref().expect("a material with strength");
-    let yield0 = strength.yield_stress(&sph_core::material::StrengthState::default());
-    let lag = reference::lagrangian_1d::solve(
-        &reference::lagrangian_1d::Material {
-            eos: mat.eos.clone(),
-            shear_modulus: g,
-            yield_stress: yield0,
-            spall_strength: Some(sigma_sp),
-        },
-        &[
-            reference::lagrangian_1d::Slab { z: (fmin.z, fmax.z), velocity: v },
-            reference::lagrangian_1d::Slab { z: (tmin.z, tmax.z), velocity: 0.0 },
-        ],
-        dx / 10.0,
-        sc.end_time,
-        2.0 * dx,
-        sc.energy_every,
-    );
+    let (ref_mat, slabs) = reference_scene(sc);
+    let lag = solve(&ref_mat, &slabs, dx / 10.0, sc.end_time, 2.0 * dx, sc.energy_every);
 
     let target = s.particles.body_ranges[1].clone();
     let mut first: Option<(f64, Vec<usize>)> = None;
@@ -303,6 +287,23 @@ fn spall_pull_back_with_the_pressure_cut_off_matches_the_reference_and_the_model
     report("spall_cut_off", &spall("spall_cut_off.toml").pull_back);
 }
 
+/// The spall scene as the 1D reference takes it: the target's material (its EOS, `G`, `Y0` and
+/// cut-off) and the flyer and target slabs along z with their initial velocities.
+fn reference_scene(sc: &sph_core::scenario::Scenario) -> (Material, [Slab; 2]) {
+    let (fmin, fmax) = box_of(&sc.bodies[0].shape);
+    let (tmin, tmax) = box_of(&sc.bodies[1].shape);
+    let mat = &sc.materials[sc.bodies[1].material];
+    let strength = mat.strength.as_ref().expect("a material with strength");
+    let material = Material {
+        eos: mat.eos.clone(),
+        shear_modulus: strength.shear_modulus(),
+        yield_stress: strength.yield_stress(&sph_core::material::StrengthState::default()),
+        spall_strength: Some(spall_strength(sc, 1)),
+    };
+    let v = sc.bodies[0].velocity.z;
+    (material, [Slab { z: (fmin.z, fmax.z), velocity: v }, Slab { z: (tmin.z, tmax.z), velocity: 0.0 }])
+}
+
 /// The 1D Lagrangian reference itself against the exact answers of the spall scene's material,
 /// without damage. The free-surface velocity doubles the particle velocity behind each front:
 /// with strength its elastic precursor reads `2 sigma_HEL / (rho0 c_L)`
@@ -311,22 +312,19 @@ fn spall_pull_back_with_the_pressure_cut_off_matches_the_reference_and_the_model
 /// `Us = c0 + s v/2` (within 1 %: the viscosity spreads the front over a few zones).
 #[test]
 fn lagrangian_reference_reproduces_the_precursor_and_the_hugoniot() {
-    use reference::lagrangian_1d::{solve, Material, Slab};
     let sc = load("spall_cut_off.toml").scenario;
     let (fmin, fmax) = box_of(&sc.bodies[0].shape);
-    let (tmin, tmax) = box_of(&sc.bodies[1].shape);
     let (rho0, k, g) = elastic_constants(&sc, 1);
-    let mat = &sc.materials[sc.bodies[1].material];
-    let y = mat.strength.as_ref().unwrap().yield_stress(&sph_core::material::StrengthState::default());
-    let (c0, slope) = match &mat.eos {
+    let (c0, slope) = match &sc.materials[sc.bodies[1].material].eos {
         EosModel::MieGruneisen(m) => (m.c0, m.s),
         _ => unreachable!(),
     };
     let v = sc.bodies[0].velocity.z;
     let t = fmax.z - fmin.z;
-    let slabs = [Slab { z: (fmin.z, fmax.z), velocity: v }, Slab { z: (tmin.z, tmax.z), velocity: 0.0 }];
+    let (m, slabs) = reference_scene(&sc);
+    let y = m.yield_stress;
     let run = |yield_stress: f64| {
-        let m = Material { eos: mat.eos.clone(), shear_modulus: g, yield_stress, spall_strength: None };
+        let m = Material { yield_stress, spall_strength: None, ..m.clone() };
         solve(&m, &slabs, 1.0e-6, 1.0e-6, 1.0e-6, 1.0e-9).probe
     };
     let at = |rec: &[(f64, f64)], tq: f64| rec[rec.partition_point(|r| r.0 < tq).min(rec.len() - 1)].1;
@@ -351,21 +349,8 @@ fn lagrangian_reference_reproduces_the_precursor_and_the_hugoniot() {
 /// measured 2.029 and 2.025 mm, and 2.030 / 2.024 mm at 4 / 0.5 um).
 #[test]
 fn lagrangian_reference_first_failure_converges() {
-    use crate::reference::lagrangian_1d::{solve, Material, Slab};
     let sc = load("spall_cut_off.toml").scenario;
-    let (fmin, fmax) = box_of(&sc.bodies[0].shape);
-    let (tmin, tmax) = box_of(&sc.bodies[1].shape);
-    let (_, _, g) = elastic_constants(&sc, 1);
-    let mat = &sc.materials[sc.bodies[1].material];
-    let y = mat.strength.as_ref().unwrap().yield_stress(&sph_core::material::StrengthState::default());
-    let v = sc.bodies[0].velocity.z;
-    let slabs = [Slab { z: (fmin.z, fmax.z), velocity: v }, Slab { z: (tmin.z, tmax.z), velocity: 0.0 }];
-    let m = Material {
-        eos: mat.eos.clone(),
-        shear_modulus: g,
-        yield_stress: y,
-        spall_strength: Some(spall_strength(&sc, 1)),
-    };
+    let (m, slabs) = reference_scene(&sc);
     let h = sc.smoothing.factor * sc.bodies[1].spacing;
     let plane = |dz: f64| {
         let (t, z) = solve(&m, &slabs, dz, 1.2e-6, 2.0 * dz, 5e-9).first_failure.expect("the target fails");

@@ -30,6 +30,7 @@
 use sph_core::material::{Eos, EosModel};
 
 /// One slab of material at a uniform initial velocity.
+#[derive(Clone, Copy)]
 pub struct Slab {
     /// Initial lower and upper face (m).
     pub z: (f64, f64),
@@ -39,6 +40,7 @@ pub struct Slab {
 
 /// The material of every slab: the scene's EOS, elastic-perfectly-plastic strength and the
 /// pressure cut-off.
+#[derive(Clone)]
 pub struct Material {
     pub eos: EosModel,
     /// Shear modulus `G` (Pa).
