@@ -42,6 +42,7 @@ pub mod error;
 pub mod fields;
 pub mod fragments;
 pub mod kernel;
+pub mod lanes;
 pub mod material;
 pub mod math;
 pub mod neighbors;

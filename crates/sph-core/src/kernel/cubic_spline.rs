@@ -4,7 +4,9 @@
 //! `W = s (1 - 1.5 q^2 + 0.75 q^3)` for `q < 1`, `W = s 0.25 (2 - q)^3` for `1 <= q < 2`, else 0.
 
 use super::Kernel;
+use crate::lanes::F64s;
 use crate::math::Real;
+use pulp::Simd;
 use std::f64::consts::PI;
 
 /// The cubic spline kernel, support `2h`.
@@ -42,5 +44,16 @@ impl Kernel for CubicSpline {
         } else {
             0.0
         }
+    }
+
+    /// Both pieces of [`CubicSpline::dw_dr`] in its arithmetic, then the one of each lane's `q`.
+    #[inline(always)]
+    fn dw_dr_lanes<S: Simd>(r: F64s<S>, h: F64s<S>) -> F64s<S> {
+        let q = r / h;
+        let s = 1.0 / (PI * h * h * h * h);
+        let inner = s * (-3.0 * q + 2.25 * q * q);
+        let t = 2.0 - q;
+        let outer = -s * 0.75 * t * t;
+        q.lt(q.with(1.0)).select(inner, q.lt(q.with(2.0)).keep(outer))
     }
 }

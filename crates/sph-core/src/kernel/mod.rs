@@ -10,7 +10,9 @@ mod wendland_c2;
 pub use cubic_spline::CubicSpline;
 pub use wendland_c2::WendlandC2;
 
+use crate::lanes::F64s;
 use crate::math::{Real, Vec3};
+use pulp::Simd;
 
 /// A radially symmetric 3D smoothing kernel `W(r, h)` with compact support `SUPPORT * h`.
 ///
@@ -33,6 +35,9 @@ pub trait Kernel: Copy + Send + Sync + 'static {
     fn w(r: Real, h: Real) -> Real;
     /// Radial derivative `dW/dr` in 1/m^4.
     fn dw_dr(r: Real, h: Real) -> Real;
+    /// [`Kernel::dw_dr`] of each lane, without branches, with the bits of `dw_dr` lane by lane
+    /// (the vectorised pair pass).
+    fn dw_dr_lanes<S: Simd>(r: F64s<S>, h: F64s<S>) -> F64s<S>;
     /// Gradient with respect to `x_i`: `grad_i W_ij = (dW/dr) x_ij / r` (zero at `r = 0`).
     #[inline(always)]
     fn grad_w(x_ij: &Vec3, r: Real, h: Real) -> Vec3 {

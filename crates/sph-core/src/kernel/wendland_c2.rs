@@ -3,7 +3,9 @@
 //! Free of the pairing instability; the second kernel of the accuracy-versus-cost study.
 
 use super::Kernel;
+use crate::lanes::F64s;
 use crate::math::Real;
+use pulp::Simd;
 use std::f64::consts::PI;
 
 /// The Wendland C2 kernel, support `2h`.
@@ -34,5 +36,14 @@ impl Kernel for WendlandC2 {
         }
         let t = 1.0 - 0.5 * q;
         -21.0 / (16.0 * PI * h * h * h * h) * 5.0 * q * t * t * t
+    }
+
+    /// [`WendlandC2::dw_dr`] in its arithmetic, zero where `q >= 2`.
+    #[inline(always)]
+    fn dw_dr_lanes<S: Simd>(r: F64s<S>, h: F64s<S>) -> F64s<S> {
+        let q = r / h;
+        let t = 1.0 - 0.5 * q;
+        let d = -21.0 / (16.0 * PI * h * h * h * h) * 5.0 * q * t * t * t;
+        (!q.ge(q.with(2.0))).keep(d)
     }
 }

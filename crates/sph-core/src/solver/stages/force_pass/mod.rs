@@ -4,7 +4,11 @@
 //! the plan's terms, then what the next evaluation needs of it (`div v` for the artificial heat,
 //! the new Balsara factors) and its totals. The artificial-stress stage before it builds `R_i`.
 
+mod batch;
 pub mod pass;
+mod records;
+#[cfg(test)]
+mod tests;
 
 use super::StepCtx;
 use crate::boundary;

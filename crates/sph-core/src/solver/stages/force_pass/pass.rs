@@ -5,6 +5,7 @@
 //! loop per combination and there is no virtual call or run-time branch on the configuration per
 //! pair. The equations are in docs/physics.md ("Pair terms") and in each term's file.
 
+use super::{batch, records};
 use crate::kernel::Kernel;
 use crate::math::{Mat3, Real, Sym3, Vec3};
 use crate::neighbors::NeighbourList;
@@ -67,26 +68,26 @@ pub struct PassInput<'a> {
 /// The sums of one row over its neighbours. They live only until the end of their row, which
 /// turns them into the row's rates ([`force_pass`]): the velocity gradient of every particle is
 /// never stored.
-#[derive(Clone, Copy, Debug, Default)]
-struct RowSums {
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(super) struct RowSums {
     /// Acceleration (m/s^2).
-    a: Vec3,
+    pub(super) a: Vec3,
     /// Continuity rate (kg/m^3/s).
-    drho: Real,
+    pub(super) drho: Real,
     /// Pressure + viscosity part of `de/dt` (W/kg).
-    de: Real,
+    pub(super) de: Real,
     /// Viscous heating part of `de/dt` (W/kg).
-    de_visc: Real,
+    pub(super) de_visc: Real,
     /// Deviatoric stress power per unit mass (W/kg, strength only).
-    de_dev: Real,
+    pub(super) de_dev: Real,
     /// Artificial heat `H_i` (W/kg).
-    heat: Real,
+    pub(super) heat: Real,
     /// Velocity gradient (strength or Balsara only).
-    l: Mat3,
+    pub(super) l: Mat3,
     /// The ghost neighbours' share of the power per unit mass `v_i . a_i + de_i/dt` (W/kg).
-    wall_power: Real,
+    pub(super) wall_power: Real,
     /// Neighbour pairs inside the support.
-    pairs: u32,
+    pub(super) pairs: u32,
 }
 
 /// The new rates of one real particle that the step still needs after the pass (the old ones
@@ -187,6 +188,14 @@ pub fn force_pass<
     let mut strength = strength.map(|st| (st.s, st.ds, st.edot));
     let mut balsara = balsara;
     let mut totals = PassTotals::default();
+    // The vectorised sums (every term but the artificial stress), dispatched to the widest
+    // instruction set of the machine; the scalar loop otherwise.
+    let records = (!ART && vectorised()).then(|| {
+        let mut rec = Vec::new();
+        records::build(inp, &mut rec);
+        rec
+    });
+    let arch = pulp::Arch::new();
     crate::par::ordered_blocks(
         n,
         RowTerms::default(),
@@ -202,19 +211,28 @@ pub fn force_pass<
                 // The sums of the piece's rows first, then their ends: the pair loop stays compact.
                 let mut sums = [RowSums::default(); ROW_GRAIN];
                 let sums = &mut sums[..out.len()];
-                for (k, o) in sums.iter_mut().enumerate() {
-                    let si = match (&st, STRENGTH) {
+                let mut own = [Sym3::ZERO; ROW_GRAIN];
+                for (k, o) in own[..out.len()].iter_mut().enumerate() {
+                    *o = match (&st, STRENGTH) {
                         (Some((s, _, _)), true) if inp.damage.is_empty() => s[k],
                         (Some((s, _, _)), true) => s[k] * (1.0 - inp.damage[lo + start + k]),
                         _ => Sym3::ZERO,
                     };
-                    // The form picks one of two loops per row, so that no pair selects its weights
-                    // at run time (see `pair_sum`).
-                    *o = if inp.colagrossi_landrini {
-                        pair_sum::<K, STRENGTH, VISC, HEAT, GRADV, BALSARA, ART, true>(inp, nl, lo + start + k, si)
-                    } else {
-                        pair_sum::<K, STRENGTH, VISC, HEAT, GRADV, BALSARA, ART, false>(inp, nl, lo + start + k, si)
+                }
+                let own = &own[..out.len()];
+                if let Some(rec) = records.as_deref() {
+                    let rows = batch::Rows::<K, STRENGTH, VISC, HEAT, GRADV, BALSARA> {
+                        inp,
+                        rec,
+                        nl,
+                        first: lo + start,
+                        own,
+                        sums,
+                        kernel: std::marker::PhantomData,
                     };
+                    arch.dispatch(rows);
+                } else {
+                    scalar_rows::<K, STRENGTH, VISC, HEAT, GRADV, BALSARA, ART>(inp, nl, lo + start, own, sums);
                 }
                 let (mut st, mut bal) = (st, bal);
                 let store = end != RowEnd::SumsOnly;
@@ -256,6 +274,43 @@ pub fn force_pass<
     totals
 }
 
+/// The scalar sums of the rows `first..first + sums.len()`, `own[k]` the (damaged) deviatoric
+/// stress of row `first + k` ([`pair_sum`], its form picked once per row).
+#[allow(clippy::too_many_arguments)]
+pub(super) fn scalar_rows<
+    K: Kernel,
+    const STRENGTH: bool,
+    const VISC: bool,
+    const HEAT: bool,
+    const GRADV: bool,
+    const BALSARA: bool,
+    const ART: bool,
+>(
+    inp: &PassInput<'_>,
+    nl: &NeighbourList,
+    first: usize,
+    own: &[Sym3],
+    sums: &mut [RowSums],
+) {
+    for (k, o) in sums.iter_mut().enumerate() {
+        // The form picks one of two loops per row, so that no pair selects its weights at run
+        // time (see `pair_sum`).
+        *o = if inp.colagrossi_landrini {
+            pair_sum::<K, STRENGTH, VISC, HEAT, GRADV, BALSARA, ART, true>(inp, nl, first + k, own[k])
+        } else {
+            pair_sum::<K, STRENGTH, VISC, HEAT, GRADV, BALSARA, ART, false>(inp, nl, first + k, own[k])
+        };
+    }
+}
+
+/// Whether the pass takes the vectorised sums ([`batch`]) where it can: yes, unless the
+/// environment sets `SPH_SCALAR_PASS=1` (the scalar loop, for comparisons and benchmarks; both
+/// give the same bits).
+pub fn vectorised() -> bool {
+    static SCALAR: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    !*SCALAR.get_or_init(|| std::env::var("SPH_SCALAR_PASS").is_ok_and(|v| v == "1"))
+}
+
 /// The sums of row `i` over its neighbours: the terms of [`crate::solver::terms`] composed on the
 /// pair geometry, in the order (and with the arithmetic) that fixes the bits of every result.
 ///
@@ -266,7 +321,7 @@ pub fn force_pass<
 /// on the path of every later term of every pair (6-10 % slower than the single loop of main, with
 /// 0.7 % more instructions); with the flag known the standard form has no division there at all.
 #[inline(always)]
-fn pair_sum<
+pub(super) fn pair_sum<
     K: Kernel,
     const STRENGTH: bool,
     const VISC: bool,

@@ -1,0 +1,346 @@
+//! The vectorised pair sums: one row per lane, as many rows at a time as the dispatched
+//! instruction set has `f64` lanes ([`lanes`]). Step `m` of a group of
+//! rows evaluates, in every lane, the pair of that lane's row with its `m`-th neighbour: the
+//! neighbours are gathered from the [`NeighbourRecord`]s into lane packs, every term of
+//! [`crate::solver::terms`] is evaluated for the whole step in packed arithmetic (one vector
+//! instruction per operation on 8, 4 or 2 lanes per register, as `pulp` dispatches), and each
+//! lane's terms are added to that lane's sums with one packed addition per sum.
+//!
+//! **Bits.** Each lane does, operation for operation, the arithmetic of the scalar loop
+//! ([`super::pass`]'s `pair_sum`, which calls the term functions; the packed forms below follow
+//! them and cite them), there is no fused multiply-add (LLVM never contracts Rust's `a * b + c`),
+//! and every sum of a row is still the sequential sum over its sorted neighbour row, one
+//! neighbour per step. A pair outside the support, a pair released by a unilateral wall and a
+//! lane whose row has run out of neighbours add `+0.0`, which leaves a sum that starts at `+0.0`
+//! unchanged. So the row sums have the bits of the scalar loop on every instruction set, for any
+//! grouping of rows and any thread count (tests: `vector_pass_*`). Only the artificial stress
+//! (its `f^n` by `powi`/`powf`) stays on the scalar loop.
+//!
+//! A lane whose row has run out of neighbours, and a padding lane of a short last group, points
+//! at its own row: `r = 0` leaves the pair out.
+
+use super::pass::{PassInput, RowSums};
+use super::records::NeighbourRecord;
+use crate::kernel::Kernel;
+use crate::lanes::{lanes, F64s, Mask, Sym3s, Vec3s, MAX_LANES};
+use crate::math::{Real, Sym3, Vec3};
+use crate::neighbors::NeighbourList;
+use pulp::{Simd, WithSimd};
+use std::marker::PhantomData;
+
+/// Terms of a pair added to its row (`a` 3, `drho`, `de_visc`, `de_dev`, `heat`, `de`,
+/// `wall_power`, the pair count (1.0 per pair inside the support: an exact sum), then the terms
+/// `t` of `L -= t`, 9 in column-major order, subtracted).
+const NQ: usize = 19;
+/// The first of the subtracted terms.
+const L0: usize = 10;
+
+/// The rows' own values, one row per lane.
+struct Own<S: Simd> {
+    x: Vec3s<S>,
+    v: Vec3s<S>,
+    h: F64s<S>,
+    rho: F64s<S>,
+    c: F64s<S>,
+    pr: F64s<S>,
+    sr: Sym3s<S>,
+    e: F64s<S>,
+    q: F64s<S>,
+    bal: F64s<S>,
+    si: Sym3s<S>,
+}
+
+/// A `Vec3` as an array.
+#[inline(always)]
+fn arr(v: &Vec3) -> [Real; 3] {
+    [v.x, v.y, v.z]
+}
+
+impl<S: Simd> Own<S> {
+    /// The rows of the records `r`, with their (damaged) deviatoric stresses `si`.
+    #[inline(always)]
+    fn gather(simd: S, r: &[&NeighbourRecord; MAX_LANES], si: &[Sym3; MAX_LANES]) -> Own<S> {
+        let nb = Nbr::gather(simd, r);
+        let c = |f: fn(&Sym3) -> Real| F64s::from_fn(simd, |k| f(&si[k]));
+        let si = Sym3s {
+            xx: c(|s| s.xx),
+            yy: c(|s| s.yy),
+            zz: c(|s| s.zz),
+            xy: c(|s| s.xy),
+            xz: c(|s| s.xz),
+            yz: c(|s| s.yz),
+        };
+        Own { x: nb.x, v: nb.v, h: nb.h, rho: nb.rho, c: nb.c, pr: nb.pr, sr: nb.sr, e: nb.e, q: nb.q, bal: nb.bal, si }
+    }
+}
+
+/// The neighbours of a step, gathered field by field from their records.
+struct Nbr<S: Simd> {
+    x: Vec3s<S>,
+    v: Vec3s<S>,
+    h: F64s<S>,
+    m: F64s<S>,
+    rho: F64s<S>,
+    c: F64s<S>,
+    pr: F64s<S>,
+    bal: F64s<S>,
+    sr: Sym3s<S>,
+    q: F64s<S>,
+    e: F64s<S>,
+}
+
+impl<S: Simd> Nbr<S> {
+    #[inline(always)]
+    fn gather(simd: S, r: &[&NeighbourRecord; MAX_LANES]) -> Nbr<S> {
+        let g = |f: fn(&NeighbourRecord) -> Real| F64s::from_fn(simd, |k| f(r[k]));
+        let s = |c: usize| F64s::from_fn(simd, |k| r[k].sigma_rho2[c]);
+        Nbr {
+            x: Vec3s { x: g(|r| r.x[0]), y: g(|r| r.x[1]), z: g(|r| r.x[2]) },
+            v: Vec3s { x: g(|r| r.v[0]), y: g(|r| r.v[1]), z: g(|r| r.v[2]) },
+            h: g(|r| r.h),
+            m: g(|r| r.m),
+            rho: g(|r| r.rho),
+            c: g(|r| r.c),
+            pr: g(|r| r.p_rho2),
+            bal: g(|r| r.balsara),
+            sr: Sym3s { xx: s(0), yy: s(1), zz: s(2), xy: s(3), xz: s(4), yz: s(5) },
+            q: g(|r| r.q),
+            e: g(|r| r.e),
+        }
+    }
+}
+
+/// The sums of the rows `rows` (1 to [`lanes`]`::<S>()` of them; `own[k]` the deviatoric stress of row
+/// `rows[k]`) into `out`, one row per lane, one neighbour per step: the bits of `pair_sum` (see
+/// the module documentation). Const parameters as `pair_sum`'s (no artificial stress).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub(super) fn group_sums<
+    S: Simd,
+    K: Kernel,
+    const STRENGTH: bool,
+    const VISC: bool,
+    const HEAT: bool,
+    const GRADV: bool,
+    const BALSARA: bool,
+    const CL: bool,
+>(
+    simd: S,
+    inp: &PassInput<'_>,
+    rec: &[NeighbourRecord],
+    nl: &NeighbourList,
+    rows: &[usize],
+    own: &[Sym3],
+    out: &mut [RowSums],
+) {
+    let n = lanes::<S>();
+    let lane_row: [usize; MAX_LANES] = std::array::from_fn(|k| rows[k.min(rows.len() - 1)]);
+    let si: [Sym3; MAX_LANES] = std::array::from_fn(|k| own[k.min(rows.len() - 1)]);
+    let lists: [&[u32]; MAX_LANES] = std::array::from_fn(|k| if k < n { nl.row(lane_row[k]) } else { &[] });
+    let me = Own::gather(simd, &lane_row.map(|i| &rec[i]), &si);
+    let steps = lists.iter().map(|l| l.len()).max().unwrap_or(0);
+    let mut acc = [me.h.with(0.0); NQ];
+    for m in 0..steps {
+        let idx: [usize; MAX_LANES] = std::array::from_fn(|k| lists[k].get(m).map_or(lane_row[k], |&j| j as usize));
+        let nb = Nbr::gather(simd, &idx.map(|j| &rec[j]));
+        // Rows are sorted with the ghosts after the real rows: most steps have no ghost lane.
+        let terms = if idx[..n].iter().any(|&j| j >= inp.n_real) {
+            let wall = ghost_normals(simd, inp, &idx);
+            pair_terms::<S, K, STRENGTH, VISC, HEAT, GRADV, BALSARA, CL, true>(inp, &me, &nb, wall)
+        } else {
+            let wall = (Vec3s::splat(simd, [0.0; 3]), Mask::from_array(simd, [false; MAX_LANES]));
+            pair_terms::<S, K, STRENGTH, VISC, HEAT, GRADV, BALSARA, CL, false>(inp, &me, &nb, wall)
+        };
+        for q in 0..L0 {
+            acc[q] = acc[q] + terms[q];
+        }
+        for q in L0..NQ {
+            acc[q] = acc[q] - terms[q];
+        }
+    }
+    store(&acc.map(F64s::to_array), out);
+}
+
+/// Lane `k` of the accumulators into `out[k]`.
+#[inline(always)]
+fn store(acc: &[[Real; MAX_LANES]; NQ], out: &mut [RowSums]) {
+    for (k, o) in out.iter_mut().enumerate() {
+        let a = |q: usize| acc[q][k];
+        let mut s = RowSums { a: Vec3::new(a(0), a(1), a(2)), pairs: a(9) as u32, ..RowSums::default() };
+        (s.drho, s.de_visc, s.de_dev, s.heat, s.de, s.wall_power) = (a(3), a(4), a(5), a(6), a(7), a(8));
+        for (q, l) in s.l.as_mut_slice().iter_mut().enumerate() {
+            *l = a(L0 + q);
+        }
+        *o = s;
+    }
+}
+
+/// The wall normals of a batch's lanes (zero for real neighbours; a symmetry plane's zero normal
+/// never releases a pair) and which lanes are ghosts.
+#[inline(always)]
+fn ghost_normals<S: Simd>(s: S, inp: &PassInput<'_>, idx: &[usize; MAX_LANES]) -> (Vec3s<S>, Mask<S>) {
+    let n = idx.map(|j| if j >= inp.n_real { arr(&inp.ghost_normal[j - inp.n_real]) } else { [0.0; 3] });
+    let normal =
+        Vec3s { x: F64s::from_fn(s, |k| n[k][0]), y: F64s::from_fn(s, |k| n[k][1]), z: F64s::from_fn(s, |k| n[k][2]) };
+    (normal, Mask::from_array(s, idx.map(|j| j >= inp.n_real)))
+}
+
+/// The terms of one step (each lane as one pass of `pair_sum`'s loop body for its row).
+#[inline(always)]
+fn pair_terms<
+    S: Simd,
+    K: Kernel,
+    const STRENGTH: bool,
+    const VISC: bool,
+    const HEAT: bool,
+    const GRADV: bool,
+    const BALSARA: bool,
+    const CL: bool,
+    const GHOSTS: bool,
+>(
+    inp: &PassInput<'_>,
+    me: &Own<S>,
+    nb: &Nbr<S>,
+    (normal, ghost): (Vec3s<S>, Mask<S>),
+) -> [F64s<S>; NQ] {
+    let zero = me.h.with(0.0);
+    let dx = Vec3s::sub(me.x, nb.x);
+    let r2 = dx.dot(dx);
+    let hij = 0.5 * (me.h + nb.h);
+    let rc = K::SUPPORT * hij;
+    // `!(r2 >= rc^2 || r2 == 0)`, exactly as the scalar test (a NaN distance stays in).
+    let inside = !r2.ge(rc * rc) & !r2.eq(zero);
+    let r = r2.sqrt();
+    let gw = dx.scale(K::dw_dr_lanes(r, hij) / r);
+    let dv = Vec3s::sub(me.v, nb.v);
+    let vdotg = dv.dot(gw);
+    let mj = nb.m;
+    let eta2 = 0.01 * hij * hij;
+    let pi_ij = if VISC { viscosity::<S, BALSARA>(inp, me, nb, dv, dx, r2, eta2, hij) } else { zero };
+    // colagrossi_landrini::weights
+    let (wi, wj) = if CL { (me.rho / nb.rho, nb.rho / me.rho) } else { (zero.with(1.0), zero.with(1.0)) };
+    let stress = Sym3s::weighted_sum(me.sr, wi, nb.sr, wj);
+    // momentum::with_stress / momentum::pressure_only
+    let da = if STRENGTH {
+        Vec3s::sub(stress.mul_vec(gw).scale(mj), gw.scale(mj * pi_ij))
+    } else {
+        gw.scale(-mj * (me.pr * wi + nb.pr * wj + pi_ij))
+    };
+    let keep = if GHOSTS {
+        // unilateral_contact::{normal_stress, normal_pressure, releases}
+        let normal_stress = if STRENGTH { normal.dot(stress.mul_vec(normal)) } else { -(me.pr * wi + nb.pr * wj) };
+        let released = normal_stress.gt(zero) & da.dot(normal).lt(zero);
+        inside & !(ghost & released)
+    } else {
+        inside
+    };
+    // energy::pressure_work
+    let de_pair = if CL { mj * (me.pr * wi + 0.5 * pi_ij) * vdotg } else { 0.5 * mj * (me.pr + nb.pr + pi_ij) * vdotg };
+    let mut t = [zero; NQ];
+    let mut de_wall = de_pair;
+    (t[0], t[1], t[2]) = (keep.keep(da.x), keep.keep(da.y), keep.keep(da.z));
+    t[3] = keep.keep(mj * wi * vdotg); // continuity::pair
+    t[4] = keep.keep(0.5 * mj * pi_ij * vdotg); // artificial_viscosity::heating
+    if GRADV {
+        // velocity_gradient::accumulate, `l[(r, c)] -= (dv_r m_j/rho_j) gw_c`, column-major.
+        let w = mj / nb.rho;
+        let (d, g) = ([dv.x * w, dv.y * w, dv.z * w], [gw.x, gw.y, gw.z]);
+        for c in 0..3 {
+            for rr in 0..3 {
+                t[L0 + 3 * c + rr] = keep.keep(d[rr] * g[c]);
+            }
+        }
+    }
+    if STRENGTH {
+        // energy::deviatoric_power
+        let dev = -mj * wi * dv.dot(me.si.mul_vec(gw)) / (me.rho * me.rho);
+        t[5] = keep.keep(dev);
+        de_wall = de_wall + dev;
+    }
+    if HEAT {
+        // artificial_heat::pair
+        let qij = 0.5 * (me.q + nb.q);
+        let rhoij = 0.5 * (me.rho + nb.rho);
+        t[6] = keep.keep(2.0 * mj * qij * (me.e - nb.e) * dx.dot(gw) / (rhoij * (r2 + eta2)));
+    }
+    t[7] = keep.keep(de_pair);
+    if GHOSTS {
+        t[8] = (keep & ghost).keep(me.v.dot(da) + de_wall);
+    }
+    t[9] = inside.select(zero.with(1.0), zero);
+    t
+}
+
+/// `Pi_ij` of the step, zero for receding pairs, times the Balsara weight when on
+/// (artificial_viscosity::{monaghan_gingold, balsara_weight}).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn viscosity<S: Simd, const BALSARA: bool>(
+    inp: &PassInput<'_>,
+    me: &Own<S>,
+    nb: &Nbr<S>,
+    dv: Vec3s<S>,
+    dx: Vec3s<S>,
+    r2: F64s<S>,
+    eta2: F64s<S>,
+    hij: F64s<S>,
+) -> F64s<S> {
+    let vx = dv.dot(dx);
+    let phi = hij * vx / (r2 + eta2);
+    let mut pi = (-inp.alpha * 0.5 * (me.c + nb.c) * phi + inp.beta * phi * phi) / (0.5 * (me.rho + nb.rho));
+    if BALSARA {
+        pi = pi * (0.5 * (me.bal + nb.bal));
+    }
+    vx.lt(vx.with(0.0)).keep(pi)
+}
+
+/// The vectorised sums of the rows `first..first + sums.len()` as a `pulp` operation:
+/// `pulp::Arch::new().dispatch(rows)` runs it compiled for the widest instruction set of the
+/// machine, `rows.with_simd(pulp::Scalar::new())` for the baseline; the bits are the same.
+pub(super) struct Rows<
+    'a,
+    K,
+    const STRENGTH: bool,
+    const VISC: bool,
+    const HEAT: bool,
+    const GRADV: bool,
+    const BALSARA: bool,
+> {
+    /// The pass's inputs.
+    pub inp: &'a PassInput<'a>,
+    /// The neighbour records ([`super::records::build`]).
+    pub rec: &'a [NeighbourRecord],
+    /// The neighbour lists.
+    pub nl: &'a NeighbourList,
+    /// The first row.
+    pub first: usize,
+    /// The (damaged) deviatoric stress `S_i` of each row (zero without strength).
+    pub own: &'a [Sym3],
+    /// The sums, one per row.
+    pub sums: &'a mut [RowSums],
+    /// The kernel.
+    pub kernel: PhantomData<K>,
+}
+
+impl<K: Kernel, const STRENGTH: bool, const VISC: bool, const HEAT: bool, const GRADV: bool, const BALSARA: bool>
+    WithSimd for Rows<'_, K, STRENGTH, VISC, HEAT, GRADV, BALSARA>
+{
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) {
+        let (inp, rec, nl) = (self.inp, self.rec, self.nl);
+        let n = lanes::<S>();
+        for (g, (out, own)) in self.sums.chunks_mut(n).zip(self.own.chunks(n)).enumerate() {
+            let first = self.first + g * n;
+            let rows: [usize; MAX_LANES] = std::array::from_fn(|k| first + k);
+            let rows = &rows[..out.len()];
+            // The form picks one of two loops per group, as the scalar pass does per row.
+            if inp.colagrossi_landrini {
+                group_sums::<S, K, STRENGTH, VISC, HEAT, GRADV, BALSARA, true>(simd, inp, rec, nl, rows, own, out);
+            } else {
+                group_sums::<S, K, STRENGTH, VISC, HEAT, GRADV, BALSARA, false>(simd, inp, rec, nl, rows, own, out);
+            }
+        }
+    }
+}
