@@ -16,8 +16,10 @@
 //! grouping of rows and any thread count (tests: `vector_pass_*`). Only the artificial stress
 //! (its `f^n` by `powi`/`powf`) stays on the scalar loop.
 //!
-//! A lane whose row has run out of neighbours, and a padding lane of a short last group, points
-//! at its own row: `r = 0` leaves the pair out.
+//! Each row's list is first cut to the pairs inside the support (the scalar loop's test, in its
+//! arithmetic), so the steps do not spend lanes on the pairs of the Verlet skin. A lane whose row
+//! has run out of neighbours, and a padding lane of a short last group, points at its own row:
+//! `r = 0` leaves the pair out.
 
 use super::pass::{PassInput, RowSums};
 use super::records::NeighbourRecord;
@@ -132,16 +134,19 @@ pub(super) fn group_sums<
     rows: &[usize],
     own: &[Sym3],
     out: &mut [RowSums],
+    inside: &mut [Vec<u32>; MAX_LANES],
 ) {
     let n = lanes::<S>();
     let lane_row: [usize; MAX_LANES] = std::array::from_fn(|k| rows[k.min(rows.len() - 1)]);
     let si: [Sym3; MAX_LANES] = std::array::from_fn(|k| own[k.min(rows.len() - 1)]);
-    let lists: [&[u32]; MAX_LANES] = std::array::from_fn(|k| if k < n { nl.row(lane_row[k]) } else { &[] });
+    for (k, list) in inside.iter_mut().enumerate().take(n) {
+        support_filter::<K>(inp, nl.row(lane_row[k]), lane_row[k], list);
+    }
     let me = Own::gather(simd, &lane_row.map(|i| &rec[i]), &si);
-    let steps = lists.iter().map(|l| l.len()).max().unwrap_or(0);
+    let steps = inside[..n].iter().map(|l| l.len()).max().unwrap_or(0);
     let mut acc = [me.h.with(0.0); NQ];
     for m in 0..steps {
-        let idx: [usize; MAX_LANES] = std::array::from_fn(|k| lists[k].get(m).map_or(lane_row[k], |&j| j as usize));
+        let idx: [usize; MAX_LANES] = std::array::from_fn(|k| inside[k].get(m).map_or(lane_row[k], |&j| j as usize));
         let nb = Nbr::gather(simd, &idx.map(|j| &rec[j]));
         // Rows are sorted with the ghosts after the real rows: most steps have no ghost lane.
         let terms = if idx[..n].iter().any(|&j| j >= inp.n_real) {
@@ -159,6 +164,23 @@ pub(super) fn group_sums<
         }
     }
     store(&acc.map(F64s::to_array), out);
+}
+
+/// The neighbours of row `i` inside the support, in list order, into `out`: the scalar loop's
+/// test `!(r^2 >= (SUPPORT h_ij)^2 || r^2 == 0)` in its arithmetic. The steps then skip the
+/// listed pairs beyond the support (a wide Verlet skin lists two or three times as many) as the
+/// scalar loop does; the steps' own test of the same pairs keeps them all.
+#[inline(always)]
+fn support_filter<K: Kernel>(inp: &PassInput<'_>, row: &[u32], i: usize, out: &mut Vec<u32>) {
+    out.clear();
+    let (xi, hi) = (inp.x[i], inp.h[i]);
+    for &j in row {
+        let r2 = (xi - inp.x[j as usize]).norm_squared();
+        let rc = K::SUPPORT * (0.5 * (hi + inp.h[j as usize]));
+        if !(r2 >= rc * rc || r2 == 0.0) {
+            out.push(j);
+        }
+    }
 }
 
 /// Lane `k` of the accumulators into `out[k]`.
@@ -331,15 +353,34 @@ impl<K: Kernel, const STRENGTH: bool, const VISC: bool, const HEAT: bool, const 
     fn with_simd<S: Simd>(self, simd: S) {
         let (inp, rec, nl) = (self.inp, self.rec, self.nl);
         let n = lanes::<S>();
+        let mut inside: [Vec<u32>; MAX_LANES] = Default::default();
         for (g, (out, own)) in self.sums.chunks_mut(n).zip(self.own.chunks(n)).enumerate() {
             let first = self.first + g * n;
             let rows: [usize; MAX_LANES] = std::array::from_fn(|k| first + k);
             let rows = &rows[..out.len()];
             // The form picks one of two loops per group, as the scalar pass does per row.
             if inp.colagrossi_landrini {
-                group_sums::<S, K, STRENGTH, VISC, HEAT, GRADV, BALSARA, true>(simd, inp, rec, nl, rows, own, out);
+                group_sums::<S, K, STRENGTH, VISC, HEAT, GRADV, BALSARA, true>(
+                    simd,
+                    inp,
+                    rec,
+                    nl,
+                    rows,
+                    own,
+                    out,
+                    &mut inside,
+                );
             } else {
-                group_sums::<S, K, STRENGTH, VISC, HEAT, GRADV, BALSARA, false>(simd, inp, rec, nl, rows, own, out);
+                group_sums::<S, K, STRENGTH, VISC, HEAT, GRADV, BALSARA, false>(
+                    simd,
+                    inp,
+                    rec,
+                    nl,
+                    rows,
+                    own,
+                    out,
+                    &mut inside,
+                );
             }
         }
     }
