@@ -200,11 +200,6 @@ impl<S: Simd> Vec3s<S> {
     pub fn splat(s: S, v: [f64; 3]) -> Vec3s<S> {
         Vec3s { x: F64s::splat(s, v[0]), y: F64s::splat(s, v[1]), z: F64s::splat(s, v[2]) }
     }
-    /// `a - b`.
-    #[inline(always)]
-    pub fn sub(a: Vec3s<S>, b: Vec3s<S>) -> Vec3s<S> {
-        Vec3s { x: a.x - b.x, y: a.y - b.y, z: a.z - b.z }
-    }
     /// `a * s` per component.
     #[inline(always)]
     pub fn scale(self, s: F64s<S>) -> Vec3s<S> {
@@ -214,6 +209,15 @@ impl<S: Simd> Vec3s<S> {
     #[inline(always)]
     pub fn dot(self, o: Vec3s<S>) -> F64s<S> {
         self.x * o.x + self.y * o.y + self.z * o.z
+    }
+}
+
+impl<S: Simd> Sub for Vec3s<S> {
+    type Output = Vec3s<S>;
+    /// `a - b` per component.
+    #[inline(always)]
+    fn sub(self, b: Vec3s<S>) -> Vec3s<S> {
+        Vec3s { x: self.x - b.x, y: self.y - b.y, z: self.z - b.z }
     }
 }
 
@@ -245,6 +249,9 @@ impl<S: Simd> Sym3s<S> {
 mod tests {
     use super::*;
 
+    /// A packed binary operation and its scalar counterpart.
+    type Op<S> = (fn(F64s<S>, F64s<S>) -> F64s<S>, fn(f64, f64) -> f64);
+
     /// Each lane's arithmetic is the scalar arithmetic, bit for bit, for awkward inputs too
     /// (signed zeros, subnormals, infinities, NaN).
     fn check<S: Simd>(s: S) {
@@ -254,7 +261,7 @@ mod tests {
         for off in 0..MAX_LANES / n {
             let (a, b) = (&a[off * n..], &b[off * n..]);
             let (fa, fb) = (F64s::from_fn(s, |k| a[k]), F64s::from_fn(s, |k| b[k]));
-            let ops: [(fn(F64s<S>, F64s<S>) -> F64s<S>, fn(f64, f64) -> f64); 4] = [
+            let ops: [Op<S>; 4] = [
                 (|a, b| a + b, |a, b| a + b),
                 (|a, b| a - b, |a, b| a - b),
                 (|a, b| a * b, |a, b| a * b),
@@ -262,16 +269,16 @@ mod tests {
             ];
             for (packed, scalar) in ops {
                 let r = packed(fa, fb).to_array();
-                for k in 0..n {
-                    assert_eq!(r[k].to_bits(), scalar(a[k], b[k]).to_bits(), "lane {k}");
+                for (k, (r, (a, b))) in r.iter().zip(a.iter().zip(b)).take(n).enumerate() {
+                    assert_eq!(r.to_bits(), scalar(*a, *b).to_bits(), "lane {k}");
                 }
             }
             let m = fa.lt(fb);
             assert_eq!(m.count(), (0..n).filter(|&k| a[k] < b[k]).count() as u32);
             let kept = m.keep(fa).to_array();
-            for k in 0..n {
-                let want = if a[k] < b[k] { a[k] } else { 0.0 };
-                assert_eq!(kept[k].to_bits(), want.to_bits());
+            for (kept, (a, b)) in kept.iter().zip(a.iter().zip(b)).take(n) {
+                let want = if a < b { *a } else { 0.0 };
+                assert_eq!(kept.to_bits(), want.to_bits());
             }
             assert_eq!((!m & m).count(), 0);
             let r = fb.sqrt().to_array();

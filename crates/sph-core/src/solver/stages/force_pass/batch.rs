@@ -156,11 +156,12 @@ pub(super) fn group_sums<
             let wall = (Vec3s::splat(simd, [0.0; 3]), Mask::from_array(simd, [false; MAX_LANES]));
             pair_terms::<S, K, STRENGTH, VISC, HEAT, GRADV, BALSARA, CL, false>(inp, &me, &nb, wall)
         };
-        for q in 0..L0 {
-            acc[q] = acc[q] + terms[q];
+        let (sums, subtracted) = acc.split_at_mut(L0);
+        for (s, t) in sums.iter_mut().zip(&terms[..L0]) {
+            *s = *s + *t;
         }
-        for q in L0..NQ {
-            acc[q] = acc[q] - terms[q];
+        for (s, t) in subtracted.iter_mut().zip(&terms[L0..]) {
+            *s = *s - *t;
         }
     }
     store(&acc.map(F64s::to_array), out);
@@ -177,9 +178,10 @@ fn support_filter<K: Kernel>(inp: &PassInput<'_>, row: &[u32], i: usize, out: &m
     for &j in row {
         let r2 = (xi - inp.x[j as usize]).norm_squared();
         let rc = K::SUPPORT * (0.5 * (hi + inp.h[j as usize]));
-        if !(r2 >= rc * rc || r2 == 0.0) {
-            out.push(j);
+        if r2 >= rc * rc || r2 == 0.0 {
+            continue;
         }
+        out.push(j);
     }
 }
 
@@ -226,7 +228,7 @@ fn pair_terms<
     (normal, ghost): (Vec3s<S>, Mask<S>),
 ) -> [F64s<S>; NQ] {
     let zero = me.h.with(0.0);
-    let dx = Vec3s::sub(me.x, nb.x);
+    let dx = me.x - nb.x;
     let r2 = dx.dot(dx);
     let hij = 0.5 * (me.h + nb.h);
     let rc = K::SUPPORT * hij;
@@ -234,7 +236,7 @@ fn pair_terms<
     let inside = !r2.ge(rc * rc) & !r2.eq(zero);
     let r = r2.sqrt();
     let gw = dx.scale(K::dw_dr_lanes(r, hij) / r);
-    let dv = Vec3s::sub(me.v, nb.v);
+    let dv = me.v - nb.v;
     let vdotg = dv.dot(gw);
     let mj = nb.m;
     let eta2 = 0.01 * hij * hij;
@@ -244,7 +246,7 @@ fn pair_terms<
     let stress = Sym3s::weighted_sum(me.sr, wi, nb.sr, wj);
     // momentum::with_stress / momentum::pressure_only
     let da = if STRENGTH {
-        Vec3s::sub(stress.mul_vec(gw).scale(mj), gw.scale(mj * pi_ij))
+        stress.mul_vec(gw).scale(mj) - gw.scale(mj * pi_ij)
     } else {
         gw.scale(-mj * (me.pr * wi + nb.pr * wj + pi_ij))
     };
@@ -267,9 +269,9 @@ fn pair_terms<
         // velocity_gradient::accumulate, `l[(r, c)] -= (dv_r m_j/rho_j) gw_c`, column-major.
         let w = mj / nb.rho;
         let (d, g) = ([dv.x * w, dv.y * w, dv.z * w], [gw.x, gw.y, gw.z]);
-        for c in 0..3 {
-            for rr in 0..3 {
-                t[L0 + 3 * c + rr] = keep.keep(d[rr] * g[c]);
+        for (c, gc) in g.iter().enumerate() {
+            for (rr, dr) in d.iter().enumerate() {
+                t[L0 + 3 * c + rr] = keep.keep(*dr * *gc);
             }
         }
     }

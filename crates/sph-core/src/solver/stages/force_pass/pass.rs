@@ -4,6 +4,11 @@
 //! kernel and over which terms are fused (const generics), so the compiler emits one specialised
 //! loop per combination and there is no virtual call or run-time branch on the configuration per
 //! pair. The equations are in docs/physics.md ("Pair terms") and in each term's file.
+//!
+//! The sums are taken by the vectorised loop of `batch.rs` (one row per vector lane,
+//! dispatched at run time to the widest instruction set) unless the artificial stress is on, which
+//! keeps the scalar loop below (`pair_sum`); both give the same bits (docs/performance.md,
+//! "Vectorised pair pass").
 
 use super::{batch, records};
 use crate::kernel::Kernel;
@@ -303,7 +308,7 @@ pub(super) fn scalar_rows<
     }
 }
 
-/// Whether the pass takes the vectorised sums ([`batch`]) where it can: yes, unless the
+/// Whether the pass takes the vectorised sums (`batch.rs`) where it can: yes, unless the
 /// environment sets `SPH_SCALAR_PASS=1` (the scalar loop, for comparisons and benchmarks; both
 /// give the same bits).
 pub fn vectorised() -> bool {

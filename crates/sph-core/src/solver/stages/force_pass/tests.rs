@@ -138,8 +138,7 @@ fn vector<K: Kernel, const S: bool, const V: bool, const H: bool, const G: bool,
 }
 
 /// Vector (dispatched) against scalar, bit for bit, for one combination of terms; returns the
-/// number of pairs, released pairs and ghost pairs seen, so the caller can check the scene
-/// exercises them.
+/// number of pairs inside the support, so that the caller can check the scene has enough.
 fn check<K: Kernel, const S: bool, const V: bool, const H: bool, const G: bool, const B: bool>(
     s: &Scene,
     cl: bool,
