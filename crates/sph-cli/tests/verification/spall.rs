@@ -707,7 +707,7 @@ fn grady_kipp_file() -> &'static GkSpall {
 /// the loading time for docs/verification.md.
 #[test]
 fn grady_kipp_spall_strength_tends_to_the_fibre_bundle_limit() {
-    for file in ["spall_grady_kipp.toml", "spall_grady_kipp_coarse.toml"] {
+    for file in ["spall_grady_kipp.toml", "spall_grady_kipp_coarse.toml", "spall_grady_kipp_wide.toml"] {
         let target = GkTarget::of(&load(file));
         let (qs, t_g) = (target.quasi_static(), target.growth_time());
         for ratio in [0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 100.0] {
@@ -814,6 +814,34 @@ fn spall_pull_back_with_grady_kipp_coarse() {
     report("spall_grady_kipp_coarse", &[grady_kipp_coarse().strength()]);
 }
 
+/// The Grady-Kipp scene in the wide duct (dx = 20 um, 8 x 8 particles a layer), run once for its
+/// two tests.
+fn grady_kipp_wide() -> &'static GkSpall {
+    static RUN: OnceLock<GkSpall> = OnceLock::new();
+    RUN.get_or_init(|| spall_grady_kipp("spall_grady_kipp_wide.toml"))
+}
+
+/// The spall plane of the wide-duct scene (64 particles a layer, so that the layers' strengths
+/// scatter by 1.4 % instead of 6 %) within 1.5 h of depth t: the check of
+/// [`spall_plane_with_grady_kipp`], expectation stated in docs/verification.md section 6 ("the
+/// wide duct") before the run. Ignored for its cost (19,200 particles, 2,640 steps, several
+/// minutes on 2 threads); runs with `--include-ignored`.
+#[test]
+#[ignore = "heavy: 19,200 particles; docs/verification.md section 6, the wide duct"]
+fn spall_plane_with_grady_kipp_wide() {
+    report("spall_grady_kipp_wide", &grady_kipp_wide().plane());
+}
+
+/// The wide-duct scene's strength read from the pull-back within 15 % of the model's strength at
+/// the loading rate of rule 3 (the check of
+/// [`spall_pull_back_with_grady_kipp_matches_the_model_strength`]). Shares the run of
+/// [`spall_plane_with_grady_kipp_wide`].
+#[test]
+#[ignore = "heavy: 19,200 particles; docs/verification.md section 6, the wide duct"]
+fn spall_pull_back_with_grady_kipp_wide() {
+    report("spall_grady_kipp_wide", &[grady_kipp_wide().strength()]);
+}
+
 /// The spall scene as the 1D reference takes it: the target's material (its EOS, `G`, `Y0` and
 /// cut-off) and the flyer and target slabs along z with their initial velocities.
 fn reference_scene(sc: &sph_core::scenario::Scenario) -> (Material, [Slab; 2]) {
@@ -887,4 +915,44 @@ fn lagrangian_reference_first_failure_converges() {
     };
     let (coarse, fine) = (plane(2.0e-6), plane(1.0e-6));
     report("lagrangian_1d", &[Check::in_h("first failure, 2 um zones against 1 um", fine, coarse, h, 1.0 / 3.0)]);
+}
+
+/// Where the continuum fails first depends on the strength (docs/verification.md section 6, the
+/// wide duct): the 1D reference of the spall scene with a uniform cut-off fails first (1 um
+/// zones, the reference's resolution) where the releases meet (within 1.5 h of the 20 um scenes, 45 um, of depth t) at the
+/// Grady-Kipp wide scene's strength (0.8066 GPa) and above, and more than 0.3 mm nearer the rear
+/// face at 0.70 and 0.75 GPa (2 um zones suffice there; measured on 1 um zones: 2.039 mm at 0.8066 GPa, 2.025 mm at 1 GPa;
+/// 2.347 and 2.574 mm at 0.70 and 0.75 GPa).
+#[test]
+fn lagrangian_reference_first_failure_moves_below_a_threshold_strength() {
+    let sc = load("spall_cut_off.toml").scenario;
+    let (m, slabs) = reference_scene(&sc);
+    let depth_t = box_of(&sc.bodies[1].shape).1.z - (box_of(&sc.bodies[0].shape).1.z - box_of(&sc.bodies[0].shape).0.z);
+    let h_wide = 1.5 * 20.0e-6;
+    let plane = |strength: f64, dz: f64| {
+        let m = Material { spall_strength: Some(strength), ..m.clone() };
+        let (t, z) = solve(&m, &slabs, dz, 1.2e-6, 2.0 * dz, 5e-9).first_failure.expect("the target fails");
+        let z = first_cluster(z, 1.5 * dz).0;
+        println!(
+            "reference, cut-off {:.4} GPa, {:.0} um zones: first failure at {:.4} us, z0 {:.4} mm",
+            strength * 1e-9,
+            dz * 1e6,
+            t * 1e6,
+            z * 1e3
+        );
+        z
+    };
+    let mut checks = Vec::new();
+    for strength in [0.8066e9, 1.0e9] {
+        let z = plane(strength, 1.0e-6);
+        checks.push(Check::in_h("first failure at or above 0.8 GPa, depth t", depth_t, z, h_wide, 1.5));
+    }
+    report("lagrangian_1d", &checks);
+    for strength in [0.70e9, 0.75e9] {
+        let z = plane(strength, 2.0e-6);
+        assert!(
+            z - depth_t > 0.3e-3,
+            "cut-off {strength:e} Pa: first failure at z0 {z} m, expected beyond depth t + 0.3 mm"
+        );
+    }
 }
