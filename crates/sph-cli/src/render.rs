@@ -2,11 +2,11 @@
 //! material or by a field), of its energy history and, when the run has `fragments.csv`, of its
 //! fragment mass distribution, written into `RUN_DIR/pictures/` unless `--out` says otherwise.
 
+use crate::{EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OK};
 use clap::Args;
 use sph_io::render::{self, Bounds, Colouring, Picture, View};
 use sph_io::{list_snapshots, read_header, read_snapshot, Snapshot};
 use std::path::{Path, PathBuf};
-use std::process::ExitCode;
 
 /// Options of `sph render`.
 #[derive(Args, Debug)]
@@ -45,14 +45,31 @@ pub struct RenderArgs {
     pub no_energy: bool,
 }
 
-fn bad(msg: impl std::fmt::Display) -> ExitCode {
-    eprintln!("error: {msg}");
-    ExitCode::from(2)
+/// Why `sph render` could not draw: the message (printed after `error: `) and the exit code,
+/// [`EXIT_BAD_INPUT`] for bad options or an unreadable run, [`EXIT_FAILED`] for a picture that
+/// could not be written.
+#[derive(Debug, Clone)]
+pub struct RenderError {
+    /// The exit code of `sph render` for this error.
+    pub code: u8,
+    /// What went wrong.
+    pub message: String,
 }
 
-fn failed(msg: impl std::fmt::Display) -> ExitCode {
-    eprintln!("error: {msg}");
-    ExitCode::from(1)
+impl std::fmt::Display for RenderError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for RenderError {}
+
+fn bad(msg: impl std::fmt::Display) -> RenderError {
+    RenderError { code: EXIT_BAD_INPUT, message: msg.to_string() }
+}
+
+fn failed(msg: impl std::fmt::Display) -> RenderError {
+    RenderError { code: EXIT_FAILED, message: msg.to_string() }
 }
 
 fn parse_size(s: &str) -> Option<(u32, u32)> {
@@ -62,16 +79,20 @@ fn parse_size(s: &str) -> Option<(u32, u32)> {
     (150..=8000).contains(&h).then_some((w, h))
 }
 
-/// Run `sph render`.
-pub fn render(args: RenderArgs) -> ExitCode {
-    match render_run(&args) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(code) => code,
+/// Run `sph render`: the pictures, each path printed on stdout as it is written.
+pub fn render(args: RenderArgs) -> u8 {
+    match render_pictures(&args, &mut |p| println!("{}", p.display())) {
+        Ok(()) => EXIT_OK,
+        Err(e) => {
+            eprintln!("error: {e}");
+            e.code
+        }
     }
 }
 
-/// `sph render`, its errors as the exit code (after the message).
-fn render_run(args: &RenderArgs) -> Result<(), ExitCode> {
+/// Draw the pictures `args` ask for (those of `sph render`), calling `written` with each path as
+/// it is written; the first error stops the drawing.
+pub fn render_pictures(args: &RenderArgs, written: &mut dyn FnMut(&Path)) -> Result<(), RenderError> {
     let dir = &args.run_dir;
     if !dir.is_dir() {
         return Err(bad(format!("{}: no such run directory", dir.display())));
@@ -111,7 +132,7 @@ fn render_run(args: &RenderArgs) -> Result<(), ExitCode> {
                     _ => failed(e),
                 });
             }
-            println!("{}", path.display());
+            written(&path);
         }
     }
     let name = snaps
@@ -123,17 +144,19 @@ fn render_run(args: &RenderArgs) -> Result<(), ExitCode> {
         let rows = render::read_energy_csv(&csv).map_err(failed)?;
         let path = out.join("energy.png");
         render::render_energy(&rows, &format!("{name}: energy history"), &path, size).map_err(failed)?;
-        println!("{}", path.display());
+        written(&path);
     }
     let csv = dir.join("fragments.csv");
     if csv.exists() {
-        render_fragments(&csv, &out.join("fragments.png"), &name, size).map_err(failed)?;
+        let path = out.join("fragments.png");
+        render_fragments(&csv, &path, &name, size).map_err(failed)?;
+        written(&path);
     }
     Ok(())
 }
 
 /// The `--view` list, each view once.
-fn parse_views(names: &[String]) -> Result<Vec<View>, ExitCode> {
+fn parse_views(names: &[String]) -> Result<Vec<View>, RenderError> {
     let mut views = Vec::new();
     for v in names {
         match View::parse(v) {
@@ -147,7 +170,7 @@ fn parse_views(names: &[String]) -> Result<Vec<View>, ExitCode> {
 
 /// The snapshots to draw: all, the last, or those of `--snapshot` and the nearest to each
 /// `--time`, in order; none when only the energy history can be drawn.
-fn select<'a>(args: &RenderArgs, files: &'a [PathBuf]) -> Result<Vec<&'a Path>, ExitCode> {
+fn select<'a>(args: &RenderArgs, files: &'a [PathBuf]) -> Result<Vec<&'a Path>, RenderError> {
     let dir = &args.run_dir;
     let mut selected: Vec<&Path> = Vec::new();
     if files.is_empty() {
@@ -205,7 +228,7 @@ fn shared_range(
     colouring: &Colouring,
     range: Option<(f64, f64)>,
     snaps: &[Snapshot],
-) -> Result<Option<(f64, f64)>, ExitCode> {
+) -> Result<Option<(f64, f64)>, RenderError> {
     let mut shared = range;
     if let (Colouring::Field(name), None) = (colouring, range) {
         let mut all = Vec::new();
@@ -223,12 +246,10 @@ fn shared_range(
 }
 
 /// Draw `fragments.csv` (the run's fragments, `[measures] fragments`) as the cumulative mass
-/// distribution `N(>=m)` against `m`, log-log, to `path`, and print the path.
+/// distribution `N(>=m)` against `m`, log-log, to `path`.
 fn render_fragments(csv: &Path, path: &Path, name: &str, size: (u32, u32)) -> sph_io::Result<()> {
     let rows = render::read_fragments_csv(csv)?;
-    render::render_fragments(&rows, &format!("{name}: fragment mass distribution"), path, size)?;
-    println!("{}", path.display());
-    Ok(())
+    render::render_fragments(&rows, &format!("{name}: fragment mass distribution"), path, size)
 }
 
 #[cfg(test)]

@@ -19,12 +19,11 @@ use sph_core::solver::Solver;
 use sph_core::Real;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
 
-use crate::load;
+use crate::{load, EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK};
 
 /// Name of the checkpoint file in a run directory.
 pub const CHECKPOINT: &str = "checkpoint.bin";
@@ -59,14 +58,14 @@ enum Outcome {
     Interrupted,
 }
 
-pub fn run(o: RunOptions) -> ExitCode {
+pub fn run(o: RunOptions) -> u8 {
     if let Err(code) = crate::start_threads(o.threads) {
         return code;
     }
     if let Some(every) = o.checkpoint_every {
         if !(every.is_finite() && every > 0.0) {
             eprintln!("error: --checkpoint-every must be a positive number of seconds, got {every}");
-            return ExitCode::from(2);
+            return EXIT_BAD_INPUT;
         }
     }
     let (solver, dir, resumed) = match (&o.resume, &o.file) {
@@ -76,7 +75,7 @@ pub fn run(o: RunOptions) -> ExitCode {
                 Ok(b) => b,
                 Err(e) => {
                     eprintln!("error: {}: cannot read the checkpoint: {e}", path.display());
-                    return ExitCode::from(2);
+                    return EXIT_BAD_INPUT;
                 }
             };
             let restored =
@@ -85,7 +84,7 @@ pub fn run(o: RunOptions) -> ExitCode {
                 Ok(s) => (s, dir.clone(), true),
                 Err(e) => {
                     eprintln!("error: {e}");
-                    return ExitCode::from(2);
+                    return EXIT_BAD_INPUT;
                 }
             }
         }
@@ -95,34 +94,40 @@ pub fn run(o: RunOptions) -> ExitCode {
                 Err(code) => return code,
             };
             let dir = o.out.clone().unwrap_or_else(|| Path::new("out").join(&sc.name));
-            let held = dir.join("summary.json").exists()
-                || dir.join(CHECKPOINT).exists()
-                || sph_io::list_snapshots(&dir).is_ok_and(|s| !s.is_empty());
-            if held && !o.force {
+            if holds_results(&dir) && !o.force {
                 eprintln!(
                     "error: {} already holds results (summary, checkpoint or snapshots); pass --force to replace them, --out to choose another directory, or --resume to continue it",
                     dir.display()
                 );
-                return ExitCode::from(2);
+                return EXIT_BAD_INPUT;
             }
             (Solver::new(sc), dir, false)
         }
         (None, None) => {
             eprintln!("error: give a scenario file or --resume DIR");
-            return ExitCode::from(2);
+            return EXIT_BAD_INPUT;
         }
     };
     let mut solver = solver;
     solver.set_keep_last_good(!o.no_last_good);
     match execute(solver, &dir, resumed, &o) {
-        Ok(Outcome::Completed) => ExitCode::SUCCESS,
-        Ok(Outcome::Failed) => ExitCode::from(1),
-        Ok(Outcome::Interrupted) => ExitCode::from(130),
+        Ok(Outcome::Completed) => EXIT_OK,
+        Ok(Outcome::Failed) => EXIT_FAILED,
+        Ok(Outcome::Interrupted) => EXIT_INTERRUPTED,
         Err(e) => {
             eprintln!("error: {e:#}");
-            ExitCode::from(1)
+            EXIT_FAILED
         }
     }
+}
+
+/// True when `dir` already holds the results of a run (a summary, a checkpoint or snapshots),
+/// which `sph run` replaces only with `--force` (and `Simulation.run(out=...)` only with
+/// `force=True`).
+pub fn holds_results(dir: &Path) -> bool {
+    dir.join("summary.json").exists()
+        || dir.join(CHECKPOINT).exists()
+        || sph_io::list_snapshots(dir).is_ok_and(|s| !s.is_empty())
 }
 
 fn write_checkpoint(dir: &Path, s: &Solver) -> anyhow::Result<()> {
@@ -142,16 +147,137 @@ fn progress_bar(quiet: bool) -> Option<ProgressBar> {
     Some(bar)
 }
 
+/// How a recorded run (or a piece of one) ended, for [`RunRecorder::finish`].
+#[derive(Debug, Clone)]
+pub enum RunEnd {
+    /// The end time (or step limit) is reached.
+    Completed,
+    /// The health check stopped the run with this message.
+    Failed(String),
+    /// Stopped by Ctrl-C (`sph run`) or by `KeyboardInterrupt` (Python): status `interrupted`.
+    Interrupted,
+    /// Stopped before the end for another reason (Python's `until`, a callback returning False):
+    /// status `incomplete`.
+    Paused,
+}
+
+/// What [`RunRecorder::finish`] wrote.
+#[derive(Debug)]
+pub struct Finished {
+    /// The summary written as `summary.json`.
+    pub summary: serde_json::Value,
+    /// For a failed run: true when the solver went back to its last good state, which is then the
+    /// final state of every output (the failed one is in [`FAILED_STATE`]).
+    pub restored: bool,
+}
+
+/// The outputs of a run in its directory, as `sph run` writes them: the HDF5 snapshot series
+/// with `snapshots.xdmf` (written as the run goes, `[output] every`), `checkpoint.bin` (every
+/// `checkpoint_every` of simulated time, and when the run stops before its end), and at the end
+/// `summary.json`, `energy.csv`, `particles.csv` (with `fragments.csv` and `probes.csv` when the
+/// scenario has them) and, for a failed run, [`FAILED_STATE`].
+///
+/// `sph run` and the Python bindings' `Simulation.run(out=...)` both drive a run through this
+/// type: [`RunRecorder::start`] before the first step, [`RunRecorder::after_step`] after every
+/// step, [`RunRecorder::finish`] at the end. Whether the directory's earlier results may be
+/// replaced ([`holds_results`]) is for the caller to decide before `start`.
+#[derive(Debug)]
+pub struct RunRecorder {
+    dir: PathBuf,
+    snaps: sph_io::SnapshotWriter,
+    checkpoint_every: Real,
+    next_checkpoint: Real,
+    snap_err: Option<anyhow::Error>,
+    ck_err: Option<anyhow::Error>,
+}
+
+impl RunRecorder {
+    /// Start recording `solver`'s run into `dir` (created if needed): a new snapshot series (old
+    /// snapshots removed), or with `resumed` the series already there continued from the
+    /// solver's step; the current state is written when a snapshot is due. `checkpoint_every`
+    /// is the checkpoint interval in simulated seconds (`None`: a tenth of the end time); it must
+    /// be positive (checked by the callers, whose messages name their option).
+    pub fn start(dir: &Path, solver: &Solver, resumed: bool, checkpoint_every: Option<Real>) -> anyhow::Result<Self> {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        let snaps = open_snapshots(dir, resumed, solver)?;
+        let checkpoint_every = checkpoint_every.unwrap_or(solver.scenario.end_time / 10.0);
+        let next_checkpoint = (solver.clock.time / checkpoint_every).floor() * checkpoint_every + checkpoint_every;
+        Ok(RunRecorder {
+            dir: dir.to_path_buf(),
+            snaps,
+            checkpoint_every,
+            next_checkpoint,
+            snap_err: None,
+            ck_err: None,
+        })
+    }
+
+    /// The run directory.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// After a step: the snapshot and the checkpoint when due. False when one could not be
+    /// written (the run should stop; [`RunRecorder::finish`] reports the error).
+    pub fn after_step(&mut self, s: &Solver) -> bool {
+        if let Err(e) = self.snaps.maybe_write(s) {
+            self.snap_err = Some(e.into());
+            return false;
+        }
+        if s.clock.time >= self.next_checkpoint && !s.finished() {
+            if let Err(e) = write_checkpoint(&self.dir, s) {
+                self.ck_err = Some(e);
+                return false;
+            }
+            self.next_checkpoint += self.checkpoint_every;
+        }
+        true
+    }
+
+    /// The end of the run: for a failed run the failed state into [`FAILED_STATE`] and the
+    /// solver back to its last good state (when kept); then the final snapshot and the XDMF,
+    /// `summary.json` (`wall` seconds on `threads` threads), `energy.csv`, `particles.csv`; and a
+    /// checkpoint when the run stopped before its end, from which `sph run --resume` continues.
+    /// An error of a snapshot or checkpoint written during the run is returned here, after the
+    /// results are written.
+    pub fn finish(mut self, solver: &mut Solver, end: &RunEnd, wall: f64, threads: usize) -> anyhow::Result<Finished> {
+        let dir = self.dir.clone();
+        let (status, err) = match end {
+            RunEnd::Completed => ("completed", None),
+            RunEnd::Failed(e) => ("failed", Some(e.as_str())),
+            RunEnd::Interrupted => ("interrupted", None),
+            RunEnd::Paused => ("incomplete", None),
+        };
+        let restored = matches!(end, RunEnd::Failed(_)) && keep_failed_state(solver, &dir)?;
+        let mut summary = output::summary(solver, wall, threads, status, err);
+        if let (RunEnd::Failed(_), Some(m)) = (end, summary.as_object_mut()) {
+            // `final_state`, `failed_step` and `failed_time` come from the solver (as in Python).
+            debug_assert_eq!(
+                m.get("final_state"),
+                Some(&serde_json::json!(if restored { "last_good" } else { "failed" }))
+            );
+            m.insert("failed_state_file".into(), serde_json::json!(FAILED_STATE));
+        }
+        let snapped = match self.snap_err.take() {
+            Some(e) => Err(e),
+            None => self.snaps.finish(solver).map(|_| ()).map_err(anyhow::Error::from),
+        };
+        output::write_run(&dir, solver, &summary).with_context(|| format!("writing results into {}", dir.display()))?;
+        snapped.with_context(|| format!("writing snapshots into {}", dir.display()))?;
+        if let Some(e) = self.ck_err.take() {
+            return Err(e);
+        }
+        if matches!(end, RunEnd::Interrupted | RunEnd::Paused) {
+            write_checkpoint(&dir, solver)?;
+        }
+        Ok(Finished { summary, restored })
+    }
+}
+
 fn execute(mut solver: Solver, dir: &Path, resumed: bool, o: &RunOptions) -> anyhow::Result<Outcome> {
     let started = Instant::now();
-    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    let mut snaps = open_snapshots(dir, resumed, &solver)?;
-    let mut snap_err = None;
+    let mut recorder = RunRecorder::start(dir, &solver, resumed, o.checkpoint_every)?;
     let threads = rayon::current_num_threads();
-    let end = solver.scenario.end_time;
-    let checkpoint_every = o.checkpoint_every.unwrap_or(end / 10.0);
-    let mut next_checkpoint = (solver.clock.time / checkpoint_every).floor() * checkpoint_every + checkpoint_every;
-    let mut ck_err = None;
     let stop = stop_flag();
     if !o.quiet {
         announce(&solver, resumed, threads);
@@ -159,16 +285,8 @@ fn execute(mut solver: Solver, dir: &Path, resumed: bool, o: &RunOptions) -> any
     let mut progress = Progress::new(&solver, o.quiet);
     let mut interrupted = false;
     let result = solver.run(|s| {
-        if let Err(e) = snaps.maybe_write(s) {
-            snap_err = Some(e);
+        if !recorder.after_step(s) {
             return false;
-        }
-        if s.clock.time >= next_checkpoint && !s.finished() {
-            if let Err(e) = write_checkpoint(dir, s) {
-                ck_err = Some(e);
-                return false;
-            }
-            next_checkpoint += checkpoint_every;
         }
         progress.show(s, started);
         if stop.load(Ordering::SeqCst) {
@@ -179,30 +297,14 @@ fn execute(mut solver: Solver, dir: &Path, resumed: bool, o: &RunOptions) -> any
     });
     progress.finish();
     let wall = started.elapsed().as_secs_f64();
-    let (outcome, status, err) = match &result {
-        Ok(()) if interrupted => (Outcome::Interrupted, "interrupted", None),
-        Ok(()) => (Outcome::Completed, "completed", None),
-        Err(e) => (Outcome::Failed, "failed", Some(e.to_string())),
+    let end = match &result {
+        Ok(()) if interrupted => RunEnd::Interrupted,
+        Ok(()) => RunEnd::Completed,
+        Err(e) => RunEnd::Failed(e.to_string()),
     };
-    let restored = matches!(outcome, Outcome::Failed) && keep_failed_state(&mut solver, dir)?;
-    let mut summary = output::summary(&solver, wall, threads, status, err.as_deref());
-    if let (Outcome::Failed, Some(m)) = (&outcome, summary.as_object_mut()) {
-        // `final_state`, `failed_step` and `failed_time` come from the solver (as in Python).
-        debug_assert_eq!(m.get("final_state"), Some(&serde_json::json!(if restored { "last_good" } else { "failed" })));
-        m.insert("failed_state_file".into(), serde_json::json!(FAILED_STATE));
-    }
-    let snapped = match snap_err.take() {
-        Some(e) => Err(e),
-        None => snaps.finish(&solver).map(|_| ()),
-    };
-    output::write_run(dir, &solver, &summary).with_context(|| format!("writing results into {}", dir.display()))?;
-    snapped.with_context(|| format!("writing snapshots into {}", dir.display()))?;
-    if let Some(e) = ck_err {
-        return Err(e);
-    }
-    match outcome {
-        Outcome::Interrupted => {
-            write_checkpoint(dir, &solver)?;
+    let Finished { summary, restored } = recorder.finish(&mut solver, &end, wall, threads)?;
+    let outcome = match end {
+        RunEnd::Interrupted => {
             eprintln!(
                 "interrupted at t = {:.4e} s (step {}); the state is in {}; continue with: sph run --resume {}",
                 solver.clock.time,
@@ -210,11 +312,19 @@ fn execute(mut solver: Solver, dir: &Path, resumed: bool, o: &RunOptions) -> any
                 dir.display(),
                 dir.display()
             );
+            Outcome::Interrupted
         }
-        Outcome::Failed => report_failure(&solver, dir, &err.unwrap_or_default(), restored),
-        Outcome::Completed if !o.quiet => report_completion(&solver, dir, wall, &summary),
-        Outcome::Completed => {}
-    }
+        RunEnd::Failed(err) => {
+            report_failure(&solver, dir, &err, restored);
+            Outcome::Failed
+        }
+        RunEnd::Completed | RunEnd::Paused => {
+            if !o.quiet {
+                report_completion(&solver, dir, wall, &summary);
+            }
+            Outcome::Completed
+        }
+    };
     Ok(outcome)
 }
 

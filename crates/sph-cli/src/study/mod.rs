@@ -18,6 +18,7 @@ mod edit;
 mod spec;
 mod table;
 
+use crate::{EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OK};
 use anyhow::Context;
 use clap::Args;
 use serde_json::Value;
@@ -27,7 +28,6 @@ use sph_core::scenario::{parse_scenario, Scenario};
 use sph_core::solver::Solver;
 use sph_io::render::{render_xy, XyChart, XySeries};
 use std::path::{Path, PathBuf};
-use std::process::ExitCode;
 use std::time::Instant;
 use table::{label, CaseResult, Table};
 
@@ -81,18 +81,18 @@ fn keys(set: &[(String, toml::Value)]) -> String {
 }
 
 /// Entry point of `sph study`.
-pub fn study(args: StudyArgs) -> ExitCode {
+pub fn study(args: StudyArgs) -> u8 {
     let study = match load_study(&args.file) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("error: {e}");
-            return ExitCode::from(2);
+            return EXIT_BAD_INPUT;
         }
     };
     for g in &args.groups {
         if !study.file.groups.iter().any(|x| &x.name == g) {
             eprintln!("error: {}: no group `{g}`", args.file.display());
-            return ExitCode::from(2);
+            return EXIT_BAD_INPUT;
         }
     }
     let mut texts = Vec::new();
@@ -101,7 +101,7 @@ pub fn study(args: StudyArgs) -> ExitCode {
             Ok(t) => texts.push(t),
             Err(e) => {
                 eprintln!("error: {e}");
-                return ExitCode::from(2);
+                return EXIT_BAD_INPUT;
             }
         }
     }
@@ -111,7 +111,7 @@ pub fn study(args: StudyArgs) -> ExitCode {
             println!("{}/{}: {} particles, to t = {:e} s", c.group, c.label, n, sc.end_time);
         }
         println!("{}: ok ({} cases)", args.file.display(), study.cases.len());
-        return ExitCode::SUCCESS;
+        return EXIT_OK;
     }
     if let Err(code) = crate::start_threads(args.threads) {
         return code;
@@ -122,11 +122,11 @@ pub fn study(args: StudyArgs) -> ExitCode {
             if failed > 0 {
                 eprintln!("warning: {failed} case(s) stopped unstable; the report gives their errors");
             }
-            ExitCode::SUCCESS
+            EXIT_OK
         }
         Err(e) => {
             eprintln!("error: {e:#}");
-            ExitCode::from(1)
+            EXIT_FAILED
         }
     }
 }
