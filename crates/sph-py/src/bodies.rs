@@ -13,7 +13,8 @@ use sph_core::ConfigError;
 /// A scenario configuration: TOML text or a dict.
 pub(crate) fn config_text(config: &Bound<'_, PyAny>) -> PyResult<(String, &'static str)> {
     if let Ok(s) = config.cast::<PyString>() {
-        return Ok((s.to_str()?.to_string(), "<string>"));
+        // to_cow, not to_str: the stable ABI of Python 3.9 (abi3) has no borrowed UTF-8 view.
+        return Ok((s.to_cow()?.into_owned(), "<string>"));
     }
     if let Ok(d) = config.cast::<PyDict>() {
         let text = convert::dict_to_toml_text(d).map_err(|e| errors::config_error(config.py(), &e))?;

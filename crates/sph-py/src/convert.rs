@@ -46,8 +46,8 @@ pub fn py_to_toml(obj: &Bound<'_, PyAny>, path: &str) -> Result<Option<toml::Val
         return Ok(Some(toml::Value::Float(f.value())));
     }
     if let Ok(s) = obj.cast::<PyString>() {
-        let s = s.to_str().map_err(|e| dict_error(DICT_FILE, path, e.to_string()))?;
-        return Ok(Some(toml::Value::String(s.to_string())));
+        let s = s.to_cow().map_err(|e| dict_error(DICT_FILE, path, e.to_string()))?;
+        return Ok(Some(toml::Value::String(s.into_owned())));
     }
     if let Ok(map) = obj.cast::<PyMapping>() {
         let mut table = toml::Table::new();

@@ -57,3 +57,18 @@ pub fn simulation_error(py: Python<'_>, e: &SimError, earlier: bool) -> PyErr {
 pub fn sph_error(py: Python<'_>, text: String) -> PyErr {
     build(py, "SphError", text, |_| Ok(()))
 }
+
+/// `sph.OutputExistsError`: a directory that already holds results, which are replaced only
+/// with `force=True` (the CLI's `--force`).
+pub fn output_exists(py: Python<'_>, dir: &std::path::Path) -> PyErr {
+    let text = format!(
+        "{} already holds results (summary, checkpoint or snapshots); pass force=True to replace them, or choose another directory",
+        dir.display()
+    );
+    build(py, "OutputExistsError", text, |inst| inst.setattr("directory", dir.display().to_string()))
+}
+
+/// `sph.RenderError` from the error of `sph render`, with its exit code.
+pub fn render_error(py: Python<'_>, e: &sph_cli::render::RenderError) -> PyErr {
+    build(py, "RenderError", e.message.clone(), |inst| inst.setattr("exit_code", e.code))
+}

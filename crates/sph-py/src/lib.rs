@@ -34,12 +34,47 @@ fn num_threads() -> usize {
     rayon::current_num_threads()
 }
 
+/// The `sph` command line (`sph._cli.main`, the console script): `argv` as `sys.argv` (the
+/// first item is the program name); returns the exit code. Runs without the interpreter lock.
+/// `sph run` installs its own Ctrl-C handler for the process (a checkpoint, exit code 130), so
+/// this is meant for the console script, not for an interactive session.
+#[pyfunction]
+fn _cli_main(py: Python<'_>, argv: Vec<std::ffi::OsString>) -> i32 {
+    py.detach(|| i32::from(sph_cli::main_with_args(argv)))
+}
+
+/// `sph render`: draw the pictures of a run directory; returns their paths (see `sph.render`).
+#[pyfunction]
+#[pyo3(signature = (run_dir, time, snapshot, all, field, view, out, size, range, no_energy))]
+#[allow(clippy::too_many_arguments)]
+fn _render(
+    py: Python<'_>,
+    run_dir: std::path::PathBuf,
+    time: Vec<f64>,
+    snapshot: Vec<usize>,
+    all: bool,
+    field: String,
+    view: Vec<String>,
+    out: Option<std::path::PathBuf>,
+    size: String,
+    range: Vec<f64>,
+    no_energy: bool,
+) -> PyResult<Vec<std::path::PathBuf>> {
+    let args = sph_cli::render::RenderArgs { run_dir, time, snapshot, all, field, view, out, size, range, no_energy };
+    let mut written = Vec::new();
+    py.detach(|| sph_cli::render::render_pictures(&args, &mut |p| written.push(p.to_path_buf())))
+        .map_err(|e| errors::render_error(py, &e))?;
+    Ok(written)
+}
+
 /// Compiled part of the `sph` package.
 #[pymodule]
 fn _sph(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<simulation::Simulation>()?;
     m.add_function(wrap_pyfunction!(set_num_threads, m)?)?;
     m.add_function(wrap_pyfunction!(num_threads, m)?)?;
+    m.add_function(wrap_pyfunction!(_cli_main, m)?)?;
+    m.add_function(wrap_pyfunction!(_render, m)?)?;
     m.add("__version__", sph_core::VERSION)?;
     m.add("FIELDS", simulation::field_names(m.py())?)?;
     Ok(())

@@ -22,7 +22,7 @@ use sph_core::scenario::{parse_scenario_file, Scenario};
 use sph_core::solver::Solver;
 use sph_core::SimError;
 use std::path::PathBuf;
-use stepping::Targets;
+use stepping::{Recording, Targets};
 
 /// A scenario and its solver state.
 ///
@@ -36,11 +36,14 @@ pub struct Simulation {
     wall_seconds: f64,
     /// The error that stopped the run, if any; such a simulation is not stepped again.
     failure: Option<SimError>,
+    /// The run directory (absolute) `run(out=...)` last wrote, which a later `run(out=...)` into
+    /// the same directory continues without `force`.
+    recording: Option<PathBuf>,
 }
 
 impl Simulation {
     fn new(scenario: Scenario) -> Simulation {
-        Simulation { solver: Solver::new(scenario), wall_seconds: 0.0, failure: None }
+        Simulation { solver: Solver::new(scenario), wall_seconds: 0.0, failure: None, recording: None }
     }
 
     fn from_config(py: Python<'_>, config: &Bound<'_, PyAny>, bodies: &[BodySpec<'_>]) -> PyResult<Simulation> {
@@ -134,7 +137,7 @@ impl Simulation {
     #[pyo3(signature = (n = 1))]
     fn step(slf: &Bound<'_, Self>, n: u64) -> PyResult<u64> {
         let t = Targets { max_steps: Some(n), until: None, every: None, every_time: None };
-        Simulation::advance(slf, t, None)
+        Simulation::advance(slf, t, None, None, None)
     }
 
     /// Run to the end time (or step limit), or until `time >= until` (s); returns the steps taken.
@@ -146,15 +149,39 @@ impl Simulation {
     /// callback returning False stops the run; an exception from it propagates. The lock is
     /// released while stepping and Ctrl-C raises KeyboardInterrupt between steps, leaving the
     /// state after the last whole step. Raises sph.SimulationError if the run goes unstable.
-    #[pyo3(signature = (until = None, callback = None, every = None, every_time = None))]
+    ///
+    /// With `out`, the run directory is written exactly as `sph run --out DIR` writes it: HDF5
+    /// snapshots with snapshots.xdmf as the run goes, checkpoint.bin every `checkpoint_every`
+    /// seconds (default a tenth of the end time), and when the call returns summary.json,
+    /// energy.csv, particles.csv (and a checkpoint when it stopped before the end, from which
+    /// `sph run --resume DIR` continues). A directory holding results is refused
+    /// (sph.OutputExistsError) unless `force` is true or this simulation wrote it last (then its
+    /// series is continued). `progress`: a tqdm bar when tqdm is installed (None, the default),
+    /// always (True), never (False).
+    #[pyo3(signature = (until = None, callback = None, every = None, every_time = None, *, out = None, force = false, checkpoint_every = None, progress = None))]
+    #[allow(clippy::too_many_arguments)]
     fn run(
         slf: &Bound<'_, Self>,
         until: Option<f64>,
         callback: Option<&Bound<'_, PyAny>>,
         every: Option<u64>,
         every_time: Option<f64>,
+        out: Option<PathBuf>,
+        force: bool,
+        checkpoint_every: Option<f64>,
+        progress: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<u64> {
-        Simulation::advance(slf, Targets { max_steps: None, until, every, every_time }, callback)
+        let py = slf.py();
+        let recording = out.map(|dir| Recording { dir, force, checkpoint_every });
+        let none = py.None();
+        let progress = progress.unwrap_or_else(|| none.bind(py));
+        Simulation::advance(
+            slf,
+            Targets { max_steps: None, until, every, every_time },
+            callback,
+            recording,
+            Some(progress),
+        )
     }
 
     /// Scenario name.
@@ -369,9 +396,14 @@ impl Simulation {
     }
 
     /// Write summary.json, energy.csv and particles.csv (and fragments.csv when the scenario asks
-    /// for fragments, probes.csv for a scene with probes) into `directory` (created if needed,
-    /// files replaced), as the CLI does.
-    fn save(&self, py: Python<'_>, directory: PathBuf) -> PyResult<()> {
+    /// for fragments, probes.csv for a scene with probes) of the current state into `directory`
+    /// (created if needed), as the CLI does. A directory holding results (a summary, checkpoint or
+    /// snapshots) is refused with sph.OutputExistsError unless `force` is true.
+    #[pyo3(signature = (directory, force = false))]
+    fn save(&self, py: Python<'_>, directory: PathBuf, force: bool) -> PyResult<()> {
+        if !force && sph_cli::run::holds_results(&directory) {
+            return Err(errors::output_exists(py, &directory));
+        }
         let (status, err) = self.status();
         let v = sph_core::output::summary(
             &self.solver,

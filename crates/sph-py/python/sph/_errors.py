@@ -59,4 +59,29 @@ class SimulationError(SphError):
     reason: str = ""
 
 
-__all__ = ["SphError", "ConfigError", "SimulationError"]
+class OutputExistsError(SphError, FileExistsError):
+    """A directory that already holds results (a ``summary.json``, a ``checkpoint.bin`` or HDF5
+    snapshots) was given to :meth:`Simulation.run` (``out=``) or :meth:`Simulation.save`
+    without ``force=True``: nothing is written, as ``sph run`` refuses without ``--force``.
+
+    Attributes:
+        directory: The directory.
+    """
+
+    directory: str = ""
+
+
+class RenderError(SphError):
+    """:func:`sph.render` could not draw (the message is what ``sph render`` prints after
+    ``error: ``).
+
+    Attributes:
+        exit_code: The exit code ``sph render`` gives for the same error: 2 for bad options or a
+            run directory without snapshots to draw, 1 for a picture that could not be written
+            or a snapshot that could not be read.
+    """
+
+    exit_code: int = 2
+
+
+__all__ = ["SphError", "ConfigError", "SimulationError", "OutputExistsError", "RenderError"]

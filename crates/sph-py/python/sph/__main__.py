@@ -1,0 +1,5 @@
+"""``python -m sph ...``: the ``sph`` command (see :mod:`sph._cli`)."""
+
+from ._cli import main
+
+main()
