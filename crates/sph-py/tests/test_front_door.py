@@ -9,6 +9,8 @@ it there); the exit-code and message comparisons with the Rust binary use the re
 from __future__ import annotations
 
 import json
+import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -106,6 +108,16 @@ def assert_same_checkpoint(a: Path, b: Path) -> None:
 
 
 # --- the console script --------------------------------------------------------------------------
+
+
+def test_environment_is_bare() -> None:
+    """In the test script's fresh environment (SPH_EXPECT_BARE_PATH=1) there is no Rust toolchain
+    and no CMake on PATH: everything here comes from the wheel."""
+    if os.environ.get("SPH_EXPECT_BARE_PATH") != "1":
+        pytest.skip("only in the test script's fresh environment")
+    for tool in ("cargo", "rustc", "cmake"):
+        assert shutil.which(tool) is None, f"{tool} is on PATH: {shutil.which(tool)}"
+    assert shutil.which("sph") == str(console())
 
 
 def test_import_in_a_fresh_interpreter() -> None:
@@ -241,8 +253,6 @@ def test_split_run_continues_its_directory(tmp_path: Path) -> None:
     state at the stop as one more snapshot (the final state of the paused directory, as `sph run`
     writes at Ctrl-C); the stop leaves a checkpoint that `sph run --resume` continues to the same
     end."""
-    import shutil
-
     scenario = series_scenario(tmp_path)
     whole = sph.Simulation.from_file(scenario)
     whole.run(out=tmp_path / "whole", progress=False)

@@ -22,8 +22,9 @@ class _Bar:
             initial=self._shown,
             desc=str(sim.name),
             unit="%",
-            bar_format="{desc}: {percentage:3.0f}%|{bar}| {postfix} [{elapsed}<{remaining}]",
+            bar_format="{desc}: {percentage:3.0f}%|{bar}| [{elapsed}<{remaining}{postfix}]",
             dynamic_ncols=True,
+            mininterval=0.5,
         )
         self._post(sim)
 

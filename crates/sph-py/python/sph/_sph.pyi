@@ -35,6 +35,27 @@ def set_num_threads(n: int) -> None:
 def num_threads() -> int:
     """The number of worker threads the solver uses."""
 
+def _cli_main(argv: List[str]) -> int:
+    """The ``sph`` command line on ``argv`` (``argv[0]`` the program name); returns the exit code.
+
+    The console script ``sph`` (:func:`sph._cli.main`) calls it. ``sph run`` installs its own
+    Ctrl-C handler for the process, so this is not for an interactive session.
+    """
+
+def _render(
+    run_dir: str,
+    time: List[float],
+    snapshot: List[int],
+    all: bool,
+    field: str,
+    view: List[str],
+    out: Optional[str],
+    size: str,
+    range: List[float],
+    no_energy: bool,
+) -> List[str]:
+    """``sph render`` with its options; use :func:`sph.render`."""
+
 @final
 class Simulation:
     """A scenario and its solver state.
@@ -154,6 +175,11 @@ class Simulation:
         callback: Optional[Callable[[Simulation], Optional[bool]]] = None,
         every: Optional[int] = None,
         every_time: Optional[float] = None,
+        *,
+        out: Optional[Union[str, os.PathLike[str]]] = None,
+        force: bool = False,
+        checkpoint_every: Optional[float] = None,
+        progress: Optional[bool] = None,
     ) -> int:
         """Run to the scenario's end time (or step limit), or until ``time >= until``.
 
@@ -170,16 +196,38 @@ class Simulation:
                 the simulation usable. Defaults to every step when neither is given.
             every: Steps between callbacks (>= 1).
             every_time: Simulated time between callbacks, s (> 0).
+            out: Write the run directory exactly as ``sph run --out DIR`` does (the same Rust
+                code): the HDF5 snapshots (``[output] every``) with ``snapshots.xdmf`` as the
+                run goes, ``checkpoint.bin`` every ``checkpoint_every``, and when the call
+                returns (also after Ctrl-C or a failure) ``summary.json``, ``energy.csv``,
+                ``particles.csv`` (with ``fragments.csv``, ``probes.csv`` when the scenario has
+                them) and the final snapshot; a call that stops before the end (``until``, a
+                callback, Ctrl-C) also writes a checkpoint, from which ``sph run --resume DIR``
+                or a later ``run(out=DIR)`` of this simulation continues. After a
+                :class:`sph.SimulationError` the failed state goes to ``particles_failed.csv``
+                and the simulation, like the files, goes back to its last good state.
+            force: Replace the results a directory already holds (``--force``). Without it a
+                directory with a ``summary.json``, a ``checkpoint.bin`` or snapshots is refused,
+                unless it is the one this simulation wrote last (whose series is continued).
+            checkpoint_every: Checkpoint interval, s of simulated time (> 0; default a tenth of
+                the end time).
+            progress: A progress bar (``tqdm.auto``: text in a terminal, a widget in a
+                notebook): None shows it when tqdm is installed, True always (ImportError
+                without tqdm), False never.
 
         Returns the number of steps taken. The interpreter lock is released while stepping and
         pending signals are checked at least every 50 ms of work.
 
         Raises:
             sph.SimulationError: the run went unstable (now or earlier); the state is that of
-                the failed step.
+                the failed step (the last good one with ``out``).
+            sph.OutputExistsError: ``out`` holds results and ``force`` is not given; nothing
+                is run.
+            OSError: an output could not be written.
             KeyboardInterrupt: Ctrl-C; the state is that after the last whole step and
                 ``run()`` continues from it.
-            ValueError: ``every < 1``, ``every_time <= 0`` or ``until`` NaN.
+            ValueError: ``every < 1``, ``every_time <= 0``, ``checkpoint_every <= 0`` or
+                ``until`` NaN.
         """
 
     # --- state --------------------------------------------------------------------------------
@@ -329,10 +377,14 @@ class Simulation:
         :class:`sph.SimulationError` (``error`` holds its message), ``"incomplete"`` otherwise.
         ``wall_seconds`` counts the time spent in :meth:`step` and :meth:`run`.
         """
-    def save(self, directory: Union[str, os.PathLike[str]]) -> None:
-        """Write ``summary.json``, ``energy.csv`` and ``particles.csv`` into ``directory``
-        (created if needed; existing files replaced), as ``sph run`` does.
+    def save(self, directory: Union[str, os.PathLike[str]], force: bool = False) -> None:
+        """Write ``summary.json``, ``energy.csv`` and ``particles.csv`` of the current state
+        (with ``fragments.csv``, ``probes.csv`` when the scenario has them) into ``directory``
+        (created if needed), as ``sph run`` does. For the whole run directory (snapshots,
+        checkpoints) run with ``out=``.
 
         Raises:
+            sph.OutputExistsError: the directory holds results (a summary, checkpoint or
+                snapshots) and ``force`` is not given.
             OSError: the files cannot be written.
         """
