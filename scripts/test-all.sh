@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Every test of the project, as CI runs it (after installing what a fresh machine lacks):
-# formatting and lints, the Rust workspace in release mode (the validation runs are heavy), the
-# HDF5 read-back with h5py, and the Python bindings installed into a fresh virtual environment.
+# formatting and lints, the Rust workspace in release mode (the validation runs are heavy), then the
+# Python package: its abi3 wheel built once with maturin and installed into a fresh virtual
+# environment whose PATH has no Rust toolchain and no CMake, where the Python tests run (the
+# bindings, the `sph` console script, the HDF5 read-back with h5py, the example notebook).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -16,14 +18,38 @@ cargo test --release -- --nocapture   # also builds target/release/sph, used bel
 echo "== Taplo (Even Better TOML) reads the scenarios' #:schema line and the schema"
 bash scripts/taplo-check.sh
 
-echo "== HDF5 snapshots read back with h5py"
-python3 -m venv target/venv-h5
-target/venv-h5/bin/pip install --quiet h5py numpy pytest
-SPH_CLI="$PWD/target/release/sph" target/venv-h5/bin/python -m pytest -q tests/python/test_hdf5_h5py.py
+# Where cargo builds (the Rust binary the Python tests compare with, the wheel).
+target="${CARGO_TARGET_DIR:-$PWD/target}"
+venvs="$PWD/target"
+mkdir -p "$venvs"
 
-echo "== Python bindings (fresh virtual environment, README install command)"
-python3 -m venv target/venv-py
-target/venv-py/bin/pip install --quiet --upgrade pip
-target/venv-py/bin/pip install --quiet "./crates/sph-py[test]"
+echo "== Python wheel, built once: abi3 (one wheel for every CPython >= 3.9), maturin build --release"
+python3 -m venv --clear "$venvs/venv-build"
+"$venvs/venv-build/bin/pip" install --quiet --upgrade pip 'maturin>=1.9.4,<2'
+rm -rf "$target/wheels"
+"$venvs/venv-build/bin/maturin" build --release --manifest-path crates/sph-py/Cargo.toml --out "$target/wheels"
+wheels=("$target"/wheels/sph-*-abi3-*.whl)
+[ "${#wheels[@]}" -eq 1 ] && [ -f "${wheels[0]}" ] || { echo "expected one abi3 wheel in $target/wheels" >&2; exit 1; }
+wheel="${wheels[0]}"
+
+# A PATH without a Rust toolchain or a CMake: the fresh environment's bin, then every entry of
+# PATH holding neither cargo, rustc nor cmake (the wheel alone must do).
+bare_path() {
+    local out="$1" d
+    IFS=: read -ra dirs <<< "$PATH"
+    for d in "${dirs[@]}"; do
+        [ -n "$d" ] || continue
+        if [ -e "$d/cargo" ] || [ -e "$d/rustc" ] || [ -e "$d/cmake" ]; then continue; fi
+        out="$out:$d"
+    done
+    echo "$out"
+}
+
+echo "== Python package from the wheel alone (fresh virtual environment, no Rust, no CMake on PATH)"
+python3 -m venv --clear "$venvs/venv-py"
+bare="$(bare_path "$venvs/venv-py/bin")"
+env PATH="$bare" "$venvs/venv-py/bin/pip" install --quiet --upgrade pip
+env PATH="$bare" "$venvs/venv-py/bin/pip" install --quiet "$wheel[test]"
+env PATH="$bare" SPH_CLI="$target/release/sph" SPH_EXPECT_BARE_PATH=1 \
+    "$venvs/venv-py/bin/python" -m pytest -q crates/sph-py/tests tests/python/test_hdf5_h5py.py
 cargo clippy --release -p sph-py --all-targets --no-deps -- -D warnings
-SPH_CLI="$PWD/target/release/sph" target/venv-py/bin/python -m pytest crates/sph-py/tests -q
