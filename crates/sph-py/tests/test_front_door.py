@@ -369,3 +369,63 @@ def test_progress_is_silent_without_tqdm(monkeypatch: pytest.MonkeyPatch, capsys
     assert capsys.readouterr().err == ""
     with pytest.raises(ImportError, match="pip install tqdm"):
         sph.Simulation.from_file(TINY_TAYLOR).run(progress=True)
+
+
+# --- Ctrl-C ----------------------------------------------------------------------------------------
+
+
+def interrupt_after(proc: subprocess.Popen, marker: str) -> str:
+    """Read stderr lines until one holds `marker`, then send SIGINT; the lines read."""
+    import signal
+
+    seen = []
+    assert proc.stderr is not None
+    for line in proc.stderr:
+        seen.append(line)
+        if marker in line:
+            break
+    proc.send_signal(signal.SIGINT)
+    return "".join(seen)
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="SIGINT")
+def test_ctrl_c_stops_the_console_run_with_a_checkpoint(tmp_path: Path) -> None:
+    """`sph run` from the console script: Ctrl-C stops after the step, writes a checkpoint and the
+    outputs, and exits with 130, as the binary does; `--resume` then finishes the run."""
+    out = tmp_path / "run"
+    proc = subprocess.Popen([str(console()), "run", str(CASE07), "--out", str(out)], stderr=subprocess.PIPE, text=True)
+    head = interrupt_after(proc, "sph: taylor_iron with")
+    _, rest = proc.communicate(timeout=300)
+    assert proc.returncode == 130, head + rest
+    assert "interrupted at t =" in rest and "sph run --resume" in rest
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "interrupted"
+    assert (out / "checkpoint.bin").is_file()
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="SIGINT")
+def test_ctrl_c_in_python_writes_a_checkpoint(tmp_path: Path) -> None:
+    """`run(out=...)` interrupted by Ctrl-C raises KeyboardInterrupt after writing the state it
+    stopped at and a checkpoint (test_split_run_continues_its_directory resumes such a one)."""
+    out = tmp_path / "run"
+    script = (
+        "import sys, sph\n"
+        f"sim = sph.Simulation.from_file({str(CASE07)!r})\n"
+        "def cb(s):\n"
+        "    print('running', file=sys.stderr, flush=True)\n"
+        "try:\n"
+        f"    sim.run(out={str(out)!r}, progress=False, callback=cb, every=20)\n"
+        "except KeyboardInterrupt:\n"
+        "    print('KeyboardInterrupt at step', sim.step_count, file=sys.stderr)\n"
+        "    sys.exit(7)\n"
+    )
+    proc = subprocess.Popen([sys.executable, "-c", script], stderr=subprocess.PIPE, text=True)
+    interrupt_after(proc, "running")
+    _, rest = proc.communicate(timeout=300)
+    assert proc.returncode == 7, rest
+    step = int(rest.split("KeyboardInterrupt at step")[1].split()[0])
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "interrupted" and summary["steps"] == step
+    assert (out / "checkpoint.bin").is_file()
+    with h5py.File(sorted(out.glob("snap_*.h5"))[-1], "r") as f:
+        assert f.attrs["step"] == step
