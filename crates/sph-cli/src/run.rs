@@ -5,6 +5,9 @@
 //! `sph run --resume DIR` continues). Every file is written under a temporary name and renamed
 //! when complete. Ctrl-C stops the run cleanly after writing a checkpoint and the outputs.
 //!
+//! The writing of the directory is [`RunRecorder`], which the Python bindings'
+//! `Simulation.run(out=...)` drives too, so that both write the same files by the same code.
+//!
 //! When the health check stops a run (exit code 1), the final state written (`particles.csv`, the
 //! last snapshot, the summary's step, time and energies) is the **last good state**, the one at the
 //! start of the failed step (its step number is one less than the failure's); the failed state
