@@ -25,9 +25,15 @@ mkdir -p "$venvs"
 
 echo "== Python wheel, built once: abi3 (one wheel for every CPython >= 3.9), maturin build --release"
 python3 -m venv --clear "$venvs/venv-build"
-"$venvs/venv-build/bin/pip" install --quiet --upgrade pip 'maturin>=1.9.4,<2'
+# The build requirements of crates/sph-py/pyproject.toml (maturin, and the CMake that the bundled
+# HDF5 library is built with), installed into the build environment, whose bin comes first on
+# PATH: the wheel's CMake is the build requirement's, not the machine's.
+mapfile -t build_requires < <(python3 -c 'import tomllib; print("\n".join(tomllib.load(open("crates/sph-py/pyproject.toml", "rb"))["build-system"]["requires"]))')
+"$venvs/venv-build/bin/pip" install --quiet --upgrade pip "${build_requires[@]}"
+[ "$(PATH="$venvs/venv-build/bin:$PATH" command -v cmake)" = "$venvs/venv-build/bin/cmake" ] \
+    || { echo "the build environment's cmake is not first on PATH" >&2; exit 1; }
 rm -rf "$target/wheels"
-"$venvs/venv-build/bin/maturin" build --release --manifest-path crates/sph-py/Cargo.toml --out "$target/wheels"
+PATH="$venvs/venv-build/bin:$PATH" "$venvs/venv-build/bin/maturin" build --release --manifest-path crates/sph-py/Cargo.toml --out "$target/wheels"
 wheels=("$target"/wheels/sph-*-abi3-*.whl)
 [ "${#wheels[@]}" -eq 1 ] && [ -f "${wheels[0]}" ] || { echo "expected one abi3 wheel in $target/wheels" >&2; exit 1; }
 wheel="${wheels[0]}"
