@@ -39,6 +39,7 @@
 pub mod boundary;
 pub mod diagnostics;
 pub mod error;
+pub mod exact_sum;
 pub mod fields;
 pub mod fragments;
 pub mod kernel;
