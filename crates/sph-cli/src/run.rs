@@ -15,18 +15,19 @@
 //! of the particle columns) the failed state is the final one, as `particles.csv`.
 
 use anyhow::Context;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use sph_core::output;
 use sph_core::solver::checkpoint::Checkpoint;
 use sph_core::solver::Solver;
 use sph_core::Real;
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
 
 use crate::{load, EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK};
+
+mod console;
+use console::{announce, report_completion, report_failure, Progress};
 
 /// Name of the checkpoint file in a run directory.
 pub const CHECKPOINT: &str = "checkpoint.bin";
@@ -136,18 +137,6 @@ pub fn holds_results(dir: &Path) -> bool {
 fn write_checkpoint(dir: &Path, s: &Solver) -> anyhow::Result<()> {
     output::write_atomic(&dir.join(CHECKPOINT), &s.checkpoint().to_bytes())
         .with_context(|| format!("writing the checkpoint into {}", dir.display()))
-}
-
-fn progress_bar(quiet: bool) -> Option<ProgressBar> {
-    if quiet || !std::io::stderr().is_terminal() {
-        return None;
-    }
-    let bar = ProgressBar::with_draw_target(Some(1000), ProgressDrawTarget::stderr());
-    bar.set_style(
-        ProgressStyle::with_template("{bar:30} {percent:>3}%  {msg}  ETA {eta}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    Some(bar)
 }
 
 /// How a recorded run (or a piece of one) ended, for [`RunRecorder::finish`].
@@ -359,100 +348,4 @@ fn stop_flag() -> Arc<AtomicBool> {
     // A second handler cannot be installed (tests call run once per process); ignore that.
     let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
     stop
-}
-
-/// The first line of a run: scene, particles, threads, end time.
-fn announce(solver: &Solver, resumed: bool, threads: usize) {
-    eprintln!(
-        "sph: {}{} with {} particles ({} repulsive wall particles) on {} threads, to t = {:e} s",
-        if resumed { "resuming " } else { "" },
-        solver.scenario.name,
-        solver.n_particles(),
-        solver.n_repulsive_particles(),
-        threads,
-        solver.scenario.end_time
-    );
-}
-
-/// The progress of a run: a bar on a terminal, a line every 2 s otherwise, nothing when quiet.
-struct Progress {
-    bar: Option<ProgressBar>,
-    plain: bool,
-    last_print: Instant,
-    t0: Real,
-    step0: u64,
-}
-
-impl Progress {
-    fn new(solver: &Solver, quiet: bool) -> Progress {
-        let bar = progress_bar(quiet);
-        let plain = !quiet && bar.is_none();
-        Progress { bar, plain, last_print: Instant::now(), t0: solver.clock.time, step0: solver.clock.step }
-    }
-
-    /// Show the state after a step of a run started at `started`.
-    fn show(&mut self, s: &Solver, started: Instant) {
-        let end = s.scenario.end_time;
-        let el = started.elapsed().as_secs_f64().max(1e-9);
-        let frac = ((s.clock.time - self.t0) / (end - self.t0)).clamp(1e-12, 1.0);
-        let line = format!(
-            "t = {:.4e} s  step {}  dt = {:.3e} s  {:.0} steps/s",
-            s.clock.time,
-            s.clock.step,
-            s.clock.dt,
-            (s.clock.step - self.step0) as f64 / el
-        );
-        if let Some(bar) = &self.bar {
-            bar.set_position((1000.0 * s.clock.time / end) as u64);
-            bar.set_message(line);
-        } else if self.plain && self.last_print.elapsed().as_secs_f64() >= 2.0 {
-            self.last_print = Instant::now();
-            eprintln!("{line}  ({:.1}%, ETA {:.0} s)", 100.0 * s.clock.time / end, el * (1.0 - frac) / frac);
-        }
-    }
-
-    fn finish(&self) {
-        if let Some(bar) = &self.bar {
-            bar.finish_and_clear();
-        }
-    }
-}
-
-/// Say where the states of a failed run are: the last good one (if kept), the failed one, the
-/// last snapshot and checkpoint.
-fn report_failure(solver: &Solver, dir: &Path, err: &str, restored: bool) {
-    eprintln!("error: {err}");
-    let last_snap = sph_io::list_snapshots(dir).ok().and_then(|v| v.last().cloned());
-    let ck = dir.join(CHECKPOINT);
-    let ck = if ck.exists() { format!("; the last checkpoint is {}", ck.display()) } else { String::new() };
-    let snap = last_snap.as_ref().and_then(|p| p.file_name()).map_or("-".into(), |n| n.to_string_lossy());
-    if restored {
-        eprintln!(
-            "the last good state (step {}, t = {:.6e} s) is in {} (particles.csv and the last snapshot, {snap}); the failed state is in {}{ck}",
-            solver.clock.step,
-            solver.clock.time,
-            dir.display(),
-            dir.join(FAILED_STATE).display(),
-        );
-    } else {
-        eprintln!(
-            "the state at the failure is in {} (particles.csv, {FAILED_STATE} and the last snapshot, {snap}; no last good state was kept){ck}",
-            dir.display(),
-        );
-    }
-}
-
-/// The last lines of a completed run: cost, energy drift, measures.
-fn report_completion(solver: &Solver, dir: &Path, wall: f64, summary: &serde_json::Value) {
-    eprintln!(
-        "done: {} steps in {:.2} s ({:.3e} pair interactions/s), energy drift {:+.3e}; results in {}",
-        solver.clock.step,
-        wall,
-        solver.counters.pair_interactions as f64 / wall,
-        solver.energy_drift(),
-        dir.display()
-    );
-    if let Some(m) = summary.get("measures").and_then(|m| m.as_object()).filter(|m| !m.is_empty()) {
-        eprintln!("measures: {}", serde_json::to_string(m).unwrap_or_default());
-    }
 }
