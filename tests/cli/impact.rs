@@ -1,17 +1,34 @@
 //! Hypervelocity impact (paper section 4) at a coarse resolution: the shipped impact scenarios
-//! with the spacings doubled must run to 20 us stably with Johnson-Cook strength and fracture
-//! acting, conserve momentum and energy, and meet the experiment's crater and debris figures. The paper-resolution figures are
+//! at coarse spacings must run to 20 us stably with Johnson-Cook strength, Johnson-Cook
+//! fracture and the Morris-Monaghan viscosity switch acting, conserve momentum and energy, and meet the experiment's crater and debris figures. The paper-resolution figures are
 //! in docs/impact.md (they take minutes, so they are not part of the suite).
 
 use std::path::Path;
 use std::process::Command;
 
-fn coarse(angle_file: &str, out_name: &str) -> serde_json::Value {
-    coarse_with(angle_file, out_name, &[])
+/// A coarse resolution of the impact scenes: the plate's and the sphere's spacings and the height
+/// of the sphere's centre.
+struct Level {
+    plate: &'static str,
+    sphere: &'static str,
+    center: &'static str,
 }
 
-/// [`coarse`] with further text replacements in the scenario.
-fn coarse_with(angle_file: &str, out_name: &str, edits: &[(&str, &str)]) -> serde_json::Value {
+/// Twice the paper's spacing, the sphere lifted so that one mean spacing still separates its
+/// lowest particles from the plate's top layer.
+const TWICE: Level = Level { plate: "1.3e-3", sphere: "1.25e-3", center: "5.6e-3" };
+
+/// The 0.919 mm level of the convergence study (`studies/impact_convergence.toml`, sqrt(2) times
+/// the paper's spacing), the coarsest at which its crater and l/w lie near the finest levels'
+/// (docs/impact.md#resolution-convergence; at 1.30 mm they are 4 mm and 0.18 away).
+const STUDY_0919: Level = Level { plate: "0.919e-3", sphere: "0.88365e-3", center: "5.3019e-3" };
+
+fn coarse(angle_file: &str, out_name: &str) -> serde_json::Value {
+    coarse_with(angle_file, out_name, &TWICE, &[])
+}
+
+/// [`coarse`] at a given level with further text replacements in the scenario.
+fn coarse_with(angle_file: &str, out_name: &str, level: &Level, edits: &[(&str, &str)]) -> serde_json::Value {
     let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let mut text = std::fs::read_to_string(repo.join(angle_file)).unwrap();
     for (from, to) in edits {
@@ -19,10 +36,9 @@ fn coarse_with(angle_file: &str, out_name: &str, edits: &[(&str, &str)]) -> serd
         text = text.replace(from, to);
     }
     let text = text
-        .replace("spacing = 0.65e-3", "spacing = 1.3e-3")
-        .replace("spacing = 0.625e-3", "spacing = 1.25e-3")
-        // Keep one mean spacing between the sphere's lowest particles and the plate's top layer.
-        .replace("center = [0.0, 0.0, 5.0e-3]", "center = [0.0, 0.0, 5.6e-3]");
+        .replace("spacing = 0.65e-3", &format!("spacing = {}", level.plate))
+        .replace("spacing = 0.625e-3", &format!("spacing = {}", level.sphere))
+        .replace("center = [0.0, 0.0, 5.0e-3]", &format!("center = [0.0, 0.0, {}]", level.center));
     let dir = std::env::temp_dir().join(format!("sph-impact-{}-{out_name}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let f = dir.join("coarse.toml");
@@ -62,20 +78,23 @@ fn assert_momentum_conserved(s: &serde_json::Value, v0: [f64; 3], tol: f64) {
     }
 }
 
-/// The normal impact at twice the paper's spacing on a plate widened to 64 x 64 mm, so that plate
-/// material lies beyond two crater radii: Johnson-Cook strength acts (plastic work reported and
-/// positive), Johnson-Cook fracture acts (part of the mass failed, the debris in fragments), the
-/// plate beyond two crater radii from the axis is not failed, energy is conserved
-/// within 1 %, and the crater and the debris cloud's l/w lie in the experiment's ranges
+/// The normal impact at the study's 0.919 mm level (about 20,000 particles) on a plate widened to
+/// 64 x 64 mm, so that plate material lies beyond two crater radii: Johnson-Cook strength acts
+/// (plastic work reported and positive), the viscosity switch acts (the viscous dissipation is
+/// half the constant viscosity's), Johnson-Cook fracture acts (part of the mass failed, the debris
+/// in fragments), the plate beyond two crater radii from the axis is not failed, energy is
+/// conserved within 1 %, and the crater and the debris cloud's l/w lie in the experiment's ranges
 /// (27.5-34.5 mm, Hiermaier et al. 1997; l/w 1.25-1.50 around the experiment's 1.39). (The
-/// paper-resolution figures, run by hand, are in docs/impact.md.) Without
-/// strength the plastic work is zero; without fracture the debris holds together in tension (l/w
-/// 2.17 at this resolution, docs/impact.md).
+/// paper-resolution figures, run by hand, are in docs/impact.md.) Without strength the plastic
+/// work is zero; without fracture the debris holds together in tension (l/w 2.17 at twice the
+/// paper's spacing, docs/impact.md); with the constant viscosity the crater is 27.4 mm at this
+/// spacing on the 40 mm plate, below the range.
 #[test]
 fn coarse_normal_impact_meets_the_experiment_with_strength_and_fracture_acting() {
     let s = coarse_with(
         "scenarios/impact/normal.toml",
         "normal",
+        &STUDY_0919,
         &[("[-20e-3, -20e-3, -4e-3]", "[-32e-3, -32e-3, -4e-3]"), ("[20e-3, 20e-3, 0.0]", "[32e-3, 32e-3, 0.0]")],
     );
     let m = &s["measures"];
@@ -89,6 +108,13 @@ fn coarse_normal_impact_meets_the_experiment_with_strength_and_fracture_acting()
     // Strength acted: the sphere's kinetic energy is 28.3 kJ; the plastic work is of order 1 %.
     assert!(work > 50.0, "plastic work {work} J: Johnson-Cook strength did not act");
     assert!((0.05..0.95).contains(&failed), "failed mass fraction {failed}");
+    // The Morris-Monaghan switch acted: outside the shocks the viscosity decays to 0.1 of alpha,
+    // beta, so it dissipates 16 % of the initial energy at this spacing (4.4 kJ of 28.0), where
+    // the constant alpha = beta = 2.5 dissipates 30 % (8.4 kJ on the 40 mm plate,
+    // docs/impact.md#resolution-convergence).
+    let viscous = s["energy"]["viscous_dissipation_final"].as_f64().unwrap();
+    let e0 = s["energy"]["initial"].as_f64().unwrap();
+    assert!(viscous > 0.0 && viscous < 0.23 * e0, "viscous dissipation {viscous} J of {e0} J: the switch did not act");
     let crater = m["crater_diameter_mm"][0].as_f64().unwrap();
     println!("crater of the plate material not failed: {} mm (reported, not asserted)", m["crater_diameter_intact_mm"]);
     assert!((27.5..=34.5).contains(&crater), "crater {crater} mm (experiment 27.5-34.5)");
@@ -102,10 +128,11 @@ fn coarse_normal_impact_meets_the_experiment_with_strength_and_fracture_acting()
     // plate (about 1.5 % at 30 mm), D = eps_p / eps_f: below 0.2, against 1 everywhere in a run
     // whose failure test fires at rest.
     let far = 2.0 * 0.5 * crater * 1e-3;
+    let dx: f64 = STUDY_0919.plate.parse().unwrap();
     let (mut n_far, mut d_far) = (0, 0.0f64);
     for row in &s["rows"].as_array().unwrap()[..] {
         let v: Vec<f64> = row.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
-        if v[1] == 0.0 && v[2].hypot(v[3]) > far && (-5.3e-3..1.3e-3).contains(&v[4]) {
+        if v[1] == 0.0 && v[2].hypot(v[3]) > far && (-4e-3 - dx..dx).contains(&v[4]) {
             n_far += 1;
             d_far = d_far.max(v[16]);
         }
