@@ -1,7 +1,7 @@
 //! The vectorised pair sums: one row per lane, as many rows at a time as the dispatched
 //! instruction set has `f64` lanes ([`lanes`]). Step `m` of a group of
 //! rows evaluates, in every lane, the pair of that lane's row with its `m`-th neighbour: the
-//! neighbours are gathered from the [`NeighbourRecord`]s into lane packs, every term of
+//! neighbours are gathered from the pass's columns (no copy of them is made) into lane packs, every term of
 //! [`crate::solver::terms`] is evaluated for the whole step in packed arithmetic (one vector
 //! instruction per operation on 8, 4 or 2 lanes per register, as `pulp` dispatches), and each
 //! lane's terms are added to that lane's sums with one packed addition per sum.
@@ -22,7 +22,6 @@
 //! `r = 0` leaves the pair out.
 
 use super::pass::{PassInput, RowSums};
-use super::records::NeighbourRecord;
 use crate::kernel::Kernel;
 use crate::lanes::{lanes, F64s, Mask, Sym3s, Vec3s, MAX_LANES};
 use crate::math::{Real, Sym3, Vec3};
@@ -36,6 +35,46 @@ use std::marker::PhantomData;
 const NQ: usize = 19;
 /// The first of the subtracted terms.
 const L0: usize = 10;
+
+/// The columns the steps gather from, each cut to the rows' count `n` (ghost rows included), so
+/// that the bounds check of a lane's index on the first column covers every other column too.
+/// Columns that the plan leaves out are empty and never read (the const parameters gate them).
+pub(super) struct Cols<'a> {
+    x: &'a [Vec3],
+    v: &'a [Vec3],
+    h: &'a [Real],
+    m: &'a [Real],
+    rho: &'a [Real],
+    c: &'a [Real],
+    pr: &'a [Real],
+    sr: &'a [Sym3],
+    q: &'a [Real],
+    e: &'a [Real],
+    bal: &'a [Real],
+}
+
+impl<'a> Cols<'a> {
+    /// The columns of `inp` that the plan reads (`STRENGTH`: `sigma/rho^2`; `HEAT`: `q`, `e`;
+    /// `BALSARA`: the weights).
+    #[inline(always)]
+    fn new<const STRENGTH: bool, const HEAT: bool, const BALSARA: bool>(inp: &PassInput<'a>) -> Cols<'a> {
+        let n = inp.x.len();
+        let cut = |on: bool, c: &'a [Real]| if on { &c[..n] } else { &[][..] };
+        Cols {
+            x: &inp.x[..n],
+            v: &inp.v[..n],
+            h: &inp.h[..n],
+            m: &inp.m[..n],
+            rho: &inp.rho[..n],
+            c: &inp.c[..n],
+            pr: &inp.p_rho2[..n],
+            sr: if STRENGTH { &inp.sigma_rho2[..n] } else { &[] },
+            q: cut(HEAT, inp.q),
+            e: cut(HEAT, inp.e),
+            bal: cut(BALSARA, inp.balsara),
+        }
+    }
+}
 
 /// The rows' own values, one row per lane.
 struct Own<S: Simd> {
@@ -58,25 +97,30 @@ fn arr(v: &Vec3) -> [Real; 3] {
     [v.x, v.y, v.z]
 }
 
+/// The symmetric tensors `t[k]` of the lanes as a pack.
+#[inline(always)]
+fn sym3s<S: Simd>(simd: S, t: &[Sym3; MAX_LANES]) -> Sym3s<S> {
+    let c = |f: fn(&Sym3) -> Real| F64s::from_fn(simd, |k| f(&t[k]));
+    Sym3s { xx: c(|s| s.xx), yy: c(|s| s.yy), zz: c(|s| s.zz), xy: c(|s| s.xy), xz: c(|s| s.xz), yz: c(|s| s.yz) }
+}
+
 impl<S: Simd> Own<S> {
-    /// The rows of the records `r`, with their (damaged) deviatoric stresses `si`.
+    /// The rows `rows` (one per lane), with their (damaged) deviatoric stresses `si`.
     #[inline(always)]
-    fn gather(simd: S, r: &[&NeighbourRecord; MAX_LANES], si: &[Sym3; MAX_LANES]) -> Own<S> {
-        let nb = Nbr::gather(simd, r);
-        let c = |f: fn(&Sym3) -> Real| F64s::from_fn(simd, |k| f(&si[k]));
-        let si = Sym3s {
-            xx: c(|s| s.xx),
-            yy: c(|s| s.yy),
-            zz: c(|s| s.zz),
-            xy: c(|s| s.xy),
-            xz: c(|s| s.xz),
-            yz: c(|s| s.yz),
-        };
+    fn gather<const STRENGTH: bool, const HEAT: bool, const BALSARA: bool>(
+        simd: S,
+        cols: &Cols<'_>,
+        rows: &[usize; MAX_LANES],
+        si: &[Sym3; MAX_LANES],
+    ) -> Own<S> {
+        let nb = Nbr::gather::<STRENGTH, HEAT, BALSARA>(simd, cols, rows);
+        let si = sym3s(simd, si);
         Own { x: nb.x, v: nb.v, h: nb.h, rho: nb.rho, c: nb.c, pr: nb.pr, sr: nb.sr, e: nb.e, q: nb.q, bal: nb.bal, si }
     }
 }
 
-/// The neighbours of a step, gathered field by field from their records.
+/// The neighbours of a step, gathered field by field from the columns (zero where the plan
+/// leaves a column out).
 struct Nbr<S: Simd> {
     x: Vec3s<S>,
     v: Vec3s<S>,
@@ -93,21 +137,41 @@ struct Nbr<S: Simd> {
 
 impl<S: Simd> Nbr<S> {
     #[inline(always)]
-    fn gather(simd: S, r: &[&NeighbourRecord; MAX_LANES]) -> Nbr<S> {
-        let g = |f: fn(&NeighbourRecord) -> Real| F64s::from_fn(simd, |k| f(r[k]));
-        let s = |c: usize| F64s::from_fn(simd, |k| r[k].sigma_rho2[c]);
+    fn gather<const STRENGTH: bool, const HEAT: bool, const BALSARA: bool>(
+        simd: S,
+        cols: &Cols<'_>,
+        idx: &[usize; MAX_LANES],
+    ) -> Nbr<S> {
+        let zero = F64s::splat(simd, 0.0);
+        let g = |c: &[Real]| F64s::from_fn(simd, |k| c[idx[k]]);
+        let x: [Vec3; MAX_LANES] =
+            std::array::from_fn(|k| if k < lanes::<S>() { cols.x[idx[k]] } else { Vec3::zeros() });
+        let v: [Vec3; MAX_LANES] =
+            std::array::from_fn(|k| if k < lanes::<S>() { cols.v[idx[k]] } else { Vec3::zeros() });
+        let vec3s = |a: &[Vec3; MAX_LANES]| Vec3s {
+            x: F64s::from_fn(simd, |k| a[k].x),
+            y: F64s::from_fn(simd, |k| a[k].y),
+            z: F64s::from_fn(simd, |k| a[k].z),
+        };
+        let sr = if STRENGTH {
+            let t: [Sym3; MAX_LANES] =
+                std::array::from_fn(|k| if k < lanes::<S>() { cols.sr[idx[k]] } else { Sym3::ZERO });
+            sym3s(simd, &t)
+        } else {
+            Sym3s { xx: zero, yy: zero, zz: zero, xy: zero, xz: zero, yz: zero }
+        };
         Nbr {
-            x: Vec3s { x: g(|r| r.x[0]), y: g(|r| r.x[1]), z: g(|r| r.x[2]) },
-            v: Vec3s { x: g(|r| r.v[0]), y: g(|r| r.v[1]), z: g(|r| r.v[2]) },
-            h: g(|r| r.h),
-            m: g(|r| r.m),
-            rho: g(|r| r.rho),
-            c: g(|r| r.c),
-            pr: g(|r| r.p_rho2),
-            bal: g(|r| r.balsara),
-            sr: Sym3s { xx: s(0), yy: s(1), zz: s(2), xy: s(3), xz: s(4), yz: s(5) },
-            q: g(|r| r.q),
-            e: g(|r| r.e),
+            x: vec3s(&x),
+            v: vec3s(&v),
+            h: g(cols.h),
+            m: g(cols.m),
+            rho: g(cols.rho),
+            c: g(cols.c),
+            pr: g(cols.pr),
+            bal: if BALSARA { g(cols.bal) } else { zero },
+            sr,
+            q: if HEAT { g(cols.q) } else { zero },
+            e: if HEAT { g(cols.e) } else { zero },
         }
     }
 }
@@ -129,7 +193,7 @@ pub(super) fn group_sums<
 >(
     simd: S,
     inp: &PassInput<'_>,
-    rec: &[NeighbourRecord],
+    cols: &Cols<'_>,
     nl: &NeighbourList,
     rows: &[usize],
     own: &[Sym3],
@@ -142,12 +206,12 @@ pub(super) fn group_sums<
     for (k, list) in inside.iter_mut().enumerate().take(n) {
         support_filter::<K>(inp, nl.row(lane_row[k]), lane_row[k], list);
     }
-    let me = Own::gather(simd, &lane_row.map(|i| &rec[i]), &si);
+    let me = Own::gather::<STRENGTH, HEAT, BALSARA>(simd, cols, &lane_row, &si);
     let steps = inside[..n].iter().map(|l| l.len()).max().unwrap_or(0);
     let mut acc = [me.h.with(0.0); NQ];
     for m in 0..steps {
         let idx: [usize; MAX_LANES] = std::array::from_fn(|k| inside[k].get(m).map_or(lane_row[k], |&j| j as usize));
-        let nb = Nbr::gather(simd, &idx.map(|j| &rec[j]));
+        let nb = Nbr::gather::<STRENGTH, HEAT, BALSARA>(simd, cols, &idx);
         // Rows are sorted with the ghosts after the real rows: most steps have no ghost lane.
         let terms = if idx[..n].iter().any(|&j| j >= inp.n_real) {
             let wall = ghost_normals(simd, inp, &idx);
@@ -332,8 +396,6 @@ pub(super) struct Rows<
 > {
     /// The pass's inputs.
     pub inp: &'a PassInput<'a>,
-    /// The neighbour records ([`super::records::build`]).
-    pub rec: &'a [NeighbourRecord],
     /// The neighbour lists.
     pub nl: &'a NeighbourList,
     /// The first row.
@@ -353,7 +415,8 @@ impl<K: Kernel, const STRENGTH: bool, const VISC: bool, const HEAT: bool, const 
 
     #[inline(always)]
     fn with_simd<S: Simd>(self, simd: S) {
-        let (inp, rec, nl) = (self.inp, self.rec, self.nl);
+        let (inp, nl) = (self.inp, self.nl);
+        let cols = Cols::new::<STRENGTH, HEAT, BALSARA>(inp);
         let n = lanes::<S>();
         let mut inside: [Vec<u32>; MAX_LANES] = Default::default();
         for (g, (out, own)) in self.sums.chunks_mut(n).zip(self.own.chunks(n)).enumerate() {
@@ -365,7 +428,7 @@ impl<K: Kernel, const STRENGTH: bool, const VISC: bool, const HEAT: bool, const 
                 group_sums::<S, K, STRENGTH, VISC, HEAT, GRADV, BALSARA, true>(
                     simd,
                     inp,
-                    rec,
+                    &cols,
                     nl,
                     rows,
                     own,
@@ -376,7 +439,7 @@ impl<K: Kernel, const STRENGTH: bool, const VISC: bool, const HEAT: bool, const 
                 group_sums::<S, K, STRENGTH, VISC, HEAT, GRADV, BALSARA, false>(
                     simd,
                     inp,
-                    rec,
+                    &cols,
                     nl,
                     rows,
                     own,

@@ -6,7 +6,6 @@
 
 mod batch;
 pub mod pass;
-mod records;
 #[cfg(test)]
 mod tests;
 

@@ -10,7 +10,7 @@
 //! keeps the scalar loop below (`pair_sum`); both give the same bits (docs/performance.md,
 //! "Vectorised pair pass").
 
-use super::{batch, records};
+use super::batch;
 use crate::kernel::Kernel;
 use crate::math::{Mat3, Real, Sym3, Vec3};
 use crate::neighbors::NeighbourList;
@@ -195,11 +195,7 @@ pub fn force_pass<
     let mut totals = PassTotals::default();
     // The vectorised sums (every term but the artificial stress), dispatched to the widest
     // instruction set of the machine; the scalar loop otherwise.
-    let records = (!ART && vectorised()).then(|| {
-        let mut rec = Vec::new();
-        records::build(inp, &mut rec);
-        rec
-    });
+    let vector = !ART && vectorised();
     let arch = pulp::Arch::new();
     crate::par::ordered_blocks(
         n,
@@ -225,10 +221,9 @@ pub fn force_pass<
                     };
                 }
                 let own = &own[..out.len()];
-                if let Some(rec) = records.as_deref() {
+                if vector {
                     let rows = batch::Rows::<K, STRENGTH, VISC, HEAT, GRADV, BALSARA> {
                         inp,
-                        rec,
                         nl,
                         first: lo + start,
                         own,

@@ -4,7 +4,6 @@
 
 use super::batch::Rows;
 use super::pass::{scalar_rows, PassInput, RowSums};
-use super::records::{self, NeighbourRecord};
 use crate::kernel::{CubicSpline, Kernel, WendlandC2};
 use crate::math::{Real, Sym3, Vec3};
 use crate::neighbors::{self, NeighbourList};
@@ -128,12 +127,11 @@ fn bits(o: &RowSums) -> Vec<u64> {
 fn vector<K: Kernel, const S: bool, const V: bool, const H: bool, const G: bool, const B: bool>(
     inp: &PassInput<'_>,
     s: &Scene,
-    rec: &[NeighbourRecord],
     run: impl FnOnce(Rows<'_, K, S, V, H, G, B>),
 ) -> Vec<RowSums> {
     let mut sums = vec![RowSums::default(); s.n_real];
     let own = if S { &s.own[..] } else { &vec![Sym3::ZERO; s.n_real][..] };
-    run(Rows { inp, rec, nl: &s.nl, first: 0, own, sums: &mut sums, kernel: PhantomData });
+    run(Rows { inp, nl: &s.nl, first: 0, own, sums: &mut sums, kernel: PhantomData });
     sums
 }
 
@@ -144,12 +142,10 @@ fn check<K: Kernel, const S: bool, const V: bool, const H: bool, const G: bool, 
     cl: bool,
 ) -> u64 {
     let inp = input(s, cl);
-    let mut rec = Vec::new();
-    records::build(&inp, &mut rec);
     let own = if S { s.own.clone() } else { vec![Sym3::ZERO; s.n_real] };
     let mut scalar = vec![RowSums::default(); s.n_real];
     scalar_rows::<K, S, V, H, G, B, false>(&inp, &s.nl, 0, &own, &mut scalar);
-    let fast = vector::<K, S, V, H, G, B>(&inp, s, &rec, |r| pulp::Arch::new().dispatch(r));
+    let fast = vector::<K, S, V, H, G, B>(&inp, s, |r| pulp::Arch::new().dispatch(r));
     for (i, (a, b)) in scalar.iter().zip(&fast).enumerate() {
         assert_eq!(bits(a), bits(b), "row {i} (S{S} V{V} H{H} G{G} B{B} CL{cl}): {a:?} vs {b:?}");
     }
@@ -200,21 +196,19 @@ fn vector_pass_matches_scalar_bit_for_bit() {
 fn vector_pass_has_the_same_bits_on_every_instruction_set() {
     let s = scene();
     let inp = input(&s, false);
-    let mut rec = Vec::new();
-    records::build(&inp, &mut rec);
     type R<'a> = Rows<'a, CubicSpline, true, true, true, true, true>;
     let all = |v: &[RowSums]| v.iter().flat_map(bits).collect::<Vec<_>>();
-    let dispatched = all(&vector(&inp, &s, &rec, |r: R<'_>| pulp::Arch::new().dispatch(r)));
-    let baseline = all(&vector(&inp, &s, &rec, |r: R<'_>| r.with_simd(pulp::Scalar::new())));
+    let dispatched = all(&vector(&inp, &s, |r: R<'_>| pulp::Arch::new().dispatch(r)));
+    let baseline = all(&vector(&inp, &s, |r: R<'_>| r.with_simd(pulp::Scalar::new())));
     assert_eq!(dispatched, baseline, "baseline");
     #[cfg(target_arch = "x86_64")]
     {
         use pulp::Simd;
         if let Some(v3) = pulp::x86::V3::try_new() {
-            assert_eq!(dispatched, all(&vector(&inp, &s, &rec, |r: R<'_>| Simd::vectorize(v3, r))), "AVX2");
+            assert_eq!(dispatched, all(&vector(&inp, &s, |r: R<'_>| Simd::vectorize(v3, r))), "AVX2");
         }
         if let Some(v4) = pulp::x86::V4::try_new() {
-            assert_eq!(dispatched, all(&vector(&inp, &s, &rec, |r: R<'_>| Simd::vectorize(v4, r))), "AVX-512");
+            assert_eq!(dispatched, all(&vector(&inp, &s, |r: R<'_>| Simd::vectorize(v4, r))), "AVX-512");
         }
     }
 }
