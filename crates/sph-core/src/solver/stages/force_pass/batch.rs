@@ -1,10 +1,10 @@
 //! The vectorised pair sums: one row per lane, as many rows at a time as the dispatched
 //! instruction set has `f64` lanes ([`lanes`]). Step `m` of a group of
 //! rows evaluates, in every lane, the pair of that lane's row with its `m`-th neighbour: the
-//! neighbours are gathered from the pass's columns (no copy of them is made) into lane packs, every term of
-//! [`crate::solver::terms`] is evaluated for the whole step in packed arithmetic (one vector
-//! instruction per operation on 8, 4 or 2 lanes per register, as `pulp` dispatches), and each
-//! lane's terms are added to that lane's sums with one packed addition per sum.
+//! neighbours are gathered from the pass's columns (no copy of them is made) into lane packs,
+//! every term of [`crate::solver::terms`] is evaluated for the whole step in packed arithmetic
+//! (one vector instruction per operation on 8, 4 or 2 lanes per register, as `pulp` dispatches),
+//! and each lane's terms are added to that lane's sums with one packed addition per sum.
 //!
 //! **Bits.** Each lane does, operation for operation, the arithmetic of the scalar loop
 //! ([`super::pass`]'s `pair_sum`, which calls the term functions; the packed forms below follow
@@ -36,8 +36,9 @@ const NQ: usize = 19;
 /// The first of the subtracted terms.
 const L0: usize = 10;
 
-/// The columns the steps gather from, each cut to the rows' count `n` (ghost rows included), so
-/// that the bounds check of a lane's index on the first column covers every other column too.
+/// The columns the steps gather from, each cut to the rows' count `n` (ghost rows included):
+/// with every column of the same length, the compiler can let the first bounds check of a
+/// lane's index stand for the others (the records this replaced cost 160 B per row).
 /// Columns that the plan leaves out are empty and never read (the const parameters gate them).
 pub(super) struct Cols<'a> {
     x: &'a [Vec3],
