@@ -52,6 +52,7 @@ pub(crate) mod par;
 pub mod particles;
 pub mod plan;
 pub mod probe;
+pub mod ranks;
 pub mod scenario;
 pub mod solver;
 pub mod taylor_foot;

@@ -97,11 +97,24 @@ pub fn ordered_blocks<T: Clone + Send, A>(
     n: usize,
     blank: T,
     acc: &mut A,
+    fill: impl FnMut(Range<usize>, &mut [T]),
+    add: impl FnMut(&mut A, &T),
+) {
+    ordered_blocks_in(0..n, blank, acc, fill, add)
+}
+
+/// [`ordered_blocks`] over the rows `rows` only (blocks of [`BLOCK`] rows from `rows.start`):
+/// `add` sees the terms of `rows` in row order.
+pub fn ordered_blocks_in<T: Clone + Send, A>(
+    rows: Range<usize>,
+    blank: T,
+    acc: &mut A,
     mut fill: impl FnMut(Range<usize>, &mut [T]),
     mut add: impl FnMut(&mut A, &T),
 ) {
-    let mut scratch = vec![blank; BLOCK.min(n)];
-    for lo in (0..n).step_by(BLOCK) {
+    let n = rows.end;
+    let mut scratch = vec![blank; BLOCK.min(rows.len())];
+    for lo in rows.step_by(BLOCK) {
         let hi = (lo + BLOCK).min(n);
         let terms = &mut scratch[..hi - lo];
         fill(lo..hi, terms);

@@ -138,6 +138,8 @@ pub struct Solver {
     damage: Option<damage::DamageState>,
     /// The stages the last step (or the initial evaluation) executed, in order.
     trace: Vec<Stage>,
+    /// The other ranks of a run on several processes (`None`: one process; `crate::ranks`).
+    ranks: Option<crate::ranks::Ranks>,
 }
 
 /// Lay out the particles of every body (lattice or custom points) with the fields the plan asks
@@ -200,6 +202,19 @@ fn build_particles(scenario: &Scenario, plan: &Plan) -> (Particles, Vec<Real>) {
 impl Solver {
     /// Build the particles, walls and neighbour lists, and evaluate the initial rates.
     pub fn new(scenario: Scenario) -> Solver {
+        Solver::new_with(scenario, None)
+    }
+
+    /// [`Solver::new`] for a run on several ranks: `exchange` connects this process to the
+    /// others, each of which builds its solver from the same scenario (docs/parallel.md). Every
+    /// rank then holds the same state, bit for bit, after every step. With one rank this is
+    /// [`Solver::new`].
+    pub fn new_on_ranks(scenario: Scenario, exchange: Box<dyn crate::ranks::Exchange>) -> Solver {
+        let exchange = (exchange.size() > 1).then_some(exchange);
+        Solver::new_with(scenario, exchange)
+    }
+
+    fn new_with(scenario: Scenario, exchange: Option<Box<dyn crate::ranks::Exchange>>) -> Solver {
         let plan = Plan::new(&scenario);
         let (p, h0) = build_particles(&scenario, &plan);
         let n = p.n_real;
@@ -234,6 +249,7 @@ impl Solver {
         let consts = constants(&scenario, h0);
         let mut s = Solver::assemble(scenario, plan, p, walls, neighbours, consts, rates, records, damage);
         s.probes = probes;
+        s.ranks = exchange.map(crate::ranks::Ranks::new);
         s.rebuild_neighbours();
         s.initial_evaluation();
         s.record_energy();
@@ -272,7 +288,13 @@ impl Solver {
             last_good: Some(Box::default()),
             damage,
             trace: Vec::new(),
+            ranks: None,
         }
+    }
+
+    /// The communication of a run on several ranks so far (`None` in one process).
+    pub fn exchange_stats(&self) -> Option<crate::ranks::ExchangeStats> {
+        self.ranks.as_ref().map(|r| r.stats())
     }
 
     /// The evaluation that starts a run: the plan's evaluation stages

@@ -173,31 +173,114 @@ impl Solver {
         } else {
             None
         };
-        let (rows, nl, out) = ((strength, balsara, end), &self.neighbours.nl, &mut self.half_step.new_rates);
-        match self.scenario.kernel {
+        // On several ranks, this rank's rows only, their terms kept for the gather.
+        let mut ranks = self.ranks.take();
+        let own = match ranks.as_mut() {
+            Some(rk) => {
+                rk.partition(&self.neighbours.nl, self.counters.rebuilds);
+                rk.terms.clear();
+                rk.own()
+            }
+            None => 0..n,
+        };
+        let kept = ranks.as_mut().map(|rk| &mut rk.terms);
+        let (rows, nl, out) = ((strength, balsara, end, own, kept), &self.neighbours.nl, &mut self.half_step.new_rates);
+        let totals = match self.scenario.kernel {
             KernelKind::CubicSpline => run_pass::<CubicSpline>(flags, &inp, nl, out, rows),
             KernelKind::WendlandC2 => run_pass::<WendlandC2>(flags, &inp, nl, out, rows),
+        };
+        let totals = match ranks.as_mut() {
+            Some(rk) => self.gather_pass(rk),
+            None => totals,
+        };
+        self.ranks = ranks;
+        totals
+    }
+
+    /// After the pass on several ranks: every rank's rows of what the pass wrote (the new rates,
+    /// the deviatoric state and rates, the new Balsara factors) and of the totals' terms,
+    /// gathered into every rank's columns; the totals added in row order, as in one process.
+    fn gather_pass(&mut self, rk: &mut crate::ranks::Ranks) -> PassTotals {
+        let n = self.particles.n_real;
+        let strength = self.particles.s.is_some();
+        let balsara = self.plan.balsara;
+        let width = 8 + if strength { 13 } else { 0 } + usize::from(balsara);
+        let own = rk.own();
+        let (out, r) = (&self.half_step.new_rates, &self.rates);
+        let s = self.particles.s.as_deref().unwrap_or(&[]);
+        rk.local.clear();
+        for (k, i) in own.clone().enumerate() {
+            let (o, t) = (&out[i], &rk.terms[k]);
+            rk.local.extend_from_slice(&[o.a.x, o.a.y, o.a.z, o.dlnrho, o.de]);
+            rk.local.extend_from_slice(&[t.viscous_power, t.wall_power, t.pairs as f64]);
+            if strength {
+                rk.local.extend_from_slice(&sym3_values(&s[i]));
+                rk.local.extend_from_slice(&sym3_values(&r.ds[i]));
+                rk.local.push(r.edot_eff[i]);
+            }
+            if balsara {
+                rk.local.push(r.balsara_next[i]);
+            }
         }
+        rk.gather_rows(width);
+        let mut totals = PassTotals::default();
+        let out = &mut self.half_step.new_rates;
+        let r = &mut self.rates;
+        let mut s = self.particles.s.as_deref_mut();
+        for (i, v) in rk.all.chunks_exact(width).enumerate().take(n) {
+            out[i] = PassOut { a: Vec3::new(v[0], v[1], v[2]), dlnrho: v[3], de: v[4] };
+            totals.add(&pass::RowTerms { viscous_power: v[5], wall_power: v[6], pairs: v[7] as u32 });
+            let mut at = 8;
+            if let Some(s) = s.as_deref_mut() {
+                s[i] = sym3_from(&v[at..at + 6]);
+                r.ds[i] = sym3_from(&v[at + 6..at + 12]);
+                r.edot_eff[i] = v[at + 12];
+                at += 13;
+            }
+            if balsara {
+                r.balsara_next[i] = v[at];
+            }
+        }
+        totals
     }
 }
 
+fn sym3_values(s: &Sym3) -> [Real; 6] {
+    [s.xx, s.yy, s.zz, s.xy, s.xz, s.yz]
+}
+
+fn sym3_from(v: &[Real]) -> Sym3 {
+    Sym3 { xx: v[0], yy: v[1], zz: v[2], xy: v[3], xz: v[4], yz: v[5] }
+}
+
+/// What the pass writes besides the rates: the deviatoric rows, the new Balsara factors, what the
+/// end of a row does, which rows are evaluated and where their totals' terms are kept.
+type PassRows<'a> = (
+    Option<StrengthRows<'a>>,
+    Option<&'a mut [Real]>,
+    RowEnd,
+    std::ops::Range<usize>,
+    Option<&'a mut Vec<pass::RowTerms>>,
+);
+
 /// Pick the monomorphised pass for the plan's flags
 /// `(strength, viscosity, heat, balsara, artificial stress)`; `rows` are the rows' deviatoric
-/// state, the new Balsara factors and what the end of a row does.
+/// state, the new Balsara factors, what the end of a row does, the rows evaluated and where their
+/// terms are kept ([`PassRows`]).
 fn run_pass<K: Kernel>(
     flags: (bool, bool, bool, bool, bool),
     inp: &PassInput<'_>,
     nl: &NeighbourList,
     out: &mut Vec<PassOut>,
-    rows: (Option<StrengthRows<'_>>, Option<&mut [Real]>, RowEnd),
+    rows: PassRows<'_>,
 ) -> PassTotals {
-    let (st, bal, end) = rows;
+    let (st, bal, end, own, kept) = rows;
     macro_rules! pick {
         ($($s:literal $v:literal $h:literal $b:literal),*) => {
             match flags {
                 $(
-                    ($s, $v, $h, $b, false) => force_pass::<K, $s, $v, $h, { $s || $b }, $b, false>(inp, nl, out, st, bal, end),
-                    ($s, $v, $h, $b, true) => force_pass::<K, $s, $v, $h, { $s || $b }, $b, true>(inp, nl, out, st, bal, end),
+                    ($s, $v, $h, $b, false) => force_pass::<K, $s, $v, $h, { $s || $b }, $b, false>(inp, nl, out, st, bal, end, own, kept),
+                    ($s, $v, $h, $b, true) => force_pass::<K, $s, $v, $h, { $s || $b }, $b, true>(inp, nl, out, st, bal, end, own, kept),
                 )*
             }
         };

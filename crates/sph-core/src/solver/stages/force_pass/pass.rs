@@ -19,6 +19,7 @@ use crate::solver::terms::{
     artificial_heat, artificial_stress, artificial_viscosity, colagrossi_landrini, continuity, energy, momentum,
     unilateral_contact, velocity_gradient,
 };
+use std::ops::Range;
 
 /// Read-only per-point inputs of the pass (ghost rows included).
 pub struct PassInput<'a> {
@@ -123,12 +124,26 @@ pub struct PassTotals {
     pub pairs: u64,
 }
 
-/// One row's terms of [`PassTotals`], kept for one block of rows and added in row order.
+/// One row's terms of [`PassTotals`], kept for one block of rows and added in row order (or kept
+/// for all the rows of a rank, to be added in row order once every rank's are gathered).
 #[derive(Clone, Copy, Debug, Default)]
-struct RowTerms {
-    viscous_power: Real,
-    wall_power: Real,
-    pairs: u32,
+pub struct RowTerms {
+    /// The row's viscous heating `m_i (de_i/dt)_visc` (W).
+    pub viscous_power: Real,
+    /// The ghost neighbours' power on the row (W).
+    pub wall_power: Real,
+    /// The row's neighbour pairs inside the support.
+    pub pairs: u32,
+}
+
+impl PassTotals {
+    /// Add one row's terms (the totals are these additions in row order).
+    #[inline]
+    pub fn add(&mut self, r: &RowTerms) {
+        self.viscous_power += r.viscous_power;
+        self.wall_power += r.wall_power;
+        self.pairs += r.pairs as u64;
+    }
 }
 
 /// What the end of each row does with the row's sums besides writing its [`PassOut`].
@@ -170,6 +185,10 @@ pub struct StrengthRows<'a> {
 /// totals, added in row order. `STRENGTH`, `VISC`, `HEAT` select the fused terms; `GRADV`
 /// computes the velocity gradient (always with strength, and for the Balsara switch); `BALSARA`
 /// scales `Pi_ij` by `(f_i + f_j)/2`; `ART` adds the artificial stress.
+///
+/// Only the rows `rows` are evaluated (all the real rows `0..n_real` in a serial run; a rank's
+/// own rows on several ranks, `crate::ranks`): their outputs are written at their row indices and
+/// the totals are theirs; with `kept` their terms are also pushed there, in row order.
 #[allow(clippy::too_many_arguments)]
 pub fn force_pass<
     K: Kernel,
@@ -186,8 +205,11 @@ pub fn force_pass<
     strength: Option<StrengthRows<'_>>,
     balsara: Option<&mut [Real]>,
     end: RowEnd,
+    rows: Range<usize>,
+    mut kept: Option<&mut Vec<RowTerms>>,
 ) -> PassTotals {
     let n = inp.n_real;
+    debug_assert!(rows.end <= n);
     out.resize(n, PassOut::default());
     let (shear, body) = strength.as_ref().map_or((&[][..], &[][..]), |st| (st.shear, st.body));
     let mut strength = strength.map(|st| (st.s, st.ds, st.edot));
@@ -201,8 +223,8 @@ pub fn force_pass<
         rec
     });
     let arch = pulp::Arch::new();
-    crate::par::ordered_blocks(
-        n,
+    crate::par::ordered_blocks_in(
+        rows,
         RowTerms::default(),
         &mut totals,
         |range, terms: &mut [RowTerms]| {
@@ -271,9 +293,10 @@ pub fn force_pass<
             });
         },
         |t, r| {
-            t.viscous_power += r.viscous_power;
-            t.wall_power += r.wall_power;
-            t.pairs += r.pairs as u64;
+            t.add(r);
+            if let Some(k) = kept.as_mut() {
+                k.push(*r);
+            }
         },
     );
     totals

@@ -1,0 +1,167 @@
+//! One scenario on several processes (ranks): the partition of the rows among the ranks and the
+//! exchange the solver calls to share what each rank evaluated (docs/parallel.md).
+//!
+//! **This is the first slice: replicated state.** Every rank holds every particle and runs every
+//! stage of the step on all of them, except the fused pair pass (the bulk of a step's work): each
+//! rank evaluates the pass only for the rows it owns, a contiguous range of global ids weighted
+//! by the rows' neighbour counts ([`partition`]), and the ranks then gather every row's results
+//! ([`Exchange::all_gather`]). A row's arithmetic does not depend on which rank evaluates it (its
+//! neighbours are the same, in the same order: ascending global id), the gathered values are
+//! copies of the bits, and the totals of the pass are added in row order after the gather, so a
+//! run on any number of ranks has the bits of the serial run. Halo exchange (each rank holding
+//! only its own rows and their neighbours) is the next step; the partition and the owner-computes
+//! rule are the parts of this slice it keeps.
+//!
+//! The exchange is a trait so that the solver does not depend on MPI: the `mpi` cargo feature
+//! provides [`mpi::World`], an implementation over rsmpi's world communicator.
+
+#[cfg(feature = "mpi")]
+pub mod mpi;
+
+use crate::neighbors::NeighbourList;
+use crate::solver::stages::force_pass::pass::RowTerms;
+use std::ops::Range;
+
+/// What the solver needs of the other ranks.
+pub trait Exchange: Send + Sync {
+    /// This process's rank, `0..size`.
+    fn rank(&self) -> usize;
+    /// Number of ranks.
+    fn size(&self) -> usize;
+    /// Every rank's `local` (rank `r` contributes `counts[r]` values), concatenated in rank order
+    /// into `all` (`sum counts` values), on every rank. A collective: every rank calls it.
+    fn all_gather(&self, local: &[f64], counts: &[usize], all: &mut [f64]);
+}
+
+/// The rows `0..weights.len()` cut into `parts` contiguous ranges of nearly equal total weight
+/// (`parts + 1` bounds, the first 0 and the last `weights.len()`): range `r` is
+/// `bounds[r]..bounds[r + 1]`. Integer arithmetic only, so every rank computes the same bounds.
+pub fn partition(weights: &[u64], parts: usize) -> Vec<usize> {
+    assert!(parts > 0, "a partition into no parts");
+    let total: u128 = weights.iter().map(|&w| w as u128).sum();
+    let mut bounds = Vec::with_capacity(parts + 1);
+    bounds.push(0);
+    let (mut row, mut prefix) = (0usize, 0u128);
+    for k in 1..parts {
+        // The first row whose prefix sum reaches k/parts of the total.
+        let target = total * k as u128 / parts as u128;
+        while row < weights.len() && prefix + (weights[row] as u128) <= target {
+            prefix += weights[row] as u128;
+            row += 1;
+        }
+        bounds.push(row);
+    }
+    bounds.push(weights.len());
+    bounds
+}
+
+/// The ranks of a run and the rows each one owns.
+pub(crate) struct Ranks {
+    /// The exchange with the other ranks.
+    pub(crate) exchange: Box<dyn Exchange>,
+    /// Row bounds of the ranks ([`partition`]), set at every neighbour-list rebuild.
+    pub(crate) bounds: Vec<usize>,
+    /// The neighbour-list rebuild the bounds were set at.
+    bounds_at: Option<u64>,
+    /// The pass's terms of the totals of this rank's rows, in row order.
+    pub(crate) terms: Vec<RowTerms>,
+    /// Scratch: this rank's packed rows, and every rank's.
+    pub(crate) local: Vec<f64>,
+    pub(crate) all: Vec<f64>,
+    /// Wall-clock seconds spent in the exchange, and values gathered (for reports).
+    pub(crate) seconds: f64,
+    pub(crate) values: u64,
+}
+
+impl Ranks {
+    pub(crate) fn new(exchange: Box<dyn Exchange>) -> Ranks {
+        Ranks {
+            exchange,
+            bounds: Vec::new(),
+            bounds_at: None,
+            terms: Vec::new(),
+            local: Vec::new(),
+            all: Vec::new(),
+            seconds: 0.0,
+            values: 0,
+        }
+    }
+
+    /// Cut the rows among the ranks again when the lists were rebuilt since the last cut: each
+    /// row weighs its neighbour count plus one (the pass's cost of a row is about proportional
+    /// to its pairs). Every rank has the same lists, so every rank computes the same cut.
+    pub(crate) fn partition(&mut self, nl: &NeighbourList, rebuild: u64) {
+        if self.bounds_at == Some(rebuild) && self.bounds.last() == Some(&nl.rows()) {
+            return;
+        }
+        let weights: Vec<u64> = (0..nl.rows()).map(|i| nl.row(i).len() as u64 + 1).collect();
+        self.bounds = partition(&weights, self.exchange.size());
+        self.bounds_at = Some(rebuild);
+    }
+
+    /// Statistics of the exchange so far.
+    pub(crate) fn stats(&self) -> ExchangeStats {
+        ExchangeStats {
+            ranks: self.exchange.size(),
+            rank: self.exchange.rank(),
+            seconds: self.seconds,
+            values: self.values,
+        }
+    }
+
+    /// The rows this rank owns.
+    pub(crate) fn own(&self) -> Range<usize> {
+        let r = self.exchange.rank();
+        self.bounds[r]..self.bounds[r + 1]
+    }
+
+    /// Gather rows of `width` values each: this rank's rows are in `self.local`, every rank's
+    /// (all rows, in order) end up in `self.all`.
+    pub(crate) fn gather_rows(&mut self, width: usize) {
+        let t0 = std::time::Instant::now();
+        let counts: Vec<usize> = self.bounds.windows(2).map(|b| (b[1] - b[0]) * width).collect();
+        let total = *self.bounds.last().expect("bounds") * width;
+        debug_assert_eq!(self.local.len(), counts[self.exchange.rank()]);
+        self.all.resize(total, 0.0);
+        self.exchange.all_gather(&self.local, &counts, &mut self.all);
+        self.values += total as u64;
+        self.seconds += t0.elapsed().as_secs_f64();
+    }
+}
+
+/// What a distributed run has cost in communication (for reports).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ExchangeStats {
+    /// Number of ranks.
+    pub ranks: usize,
+    /// This rank.
+    pub rank: usize,
+    /// Seconds spent in the exchange on this rank.
+    pub seconds: f64,
+    /// Values (f64) received by this rank, all exchanges together.
+    pub values: u64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::partition;
+
+    #[test]
+    fn partition_covers_the_rows_in_order_and_balances_the_weight() {
+        let w: Vec<u64> = (0..1000).map(|i| 1 + (i % 7) as u64).collect();
+        for parts in 1..6 {
+            let b = partition(&w, parts);
+            assert_eq!(b.len(), parts + 1);
+            assert_eq!((b[0], b[parts]), (0, w.len()));
+            assert!(b.windows(2).all(|x| x[0] <= x[1]));
+            let total: u64 = w.iter().sum();
+            for r in 0..parts {
+                let load: u64 = w[b[r]..b[r + 1]].iter().sum();
+                assert!(load.abs_diff(total / parts as u64) <= 7, "part {r} of {parts}: {load} of {total}");
+            }
+        }
+        // More parts than rows: empty ranges, still covering everything.
+        assert_eq!(partition(&[5, 5], 4), vec![0, 0, 1, 1, 2]);
+        assert_eq!(partition(&[], 3), vec![0, 0, 0, 0]);
+    }
+}
