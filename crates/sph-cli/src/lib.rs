@@ -13,6 +13,42 @@ pub mod render;
 pub mod run;
 mod study;
 
+/// This process's rank and the number of ranks of the run: `(0, 1)` unless the `mpi` feature's
+/// [`main_with_mpi`] started it under `mpirun` with more than one process.
+pub fn rank_and_size() -> (usize, usize) {
+    RANKS.get().copied().unwrap_or((0, 1))
+}
+
+static RANKS: std::sync::OnceLock<(usize, usize)> = std::sync::OnceLock::new();
+
+/// [`main_with_args`] in a process that `mpirun` may have started (the `mpi` feature): MPI is
+/// started first and finalised after the command, and on more than one rank a panic of any rank
+/// names the rank and stops every rank (MPI_Abort) instead of leaving the others waiting.
+#[cfg(feature = "mpi")]
+pub fn main_with_mpi<I, T>(args: I) -> u8
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    use sph_core::ranks::mpi::World;
+    use sph_core::ranks::Exchange;
+    let Some(universe) = sph_core::ranks::mpi::initialize() else {
+        eprintln!("error: MPI was already started in this process");
+        return EXIT_FAILED;
+    };
+    let (rank, size) = (World.rank(), World.size());
+    let _ = RANKS.set((rank, size));
+    if size > 1 {
+        std::panic::set_hook(Box::new(move |info| {
+            eprintln!("error: rank {rank} of {size} failed: {info}; stopping every rank");
+            World.abort(i32::from(EXIT_FAILED))
+        }));
+    }
+    let code = main_with_args(args);
+    drop(universe);
+    code
+}
+
 use clap::{Parser, Subcommand};
 use sph_core::scenario::{parse_scenario_file, Scenario};
 use sph_core::ConfigError;

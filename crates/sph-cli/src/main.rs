@@ -7,5 +7,8 @@
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
+    #[cfg(feature = "mpi")]
+    return ExitCode::from(sph_cli::main_with_mpi(std::env::args_os()));
+    #[cfg(not(feature = "mpi"))]
     ExitCode::from(sph_cli::main_with_args(std::env::args_os()))
 }

@@ -27,6 +27,8 @@ use std::time::Instant;
 use crate::{load, EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK};
 
 mod console;
+#[cfg(feature = "mpi")]
+pub(crate) mod ranks;
 use console::{announce, report_completion, report_failure, Progress};
 
 /// Name of the checkpoint file in a run directory.
@@ -63,6 +65,10 @@ enum Outcome {
 }
 
 pub fn run(o: RunOptions) -> u8 {
+    #[cfg(feature = "mpi")]
+    if crate::rank_and_size().1 > 1 {
+        return ranks::run(o);
+    }
     if let Err(code) = crate::start_threads(o.threads) {
         return code;
     }
@@ -114,7 +120,7 @@ pub fn run(o: RunOptions) -> u8 {
     };
     let mut solver = solver;
     solver.set_keep_last_good(!o.no_last_good);
-    match execute(solver, &dir, resumed, &o) {
+    match execute(solver, &dir, resumed, &o, &|stop| stop) {
         Ok(Outcome::Completed) => EXIT_OK,
         Ok(Outcome::Failed) => EXIT_FAILED,
         Ok(Outcome::Interrupted) => EXIT_INTERRUPTED,
@@ -242,6 +248,17 @@ impl RunRecorder {
         };
         let restored = matches!(end, RunEnd::Failed(_)) && keep_failed_state(solver, &dir)?;
         let mut summary = output::summary(solver, wall, threads, status, err);
+        if let (Some(st), Some(m)) = (solver.exchange_stats(), summary.as_object_mut()) {
+            // A run on several MPI ranks: what this rank (0) spent gathering the others' rows.
+            m.insert(
+                "mpi".into(),
+                serde_json::json!({
+                    "ranks": st.ranks,
+                    "exchange_seconds": st.seconds,
+                    "exchanged_values": st.values,
+                }),
+            );
+        }
         if let (RunEnd::Failed(_), Some(m)) = (end, summary.as_object_mut()) {
             // `final_state`, `failed_step` and `failed_time` come from the solver (as in Python).
             debug_assert_eq!(
@@ -266,7 +283,16 @@ impl RunRecorder {
     }
 }
 
-fn execute(mut solver: Solver, dir: &Path, resumed: bool, o: &RunOptions) -> anyhow::Result<Outcome> {
+/// Run `solver` to its end, recording it into `dir`. `stop_any` turns this process's wish to stop
+/// after a step into the run's decision (one process: the wish itself; on several ranks: whether
+/// any rank wishes so, so that every rank takes the same steps).
+fn execute(
+    mut solver: Solver,
+    dir: &Path,
+    resumed: bool,
+    o: &RunOptions,
+    stop_any: &dyn Fn(bool) -> bool,
+) -> anyhow::Result<Outcome> {
     let started = Instant::now();
     let mut recorder = RunRecorder::start(dir, &solver, resumed, o.checkpoint_every)?;
     let threads = rayon::current_num_threads();
@@ -277,15 +303,17 @@ fn execute(mut solver: Solver, dir: &Path, resumed: bool, o: &RunOptions) -> any
     let mut progress = Progress::new(&solver, o.quiet);
     let mut interrupted = false;
     let result = solver.run(|s| {
-        if !recorder.after_step(s) {
-            return false;
+        let recorded = recorder.after_step(s);
+        if recorded {
+            progress.show(s, started);
         }
-        progress.show(s, started);
-        if stop.load(Ordering::SeqCst) {
-            interrupted = true;
-            return false;
+        #[cfg(feature = "mpi")]
+        ranks::injected_failure(s);
+        if !stop_any(!recorded || stop.load(Ordering::SeqCst)) {
+            return true;
         }
-        true
+        interrupted = recorded;
+        false
     });
     progress.finish();
     let wall = started.elapsed().as_secs_f64();
@@ -342,7 +370,7 @@ fn keep_failed_state(solver: &mut Solver, dir: &Path) -> anyhow::Result<bool> {
 }
 
 /// A flag set by Ctrl-C: the run stops after the current step and leaves a checkpoint.
-fn stop_flag() -> Arc<AtomicBool> {
+pub(crate) fn stop_flag() -> Arc<AtomicBool> {
     let stop = Arc::new(AtomicBool::new(false));
     let flag = stop.clone();
     // A second handler cannot be installed (tests call run once per process); ignore that.

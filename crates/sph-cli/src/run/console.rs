@@ -32,6 +32,12 @@ pub(super) fn announce(solver: &Solver, resumed: bool, threads: usize) {
         threads,
         solver.scenario.end_time
     );
+    if let Some(st) = solver.exchange_stats() {
+        eprintln!(
+            "sph: on {} MPI ranks (replicated state; each rank evaluates the pair pass of its own rows)",
+            st.ranks
+        );
+    }
 }
 
 /// The progress of a run: a bar on a terminal, a line every 2 s otherwise, nothing when quiet.

@@ -1,0 +1,140 @@
+//! `mpirun -n R sph run FILE`: one scenario on R ranks (the `mpi` feature; docs/parallel.md).
+//!
+//! Every rank reads the scenario and builds the same solver ([`Solver::new_on_ranks`]); each step
+//! the ranks share the rows of the pair pass that each evaluated, so that every rank holds the
+//! state of the serial run, bit for bit. Rank 0 alone prints and writes the outputs (the same files
+//! as one process). The ranks agree before they start (a bad scenario or option fails on every
+//! rank, with one message, that of rank 0, or of the rank that alone failed, named) and after every
+//! step (a rank that stops, on Ctrl-C or a failed write, stops them all at the same step). A rank
+//! that panics names itself and aborts every rank (the panic hook of
+//! [`crate::main_with_mpi`]); a rank that dies is MPI's to report, and mpirun stops the others.
+
+use super::{execute, holds_results, Outcome, RunOptions};
+use crate::{EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK};
+use sph_core::ranks::mpi::World;
+use sph_core::ranks::Exchange;
+use sph_core::scenario::parse_scenario_file;
+use sph_core::solver::Solver;
+use std::path::Path;
+use std::sync::atomic::Ordering;
+
+/// A check that every rank makes: `Ok` on every rank, or the worst exit code on every rank, with
+/// one message printed (rank 0's, or else that of the failing ranks, each naming itself).
+fn agree<T>(r: Result<T, (u8, String)>) -> Result<T, u8> {
+    let rank = World.rank();
+    let code = r.as_ref().err().map_or(0, |e| e.0);
+    let worst = World.max_u64(u64::from(code));
+    let root = World.max_u64(if rank == 0 { u64::from(code) } else { 0 });
+    match r {
+        Ok(v) if worst == 0 => Ok(v),
+        Ok(_) => Err(worst as u8),
+        Err((_, msg)) => {
+            if rank == 0 {
+                eprintln!("error: {msg}");
+            } else if root == 0 {
+                eprintln!("error: rank {rank}: {msg}");
+            }
+            Err(worst as u8)
+        }
+    }
+}
+
+/// Whether any rank wants to stop after this step (a collective: every rank calls it every step).
+fn stop_any(stop: bool) -> bool {
+    World.max_u64(u64::from(stop)) != 0
+}
+
+pub(crate) fn run(o: RunOptions) -> u8 {
+    match run_checked(o) {
+        Ok(code) | Err(code) => code,
+    }
+}
+
+fn run_checked(o: RunOptions) -> Result<u8, u8> {
+    let rank = World.rank();
+    let ranks = World.size();
+    agree(match (&o.resume, o.threads, o.checkpoint_every) {
+        (Some(_), _, _) => Err((
+            EXIT_BAD_INPUT,
+            format!("--resume is not supported on {ranks} MPI ranks yet; resume with one process (the checkpoint holds the whole state)"),
+        )),
+        (_, Some(0), _) => Err((EXIT_BAD_INPUT, "--threads must be at least 1".to_string())),
+        (_, _, Some(every)) if !(every.is_finite() && every > 0.0) => Err((
+            EXIT_BAD_INPUT,
+            format!("--checkpoint-every must be a positive number of seconds, got {every}"),
+        )),
+        _ => Ok(()),
+    })?;
+    agree(match o.threads {
+        Some(t) => rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build_global()
+            .map_err(|e| (EXIT_FAILED, format!("cannot start {t} threads: {e}"))),
+        None => Ok(()),
+    })?;
+    let file = o.file.clone().expect("clap requires a file without --resume");
+    let sc = agree(parse_scenario_file(&file).map_err(|e| (EXIT_BAD_INPUT, e.to_string())))?;
+    let dir = o.out.clone().unwrap_or_else(|| Path::new("out").join(&sc.name));
+    agree(if rank == 0 && holds_results(&dir) && !o.force {
+        Err((
+            EXIT_BAD_INPUT,
+            format!(
+                "{} already holds results (summary, checkpoint or snapshots); pass --force to replace them or --out to choose another directory",
+                dir.display()
+            ),
+        ))
+    } else {
+        Ok(())
+    })?;
+    let mut solver = Solver::new_on_ranks(sc, Box::new(World));
+    solver.set_keep_last_good(!o.no_last_good);
+    if rank == 0 {
+        return Ok(match execute(solver, &dir, false, &o, &stop_any) {
+            Ok(Outcome::Completed) => EXIT_OK,
+            Ok(Outcome::Failed) => EXIT_FAILED,
+            Ok(Outcome::Interrupted) => EXIT_INTERRUPTED,
+            Err(e) => {
+                eprintln!("error: {e:#}");
+                EXIT_FAILED
+            }
+        });
+    }
+    // The other ranks take the same steps, silently.
+    let stop = super::stop_flag();
+    let mut interrupted = false;
+    let result = solver.run(|s| {
+        injected_failure(s);
+        if stop_any(stop.load(Ordering::SeqCst)) {
+            interrupted = true;
+            return false;
+        }
+        true
+    });
+    Ok(match result {
+        Ok(()) if interrupted => EXIT_INTERRUPTED,
+        Ok(()) => EXIT_OK,
+        Err(_) => EXIT_FAILED,
+    })
+}
+
+/// For the tests of a failing rank: with `SPH_MPI_FAIL_RANK=r` and `SPH_MPI_FAIL_STEP=k` in the
+/// environment, rank `r` fails after step `k`, by a panic, or with `SPH_MPI_FAIL_MODE=exit` by
+/// leaving the process at once (exit code 3, without finalising MPI), as a crash would.
+pub(crate) fn injected_failure(s: &Solver) {
+    static PLAN: std::sync::OnceLock<Option<(usize, u64, bool)>> = std::sync::OnceLock::new();
+    let plan = PLAN.get_or_init(|| {
+        let rank = std::env::var("SPH_MPI_FAIL_RANK").ok()?.parse().ok()?;
+        let step = std::env::var("SPH_MPI_FAIL_STEP").ok().and_then(|v| v.parse().ok()).unwrap_or(1);
+        let exit = std::env::var("SPH_MPI_FAIL_MODE").is_ok_and(|m| m == "exit");
+        Some((rank, step, exit))
+    });
+    if let Some((rank, step, exit)) = *plan {
+        if rank == World.rank() && s.clock.step == step {
+            if exit {
+                eprintln!("rank {rank}: leaving after step {step} (SPH_MPI_FAIL_MODE=exit)");
+                std::process::exit(3);
+            }
+            panic!("injected failure after step {step} (SPH_MPI_FAIL_RANK={rank})");
+        }
+    }
+}
