@@ -14,12 +14,21 @@ echo "== cargo clippy"
 cargo clippy --release --all-targets -- -D warnings
 echo "== cargo test (release)"
 cargo test --release -- --nocapture   # also builds target/release/sph, used below
+echo "== cargo clippy --features mpi (the MPI code, which the default build leaves out)"
+cargo clippy --release -p sph-core -p sph-cli --all-targets --features mpi -- -D warnings
+
+# Where cargo builds (the Rust binary the Python tests compare with, the wheel).
+target="${CARGO_TARGET_DIR:-$PWD/target}"
+
+echo "== MPI on loopback: mpirun -n 1, 2, 3 give the serial run's bytes; bad input; a failing rank"
+cp "$target/release/sph" "$target/sph-serial"
+bash scripts/test-mpi.sh "$target/sph-serial"
+cargo build --release -p sph-cli   # target/release/sph back to the default build, for the Python tests
+cmp -s "$target/release/sph" "$target/sph-serial" || { echo "target/release/sph is not the default build" >&2; exit 1; }
 
 echo "== Taplo (Even Better TOML) reads the scenarios' #:schema line and the schema"
 bash scripts/taplo-check.sh
 
-# Where cargo builds (the Rust binary the Python tests compare with, the wheel).
-target="${CARGO_TARGET_DIR:-$PWD/target}"
 venvs="$PWD/target"
 mkdir -p "$venvs"
 

@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# The MPI build on one machine (loopback): `mpirun -n R sph run` must give the serial run's
+# particles.csv and energy.csv byte for byte (the iron Taylor bar and the normal impact at twice
+# the paper's spacing, both cut short), a bad scenario must fail on every rank with one message and
+# exit code 2, and a rank that fails (a panic, or a crash without MPI_Finalize) must stop the run
+# with a non-zero exit instead of a hang. Every mpirun is bounded by `timeout`.
+# Usage: scripts/test-mpi.sh [SERIAL_SPH]   (SERIAL_SPH: a default-build `sph` to compare with;
+# without it the MPI build run as one process, without mpirun, is the serial reference).
+# Needs MPICH (or Open MPI) and libclang, which scripts/setup.sh installs.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+target="${CARGO_TARGET_DIR:-$PWD/target}"
+echo "== MPI build: cargo build --release -p sph-cli --features mpi"
+cargo build --release -p sph-cli --features mpi
+mkdir -p "$target/mpi"
+cp "$target/release/sph" "$target/mpi/sph"
+SPH="$target/mpi/sph"
+SERIAL="${1:-$SPH}"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+limit=600   # seconds per mpirun: a hang fails the test instead of stalling CI
+ranks_list="${SPH_MPI_RANKS:-1 2 3}"
+
+sed -e 's/end_time = .*/end_time = 6.0e-6/' scenarios/taylor/case07_iron.toml > "$work/taylor.toml"
+sed -e 's/spacing = 0.65e-3/spacing = 1.3e-3/' -e 's/spacing = 0.625e-3/spacing = 1.25e-3/' \
+    -e 's/center = \[0.0, 0.0, 5.0e-3\]/center = [0.0, 0.0, 5.6e-3]/' \
+    -e 's/end_time = .*/end_time = 2.0e-6/' scenarios/impact/normal.toml > "$work/normal.toml"
+
+fail() { echo "test-mpi: FAIL: $*" >&2; exit 1; }
+
+for sc in taylor normal; do
+    "$SERIAL" run "$work/$sc.toml" --out "$work/$sc-serial" --quiet --threads 1
+    for r in $ranks_list; do
+        t0=$(date +%s.%N)
+        timeout "$limit" mpirun -n "$r" "$SPH" run "$work/$sc.toml" --out "$work/$sc-$r" --quiet --threads 1 \
+            || fail "$sc on $r ranks: exit code $?"
+        t1=$(date +%s.%N)
+        for f in particles.csv energy.csv; do
+            cmp "$work/$sc-serial/$f" "$work/$sc-$r/$f" || fail "$sc on $r ranks: $f differs from the serial run"
+        done
+        printf '%s on %s ranks: particles.csv and energy.csv identical to serial (%.1f s)\n' "$sc" "$r" "$(echo "$t1 - $t0" | bc)"
+    done
+done
+
+echo "== a bad scenario fails on every rank with one message"
+sed -e 's/^end_time = .*/end_tme = 1e-6/' "$work/taylor.toml" > "$work/bad.toml"
+set +e
+timeout "$limit" mpirun -n 3 "$SPH" run "$work/bad.toml" --out "$work/bad" --quiet > "$work/bad.out" 2> "$work/bad.err"
+code=$?
+set -e
+[ "$code" -ne 0 ] && [ "$code" -ne 124 ] || fail "bad scenario: exit code $code"
+[ "$(grep -c '^error:' "$work/bad.err")" -eq 1 ] || { cat "$work/bad.err"; fail "bad scenario: not exactly one error message"; }
+grep -q 'end_tme' "$work/bad.err" || { cat "$work/bad.err"; fail "bad scenario: the message does not name the bad key"; }
+[ ! -e "$work/bad/summary.json" ] || fail "bad scenario: wrote results"
+echo "bad scenario: exit code $code, one message: $(grep '^error:' "$work/bad.err")"
+
+echo "== a failing rank stops the run (no hang)"
+for mode in panic exit; do
+    set +e
+    SPH_MPI_FAIL_RANK=1 SPH_MPI_FAIL_STEP=5 SPH_MPI_FAIL_MODE=$mode \
+        timeout "$limit" mpirun -n 2 "$SPH" run "$work/taylor.toml" --out "$work/fail-$mode" --quiet --threads 1 \
+        > "$work/fail.out" 2> "$work/fail.err"
+    code=$?
+    set -e
+    [ "$code" -ne 0 ] && [ "$code" -ne 124 ] || { cat "$work/fail.err"; fail "failing rank ($mode): exit code $code"; }
+    grep -q 'rank 1' "$work/fail.err" || { cat "$work/fail.err"; fail "failing rank ($mode): the rank is not named"; }
+    echo "failing rank ($mode): exit code $code; $(grep -m1 'rank 1' "$work/fail.err")"
+done
+echo "test-mpi: ok"
