@@ -13,10 +13,14 @@
 //! rule are the parts of this slice it keeps.
 //!
 //! The exchange is a trait so that the solver does not depend on MPI: the `mpi` cargo feature
-//! provides [`mpi::World`], an implementation over rsmpi's world communicator.
+//! provides `mpi::World`, an implementation over rsmpi's world communicator, and [`Threads`] makes
+//! ranks of the threads of one process (for the tests, in every build).
 
 #[cfg(feature = "mpi")]
 pub mod mpi;
+mod threads;
+
+pub use threads::Threads;
 
 use crate::neighbors::NeighbourList;
 use crate::solver::stages::force_pass::pass::RowTerms;

@@ -1,0 +1,52 @@
+//! A run on several ranks has the serial run's bits (docs/parallel.md): the ranks here are threads
+//! of the test process (`sph_core::ranks::Threads`), so that every build checks it, with or without
+//! MPI; scripts/test-mpi.sh checks the same with `mpirun`.
+
+use sph_core::output::{energy_csv, particles_csv};
+use sph_core::ranks::Threads;
+use sph_core::scenario::parse_scenario;
+use sph_core::solver::Solver;
+
+/// The iron Taylor bar (strength, ghosts, Balsara, viscosity switch) and the coarse normal impact
+/// (Benz h, CFL step) on 2 and 3 ranks that are threads of this process ([`Threads`]) give
+/// the serial run's particles.csv and energy.csv byte for byte, on every rank.
+#[test]
+fn runs_on_ranks_have_the_serial_bits() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/");
+    let read = |f: &str| std::fs::read_to_string(format!("{root}{f}")).expect("scenario file");
+    let normal = read("impact/normal.toml")
+        .replace("spacing = 0.65e-3", "spacing = 1.3e-3")
+        .replace("spacing = 0.625e-3", "spacing = 1.25e-3")
+        .replace("center = [0.0, 0.0, 5.0e-3]", "center = [0.0, 0.0, 5.6e-3]");
+    for (name, text, steps) in [("taylor", read("taylor/case07_iron.toml"), 40), ("normal", normal, 25)] {
+        let mut sc = parse_scenario(&text, &format!("{name}.toml")).expect("scenario");
+        sc.max_steps = Some(steps);
+        let outputs = |s: &Solver| (particles_csv(s), energy_csv(&s.history), s.counters.pair_interactions);
+        let mut serial = Solver::new(sc.clone());
+        serial.run(|_| true).expect("serial run");
+        let want = outputs(&serial);
+        for ranks in [2, 3] {
+            let got: Vec<_> = std::thread::scope(|scope| {
+                let runs: Vec<_> = Threads::group(ranks)
+                    .into_iter()
+                    .map(|ex| {
+                        let sc = sc.clone();
+                        scope.spawn(move || {
+                            let mut s = Solver::new_on_ranks(sc, Box::new(ex));
+                            s.run(|_| true).expect("run on ranks");
+                            let st = s.exchange_stats().expect("several ranks");
+                            assert_eq!(st.ranks, ranks);
+                            outputs(&s)
+                        })
+                    })
+                    .collect();
+                runs.into_iter().map(|r| r.join().expect("rank thread")).collect()
+            });
+            for (rank, g) in got.iter().enumerate() {
+                assert!(g.0 == want.0, "{name} on {ranks} ranks, rank {rank}: particles.csv differs");
+                assert!(g.1 == want.1, "{name} on {ranks} ranks, rank {rank}: energy.csv differs");
+                assert_eq!(g.2, want.2, "{name} on {ranks} ranks, rank {rank}: pairs");
+            }
+        }
+    }
+}
