@@ -42,6 +42,44 @@ for sc in taylor normal; do
     done
 done
 
+echo "== an unstable run stops on every rank at the serial step, naming the same particle (global id)"
+cat > "$work/unstable.toml" <<'TOML'
+name = "unstable"
+end_time = 1e-5
+[sph]
+time_step = { scheme = "constant", dt = 2e-7 }
+smoothing = { scheme = "benz", factor = 1.5 }
+[[material]]
+name = "iron"
+eos = { type = "mie_gruneisen", rho0 = 7890.0, c0 = 3630.0, s = 1.8, gamma0 = 1.81 }
+strength = { type = "elastic_perfectly_plastic", shear_modulus = 80e9, yield_stress = 500e6 }
+[[body]]
+name = "block"
+material = "iron"
+shape = { type = "box", min = [-1.5e-3, -1.5e-3, -1.5e-3], max = [1.5e-3, 1.5e-3, 0.0] }
+spacing = 0.5e-3
+[[body]]
+name = "striker"
+material = "iron"
+shape = { type = "box", min = [-1e-3, -1e-3, 0.5e-3], max = [1e-3, 1e-3, 1.5e-3] }
+spacing = 0.5e-3
+velocity = [0.0, 0.0, -500.0]
+TOML
+set +e
+"$SERIAL" run "$work/unstable.toml" --out "$work/unstable-serial" --quiet --threads 1 2> "$work/unstable-serial.err"
+code_serial=$?
+timeout "$limit" mpirun -n 3 "$SPH" run "$work/unstable.toml" --out "$work/unstable-3" --quiet --threads 1 2> "$work/unstable-3.err"
+code=$?
+set -e
+[ "$code_serial" -eq 1 ] && [ "$code" -eq 1 ] || fail "unstable run: exit codes $code_serial (serial), $code (3 ranks)"
+grep 'unstable at step' "$work/unstable-serial.err" > "$work/unstable-serial.msg" || fail "unstable run: no serial report"
+grep 'unstable at step' "$work/unstable-3.err" > "$work/unstable-3.msg" || fail "unstable run: no report on 3 ranks"
+cmp "$work/unstable-serial.msg" "$work/unstable-3.msg" || fail "unstable run: the reports differ"
+for f in particles.csv particles_failed.csv energy.csv; do
+    cmp "$work/unstable-serial/$f" "$work/unstable-3/$f" || fail "unstable run: $f differs from the serial run"
+done
+echo "unstable run on 3 ranks: exit code 1, $(cat "$work/unstable-3.msg")"
+
 echo "== a bad scenario fails on every rank with one message"
 sed -e 's/^end_time = .*/end_tme = 1e-6/' "$work/taylor.toml" > "$work/bad.toml"
 set +e
