@@ -38,7 +38,7 @@ for sc in taylor normal; do
         for f in particles.csv energy.csv; do
             cmp "$work/$sc-serial/$f" "$work/$sc-$r/$f" || fail "$sc on $r ranks: $f differs from the serial run"
         done
-        printf '%s on %s ranks: particles.csv and energy.csv identical to serial (%.1f s)\n' "$sc" "$r" "$(echo "$t1 - $t0" | bc)"
+        printf '%s on %s ranks: particles.csv and energy.csv identical to serial (%.1f s)\n' "$sc" "$r" "$(awk -v a="$t0" -v b="$t1" 'BEGIN { print b - a }')"
     done
 done
 

@@ -3,6 +3,7 @@
 
 mod common;
 mod fragmentation;
+mod fragmentation_bar;
 mod fuzz_regressions;
 mod restart;
 mod scenario_errors;

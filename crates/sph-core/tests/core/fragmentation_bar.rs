@@ -1,0 +1,277 @@
+//! Grady-Kipp fragmentation of a bar in one-dimensional strain under a constant strain rate
+//! (docs/damage-fragmentation.md, "A bar in one-dimensional strain").
+//!
+//! A basalt bar (the cube test's material, `fragmentation.rs`) one particle wide, in a duct of
+//! four symmetry-plane ghost walls, 5000 particles long, is stretched along its axis at a
+//! constant rate, `v = eps_dot z` about its centre, its three end layers on each side driven. In
+//! one dimension a fragment is a run of layers between fully failed ones, so fragments tens of
+//! spacings long are resolved with thousands of particles instead of the million that the
+//! cube's three-dimensional fragments would need.
+//!
+//! Theory (Grady & Kipp 1980's argument in one dimension): flaws per unit length
+//! `n(eps) = k A eps^m` (A the cross-section), each active flaw relieving a length that grows
+//! at a constant speed `c_r` on each side; the bar is relieved when
+//! `int 2 c_r (t - tau) dn(tau) = 1`, i.e. `2 c_r k A eps_dot^m t_f^(m+1) / (m+1) = 1`:
+//! `t_f ~ eps_dot^(-m/(m+1))`, and the fragments are the flaws active then,
+//! `n_f = k A (eps_dot t_f)^m = (m+1) / (2 c_r t_f)`, of mean length
+//! `L = 1/n_f = 2 c_r t_f / (m+1) ~ eps_dot^(-m/(m+1))` (-0.9 for `m = 9`, against
+//! `-m/(m+3)` = -0.75 in three dimensions).
+
+use std::sync::OnceLock;
+
+use sph_core::fragments::find_fragments;
+use sph_core::math::{Real, Vec3};
+use sph_core::scenario::{parse_scenario, CustomParticles};
+use sph_core::solver::Solver;
+
+/// Lattice spacing of the suite's runs (m).
+const DX: Real = 1e-3;
+/// The bar: its length and the side of its square cross-section (m), and the driven layers at
+/// each end (at least the kernel support of 2.6 spacings).
+const LENGTH: Real = 5.0;
+const SIDE: Real = 1e-3;
+const DRIVEN: i64 = 3;
+/// Tillotson basalt (Benz & Asphaug 1999) with the cube test's Weibull flaws.
+const BULK: Real = 2.67e10;
+const SHEAR: Real = 2.27e10;
+const RHO0: Real = 2700.0;
+const WEIBULL_K: Real = 1.8e30;
+const WEIBULL_M: Real = 9.0;
+/// Three strain rates log-spaced over a decade (1/s).
+const RATES: [Real; 3] = [30.0, 94.868_329_805_051_38, 300.0];
+
+/// The scene: `basalt` with Grady-Kipp flaws for the free part, `driver` (the same basalt without
+/// damage) for the driven ends, four ghost walls `SIDE` apart about the bar's axis.
+fn scene(dt: Real, end_time: Real) -> String {
+    let eos = format!(
+        "{{ type = \"tillotson\", rho0 = {RHO0}, a = 0.5, b = 1.5, A = {BULK:e}, B = 2.67e10, alpha = 5.0, beta = 5.0, \
+         e0 = 4.87e8, e_iv = 4.72e6, e_cv = 1.82e7 }}"
+    );
+    let strength =
+        format!("{{ type = \"elastic_perfectly_plastic\", shear_modulus = {SHEAR:e}, yield_stress = 3.5e9 }}");
+    let walls: String = [([0.0, 0.0], [1.0, 0.0]), ([SIDE, 0.0], [-1.0, 0.0]), ([0.0, 0.0], [0.0, 1.0]), ([0.0, SIDE], [0.0, -1.0])]
+        .iter()
+        .map(|(p, n)| {
+            format!(
+                "[[wall]]\ntype = \"rigid_plane\"\npoint = [{:e}, {:e}, 0.0]\nnormal = [{:.1}, {:.1}, 0.0]\nghosts = true\n",
+                p[0], p[1], n[0], n[1]
+            )
+        })
+        .collect();
+    format!(
+        r#"
+name = "stretched_bar"
+end_time = {end_time:e}
+[sph]
+smoothing = {{ scheme = "constant", factor = 1.3 }}
+time_step = {{ scheme = "constant", dt = {dt:e} }}
+[[material]]
+name = "basalt"
+eos = {eos}
+strength = {strength}
+damage = {{ type = "grady_kipp", k = {WEIBULL_K:e}, m = {WEIBULL_M}, seed = 1 }}
+[[material]]
+name = "driver"
+eos = {eos}
+strength = {strength}
+[[body]]
+name = "placeholder"
+material = "driver"
+shape = {{ type = "box", min = [0.0, 0.0, 0.0], max = [1e-3, 1e-3, 1e-3] }}
+spacing = 1e-3
+{walls}"#
+    )
+}
+
+/// Longitudinal sound speed in one-dimensional strain, `c_l = sqrt((K + 4G/3)/rho0)` (m/s).
+fn c_l() -> Real {
+    ((BULK + 4.0 / 3.0 * SHEAR) / RHO0).sqrt()
+}
+
+/// What one run measured.
+#[derive(Debug)]
+struct Outcome {
+    rate: Real,
+    /// Failure time (s): the first time the mean tension of the free part has fallen below half
+    /// its peak while its mean damage exceeds 0.01.
+    t_fail: Real,
+    /// Fragments at `1.5 t_fail`: connected sets (`find_fragments`, links of 1.5 dx cut at fully
+    /// damaged particles) holding a particle not fully damaged; a lone fully damaged particle is
+    /// crack, not fragment.
+    fragments: usize,
+    /// Mean fragment length: the free part's length over the number of fragments (m).
+    mean_length: Real,
+    /// Gaps wider than the link length between neighbouring particles along the bar of which
+    /// neither is fully damaged: separations that no damage made (the tensile instability).
+    undamaged_gaps: usize,
+}
+
+/// Stretch the bar, at spacing `dx` (m), at `rate` (1/s) until `1.5 t_fail`; the driven layers'
+/// velocities are reset to `rate z` after every step.
+fn stretch(rate: Real, dx: Real) -> Outcome {
+    let c = c_l();
+    let dt = 0.35 * dx / c;
+    // A bound of 2.5 times the failure time the scaling gives (530 DX/c_l at 30 1/s).
+    let t_max = 1300.0 * DX / c * (30.0 / rate).powf(WEIBULL_M / (WEIBULL_M + 1.0));
+    let mut sc = parse_scenario(&scene(dt, t_max), "stretched_bar.toml").expect("valid scenario");
+    sc.bodies.clear();
+    let (layers, across) = ((LENGTH / dx).round() as i64, (SIDE / dx).round() as i64);
+    let half = layers as Real / 2.0;
+    let (mut free, mut ends) = (Vec::new(), Vec::new());
+    for l in 0..layers {
+        for (i, j) in (0..across).flat_map(|i| (0..across).map(move |j| (i, j))) {
+            let x = Vec3::new((i as Real + 0.5) * dx, (j as Real + 0.5) * dx, (l as Real + 0.5 - half) * dx);
+            if (DRIVEN..layers - DRIVEN).contains(&l) {
+                free.push(x);
+            } else {
+                ends.push(x);
+            }
+        }
+    }
+    let body = |x: Vec<Vec3>| CustomParticles {
+        v: x.iter().map(|x| Vec3::new(0.0, 0.0, x.z * rate)).collect(),
+        volume: vec![dx.powi(3); x.len()],
+        x,
+    };
+    let n_free = free.len();
+    sc.add_custom_body("bar", "basalt", body(free)).expect("valid bar");
+    sc.add_custom_body("ends", "driver", body(ends)).expect("valid ends");
+    let mut s = Solver::new(sc);
+    let v0: Vec<Vec3> = s.particles.v.clone();
+    let (mut t_fail, mut peak) = (None, 0.0);
+    while !s.finished() {
+        if let Err(e) = s.step() {
+            // The driven ends do work on the bar, which the health check reads as energy growth;
+            // every other failure is one.
+            assert_eq!(e.quantity, "total_energy", "{e:?}");
+        }
+        for (i, v) in v0.iter().enumerate().skip(n_free) {
+            s.particles.v[i] = *v;
+        }
+        let d = s.particles.damage.as_ref().expect("damage")[..n_free].iter().sum::<Real>() / n_free as Real;
+        let tension = -s.particles.p[..n_free].iter().sum::<Real>() / n_free as Real;
+        peak = Real::max(peak, tension);
+        if t_fail.is_none() && d > 0.01 && tension < 0.5 * peak {
+            t_fail = Some(s.clock.time);
+        }
+        if t_fail.is_some_and(|t| s.clock.time >= 1.5 * t) {
+            break;
+        }
+    }
+    let t_fail = t_fail.unwrap_or_else(|| panic!("rate {rate}: the bar did not fail by {t_max:e} s"));
+    let p = &s.particles;
+    let damage = &p.damage.as_ref().expect("damage")[..n_free];
+    let f = find_fragments(&p.x[..n_free], &p.v[..n_free], &p.m[..n_free], Some(damage), 1.5 * dx);
+    let fragments = f.fragments.iter().filter(|g| !(g.particles == 1 && damage[g.lowest_index] >= 1.0)).count();
+    let mut order: Vec<usize> = (0..n_free).collect();
+    order.sort_by(|&a, &b| p.x[a].z.total_cmp(&p.x[b].z));
+    let undamaged_gaps = order
+        .windows(2)
+        .filter(|w| p.x[w[1]].z - p.x[w[0]].z > 1.5 * dx && damage[w[0]] < 1.0 && damage[w[1]] < 1.0)
+        .count();
+    let free_length = (layers - 2 * DRIVEN) as Real * dx;
+    Outcome { rate, t_fail, fragments, mean_length: free_length / fragments as Real, undamaged_gaps }
+}
+
+/// The three rates at spacing `dx` (m), printed as a table.
+fn run_rates(dx: Real) -> Vec<Outcome> {
+    let c = c_l();
+    println!("dx = {dx:e} m:");
+    println!("| rate (1/s) | t_f (us) | t_f (dx/c_l) | fragments | mean length (mm) | undamaged gaps |");
+    println!("|---|---|---|---|---|---|");
+    RATES
+        .iter()
+        .map(|&rate| {
+            let o = stretch(rate, dx);
+            println!(
+                "| {rate:.1} | {:.3} | {:.1} | {} | {:.2} | {} |",
+                o.t_fail * 1e6,
+                o.t_fail * c / dx,
+                o.fragments,
+                o.mean_length * 1e3,
+                o.undamaged_gaps
+            );
+            o
+        })
+        .collect()
+}
+
+/// The suite's runs at `DX`, shared by the tests of this file.
+fn runs() -> &'static [Outcome] {
+    static RUNS: OnceLock<Vec<Outcome>> = OnceLock::new();
+    RUNS.get_or_init(|| run_rates(DX))
+}
+
+/// Least-squares slope of `ln y` against `ln x`.
+fn log_slope(x: &[Real], y: &[Real]) -> Real {
+    let (lx, ly): (Vec<Real>, Vec<Real>) = x.iter().zip(y).map(|(x, y)| (x.ln(), y.ln())).unzip();
+    let n = lx.len() as Real;
+    let (mx, my) = (lx.iter().sum::<Real>() / n, ly.iter().sum::<Real>() / n);
+    let sxy: Real = lx.iter().zip(&ly).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxx: Real = lx.iter().map(|x| (x - mx) * (x - mx)).sum();
+    sxy / sxx
+}
+
+/// The failure time of the bar follows the one-dimensional Grady-Kipp scaling
+/// `t_f ~ eps_dot^(-m/(m+1))` = -0.9 over a decade of strain rate, to +-0.05: a tolerance that
+/// excludes -1 (failure at a fixed strain: instantaneous relief, or damage set by the flaw count
+/// alone) and the three-dimensional -0.75. The fragments are resolved at every rate (at least 20
+/// of at least 8 spacings each on average), the premise of the scene.
+#[test]
+fn bar_failure_time_follows_the_one_dimensional_grady_kipp_scaling() {
+    let runs = runs();
+    for o in runs {
+        assert!(o.fragments >= 20, "rate {}: {} fragments, too few to average", o.rate, o.fragments);
+        assert!(
+            o.mean_length >= 8.0 * DX,
+            "rate {}: fragments of {:.1} DX are not resolved",
+            o.rate,
+            o.mean_length / DX
+        );
+    }
+    let rates: Vec<Real> = runs.iter().map(|o| o.rate).collect();
+    let times: Vec<Real> = runs.iter().map(|o| o.t_fail).collect();
+    let theory = -WEIBULL_M / (WEIBULL_M + 1.0);
+    let exponent = log_slope(&rates, &times);
+    println!("failure-time exponent {exponent:.3} (theory {theory:.3})");
+    assert!((exponent - theory).abs() <= 0.05, "failure-time exponent {exponent:.3}, theory {theory:.3}");
+}
+
+/// The mean length of the resolved fragments follows `L ~ eps_dot^(-m/(m+1))` = -0.9 over a
+/// decade of strain rate, to +-0.1 (the cube test's tolerance). Fails: -0.77 (docs).
+#[test]
+#[ignore = "fails: fragment-length exponent -0.77 against -0.9 (docs/damage-fragmentation.md)"]
+fn bar_fragment_length_follows_the_one_dimensional_grady_kipp_scaling() {
+    let runs = runs();
+    let rates: Vec<Real> = runs.iter().map(|o| o.rate).collect();
+    let lengths: Vec<Real> = runs.iter().map(|o| o.mean_length).collect();
+    let theory = -WEIBULL_M / (WEIBULL_M + 1.0);
+    let exponent = log_slope(&rates, &lengths);
+    let local: Vec<String> =
+        (1..runs.len()).map(|i| format!("{:.2}", log_slope(&rates[i - 1..=i], &lengths[i - 1..=i]))).collect();
+    println!(
+        "fragment-length exponent {exponent:.3} (theory {theory:.3}); between neighbouring rates {}",
+        local.join(", ")
+    );
+    assert!((exponent - theory).abs() <= 0.1, "fragment-length exponent {exponent:.3}, theory {theory:.3}");
+}
+
+/// The same runs at half the spacing (2 x 2 particles across the same 1 mm^2 section, so the
+/// flaws per unit length are those of the suite's runs): does the fragment length approach the
+/// scaling as the fragments are resolved by more particles? Prints both exponents; asserts the
+/// fragment length's, as the test above. About four times the suite runs' cost.
+#[test]
+#[ignore = "exploratory, minutes: the fragment length under refinement (docs/damage-fragmentation.md)"]
+fn bar_fragment_length_under_refinement() {
+    let runs = run_rates(0.5 * DX);
+    let rates: Vec<Real> = runs.iter().map(|o| o.rate).collect();
+    let times: Vec<Real> = runs.iter().map(|o| o.t_fail).collect();
+    let lengths: Vec<Real> = runs.iter().map(|o| o.mean_length).collect();
+    let theory = -WEIBULL_M / (WEIBULL_M + 1.0);
+    let (te, le) = (log_slope(&rates, &times), log_slope(&rates, &lengths));
+    println!(
+        "dx = {:e}: failure-time exponent {te:.3}, fragment-length exponent {le:.3} (theory {theory:.3})",
+        0.5 * DX
+    );
+    assert!((le - theory).abs() <= 0.1, "fragment-length exponent {le:.3}, theory {theory:.3}");
+}
