@@ -23,8 +23,9 @@ target="${CARGO_TARGET_DIR:-$PWD/target}"
 echo "== MPI on loopback: mpirun -n 1, 2, 3 give the serial run's bytes; bad input; a failing rank"
 cp "$target/release/sph" "$target/sph-serial"
 bash scripts/test-mpi.sh "$target/sph-serial"
-cargo build --release -p sph-cli   # target/release/sph back to the default build, for the Python tests
-cmp -s "$target/release/sph" "$target/sph-serial" || { echo "target/release/sph is not the default build" >&2; exit 1; }
+# target/release/sph back to the default build of `cargo test` above, for the Python tests (a
+# `cargo build -p sph-cli` would link it with other features than the workspace's test build).
+cp "$target/sph-serial" "$target/release/sph"
 
 echo "== Taplo (Even Better TOML) reads the scenarios' #:schema line and the schema"
 bash scripts/taplo-check.sh
