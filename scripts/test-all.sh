@@ -24,7 +24,7 @@ echo "== MPI on loopback: mpirun -n 1, 2, 3 give the serial run's bytes; bad inp
 cp "$target/release/sph" "$target/sph-serial"
 bash scripts/test-mpi.sh "$target/sph-serial"
 # target/release/sph back to the default build of `cargo test` above, for the Python tests (a
-# `cargo build -p sph-cli` would link it with other features than the workspace's test build).
+# `cargo build --release -p sph-cli` here gave a binary that is not the same file as that one).
 cp "$target/sph-serial" "$target/release/sph"
 
 echo "== Taplo (Even Better TOML) reads the scenarios' #:schema line and the schema"
