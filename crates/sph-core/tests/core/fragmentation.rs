@@ -18,18 +18,19 @@ const N_SIDE: i64 = 24;
 const SHELL: i64 = 3;
 /// Weibull constants: `m` as basalt (Benz & Asphaug 1995), `k` (flaws per m^3) chosen so that
 /// the cube fails between about 10 and 60 `DX / c_l` over the rates below.
-const WEIBULL_K: Real = 1.8e30;
-const WEIBULL_M: Real = 9.0;
+pub(crate) const WEIBULL_K: Real = 1.8e30;
+pub(crate) const WEIBULL_M: Real = 9.0;
 /// Tillotson basalt (Benz & Asphaug 1999): `A` is the bulk modulus at rest (Pa).
-const BULK: Real = 2.67e10;
-const SHEAR: Real = 2.27e10;
-const RHO0: Real = 2700.0;
+pub(crate) const BULK: Real = 2.67e10;
+pub(crate) const SHEAR: Real = 2.27e10;
+pub(crate) const RHO0: Real = 2700.0;
 
 /// The scene's materials: `basalt` with Grady-Kipp flaws, and `driver`, the same basalt without
 /// damage, for the shell whose velocity is imposed. A yield stress of 3.5 GPa keeps both elastic
 /// (uniform expansion has no deviatoric stress anyway). The placeholder body is removed: the
-/// particles are added as custom bodies with their velocities.
-fn materials(dt: Real, end_time: Real) -> String {
+/// particles are added as custom bodies with their velocities. `extra` is appended (walls).
+/// Shared with the bar of `fragmentation_bar.rs`.
+pub(crate) fn basalt_scene(name: &str, dt: Real, end_time: Real, extra: &str) -> String {
     let eos = format!(
         "{{ type = \"tillotson\", rho0 = {RHO0}, a = 0.5, b = 1.5, A = {BULK:e}, B = 2.67e10, alpha = 5.0, beta = 5.0, \
          e0 = 4.87e8, e_iv = 4.72e6, e_cv = 1.82e7 }}"
@@ -38,7 +39,7 @@ fn materials(dt: Real, end_time: Real) -> String {
         format!("{{ type = \"elastic_perfectly_plastic\", shear_modulus = {SHEAR:e}, yield_stress = 3.5e9 }}");
     format!(
         r#"
-name = "expanding_cube"
+name = "{name}"
 end_time = {end_time:e}
 [sph]
 smoothing = {{ scheme = "constant", factor = 1.3 }}
@@ -57,12 +58,12 @@ name = "placeholder"
 material = "driver"
 shape = {{ type = "box", min = [0.0, 0.0, 0.0], max = [1e-3, 1e-3, 1e-3] }}
 spacing = 1e-3
-"#
+{extra}"#
     )
 }
 
 /// Longitudinal sound speed `c_l = sqrt((K + 4G/3)/rho0)` (m/s).
-fn c_l() -> Real {
+pub(crate) fn c_l() -> Real {
     ((BULK + 4.0 / 3.0 * SHEAR) / RHO0).sqrt()
 }
 
@@ -88,7 +89,8 @@ fn stretch(rate: Real) -> Outcome {
     // A generous bound: 2.5 times the failure time expected from the scaling (about 60 DX/c_l at
     // 300 1/s); the run stops well before it.
     let t_max = 150.0 * DX / c * (300.0 / rate).powf(WEIBULL_M / (WEIBULL_M + 3.0));
-    let mut sc = parse_scenario(&materials(dt, t_max), "expanding_cube.toml").expect("valid scenario");
+    let mut sc =
+        parse_scenario(&basalt_scene("expanding_cube", dt, t_max, ""), "expanding_cube.toml").expect("valid scenario");
     sc.bodies.clear();
     let half = N_SIDE as Real / 2.0;
     let (mut core, mut shell) = (Vec::new(), Vec::new());
@@ -149,7 +151,7 @@ fn stretch(rate: Real) -> Outcome {
 }
 
 /// Least-squares slope of `ln y` against `ln x`.
-fn log_slope(x: &[Real], y: &[Real]) -> Real {
+pub(crate) fn log_slope(x: &[Real], y: &[Real]) -> Real {
     let (lx, ly): (Vec<Real>, Vec<Real>) = x.iter().zip(y).map(|(x, y)| (x.ln(), y.ln())).unzip();
     let n = lx.len() as Real;
     let (mx, my) = (lx.iter().sum::<Real>() / n, ly.iter().sum::<Real>() / n);

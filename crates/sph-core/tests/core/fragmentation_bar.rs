@@ -24,6 +24,8 @@ use sph_core::math::{Real, Vec3};
 use sph_core::scenario::{parse_scenario, CustomParticles};
 use sph_core::solver::Solver;
 
+use super::fragmentation::{basalt_scene, c_l, log_slope, WEIBULL_M};
+
 /// Lattice spacing of the suite's runs (m).
 const DX: Real = 1e-3;
 /// The bar: its length and the side of its square cross-section (m), and the driven layers at
@@ -31,24 +33,13 @@ const DX: Real = 1e-3;
 const LENGTH: Real = 5.0;
 const SIDE: Real = 1e-3;
 const DRIVEN: i64 = 3;
-/// Tillotson basalt (Benz & Asphaug 1999) with the cube test's Weibull flaws.
-const BULK: Real = 2.67e10;
-const SHEAR: Real = 2.27e10;
-const RHO0: Real = 2700.0;
-const WEIBULL_K: Real = 1.8e30;
-const WEIBULL_M: Real = 9.0;
 /// Three strain rates log-spaced over a decade (1/s).
 const RATES: [Real; 3] = [30.0, 94.868_329_805_051_38, 300.0];
 
-/// The scene: `basalt` with Grady-Kipp flaws for the free part, `driver` (the same basalt without
-/// damage) for the driven ends, four ghost walls `SIDE` apart about the bar's axis.
+/// The cube's basalt scene (`fragmentation::basalt_scene`: `basalt` with flaws for the free
+/// part, `driver` without damage for the driven ends) in four ghost walls `SIDE` apart about the
+/// bar's axis.
 fn scene(dt: Real, end_time: Real) -> String {
-    let eos = format!(
-        "{{ type = \"tillotson\", rho0 = {RHO0}, a = 0.5, b = 1.5, A = {BULK:e}, B = 2.67e10, alpha = 5.0, beta = 5.0, \
-         e0 = 4.87e8, e_iv = 4.72e6, e_cv = 1.82e7 }}"
-    );
-    let strength =
-        format!("{{ type = \"elastic_perfectly_plastic\", shear_modulus = {SHEAR:e}, yield_stress = 3.5e9 }}");
     let walls: String = [([0.0, 0.0], [1.0, 0.0]), ([SIDE, 0.0], [-1.0, 0.0]), ([0.0, 0.0], [0.0, 1.0]), ([0.0, SIDE], [0.0, -1.0])]
         .iter()
         .map(|(p, n)| {
@@ -58,34 +49,7 @@ fn scene(dt: Real, end_time: Real) -> String {
             )
         })
         .collect();
-    format!(
-        r#"
-name = "stretched_bar"
-end_time = {end_time:e}
-[sph]
-smoothing = {{ scheme = "constant", factor = 1.3 }}
-time_step = {{ scheme = "constant", dt = {dt:e} }}
-[[material]]
-name = "basalt"
-eos = {eos}
-strength = {strength}
-damage = {{ type = "grady_kipp", k = {WEIBULL_K:e}, m = {WEIBULL_M}, seed = 1 }}
-[[material]]
-name = "driver"
-eos = {eos}
-strength = {strength}
-[[body]]
-name = "placeholder"
-material = "driver"
-shape = {{ type = "box", min = [0.0, 0.0, 0.0], max = [1e-3, 1e-3, 1e-3] }}
-spacing = 1e-3
-{walls}"#
-    )
-}
-
-/// Longitudinal sound speed in one-dimensional strain, `c_l = sqrt((K + 4G/3)/rho0)` (m/s).
-fn c_l() -> Real {
-    ((BULK + 4.0 / 3.0 * SHEAR) / RHO0).sqrt()
+    basalt_scene("stretched_bar", dt, end_time, &walls)
 }
 
 /// What one run measured.
@@ -200,16 +164,6 @@ fn run_rates(dx: Real) -> Vec<Outcome> {
 fn runs() -> &'static [Outcome] {
     static RUNS: OnceLock<Vec<Outcome>> = OnceLock::new();
     RUNS.get_or_init(|| run_rates(DX))
-}
-
-/// Least-squares slope of `ln y` against `ln x`.
-fn log_slope(x: &[Real], y: &[Real]) -> Real {
-    let (lx, ly): (Vec<Real>, Vec<Real>) = x.iter().zip(y).map(|(x, y)| (x.ln(), y.ln())).unzip();
-    let n = lx.len() as Real;
-    let (mx, my) = (lx.iter().sum::<Real>() / n, ly.iter().sum::<Real>() / n);
-    let sxy: Real = lx.iter().zip(&ly).map(|(x, y)| (x - mx) * (y - my)).sum();
-    let sxx: Real = lx.iter().map(|x| (x - mx) * (x - mx)).sum();
-    sxy / sxx
 }
 
 /// The failure time of the bar follows the one-dimensional Grady-Kipp scaling
