@@ -21,6 +21,7 @@
 //! has run out of neighbours, and a padding lane of a short last group, points at its own row:
 //! `r = 0` leaves the pair out.
 
+use super::cols::Cols;
 use super::pass::{PassInput, RowSums};
 use crate::kernel::Kernel;
 use crate::lanes::{lanes, F64s, Mask, Sym3s, Vec3s, MAX_LANES};
@@ -35,47 +36,6 @@ use std::marker::PhantomData;
 const NQ: usize = 19;
 /// The first of the subtracted terms.
 const L0: usize = 10;
-
-/// The columns the steps gather from, each cut to the rows' count `n` (ghost rows included):
-/// with every column of the same length, the compiler can let the first bounds check of a
-/// lane's index stand for the others (the records this replaced cost 160 B per row).
-/// Columns that the plan leaves out are empty and never read (the const parameters gate them).
-pub(super) struct Cols<'a> {
-    x: &'a [Vec3],
-    v: &'a [Vec3],
-    h: &'a [Real],
-    m: &'a [Real],
-    rho: &'a [Real],
-    c: &'a [Real],
-    pr: &'a [Real],
-    sr: &'a [Sym3],
-    q: &'a [Real],
-    e: &'a [Real],
-    bal: &'a [Real],
-}
-
-impl<'a> Cols<'a> {
-    /// The columns of `inp` that the plan reads (`STRENGTH`: `sigma/rho^2`; `HEAT`: `q`, `e`;
-    /// `BALSARA`: the weights).
-    #[inline(always)]
-    fn new<const STRENGTH: bool, const HEAT: bool, const BALSARA: bool>(inp: &PassInput<'a>) -> Cols<'a> {
-        let n = inp.x.len();
-        let cut = |on: bool, c: &'a [Real]| if on { &c[..n] } else { &[][..] };
-        Cols {
-            x: &inp.x[..n],
-            v: &inp.v[..n],
-            h: &inp.h[..n],
-            m: &inp.m[..n],
-            rho: &inp.rho[..n],
-            c: &inp.c[..n],
-            pr: &inp.p_rho2[..n],
-            sr: if STRENGTH { &inp.sigma_rho2[..n] } else { &[] },
-            q: cut(HEAT, inp.q),
-            e: cut(HEAT, inp.e),
-            bal: cut(BALSARA, inp.balsara),
-        }
-    }
-}
 
 /// The rows' own values, one row per lane.
 struct Own<S: Simd> {

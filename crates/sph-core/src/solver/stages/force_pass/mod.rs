@@ -5,6 +5,7 @@
 //! the new Balsara factors) and its totals. The artificial-stress stage before it builds `R_i`.
 
 mod batch;
+mod cols;
 pub mod pass;
 #[cfg(test)]
 mod tests;
