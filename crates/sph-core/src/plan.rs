@@ -16,7 +16,7 @@ use crate::kernel::KernelKind;
 use crate::material::DamageModel;
 use crate::neighbors::NeighbourSearch;
 use crate::particles::Fields;
-use crate::scenario::{ArtificialStress, DensityKind, Scenario, SmoothingScheme, TimeStep};
+use crate::scenario::{ArtificialStress, DensityKind, KernelGradient, Scenario, SmoothingScheme, TimeStep};
 use std::fmt;
 
 /// One stage of a time step, in the order of a full list.
@@ -45,6 +45,8 @@ pub enum Stage {
     YieldProjection,
     /// Damage from the undamaged state, then the damaged pressure (docs/damage.md).
     Damage,
+    /// Kernel-correction matrices `L_i` (opt-in: `[sph] kernel_gradient = "corrected"`).
+    KernelCorrection,
     /// Artificial stress tensors `R_i` from the principal stresses (opt-in).
     ArtificialStress,
     /// The fused neighbour pass.
@@ -85,6 +87,7 @@ impl Stage {
             Stage::Eos => "eos",
             Stage::YieldProjection => "yield_projection",
             Stage::Damage => "damage",
+            Stage::KernelCorrection => "kernel_correction",
             Stage::ArtificialStress => "artificial_stress",
             Stage::ForcePass => "force_pass",
             Stage::RepulsiveWall => "repulsive_wall",
@@ -121,6 +124,8 @@ pub struct Plan {
     pub balsara: bool,
     /// Monaghan / Gray-Monaghan-Swift artificial stress, when on.
     pub artificial_stress: Option<ArtificialStress>,
+    /// Randles-Libersky kernel-gradient correction on.
+    pub kernel_correction: bool,
     /// Mirror ghosts on.
     pub ghosts: bool,
     /// Repulsive wall particles on.
@@ -161,6 +166,7 @@ fn stage_list(sc: &Scenario, strength: bool, ghosts: bool, repulsive: bool, dama
     push(strength, Stage::YieldProjection);
     push(damage, Stage::Damage);
     push(ghosts, Stage::Ghosts);
+    push(sc.kernel_gradient == KernelGradient::Corrected, Stage::KernelCorrection);
     push(sc.artificial_stress.is_some(), Stage::ArtificialStress);
     push(true, Stage::ForcePass);
     push(strength, Stage::StressRate);
@@ -218,6 +224,7 @@ impl Plan {
             heat: sc.heat.is_some(),
             balsara: sc.viscosity.is_some_and(|v| v.balsara),
             artificial_stress: sc.artificial_stress,
+            kernel_correction: sc.kernel_gradient == KernelGradient::Corrected,
             ghosts,
             repulsive,
             density: sc.density,
@@ -270,6 +277,12 @@ impl Plan {
                 "Monaghan 2000; Gray, Monaghan & Swift 2001",
             ));
         }
+        if self.kernel_correction {
+            t.push((
+                "corrected gradients: (L_i + L_j)/2 grad W in the exchanges, L_i grad W in L",
+                "Randles & Libersky 1996; Bonet & Lok 1999",
+            ));
+        }
         if self.ghosts {
             t.push(("mirror ghost neighbours", "Libersky et al. 1993"));
         }
@@ -319,6 +332,10 @@ impl Plan {
                     a.epsilon, a.exponent
                 )
             }
+            Stage::KernelCorrection => format!(
+                "L_i = B_i^-1, B_i = -sum_j V_j grad_i W_ij (x) x_ij, eigenvalues of B floored at {}; ghosts R L R^T (Randles & Libersky 1996)",
+                crate::solver::terms::kernel_correction::LAMBDA_MIN
+            ),
             Stage::ForcePass => format!(
                 "{} kernel; terms: {}",
                 self.kernel.name(),

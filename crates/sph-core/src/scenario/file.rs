@@ -156,6 +156,15 @@ pub struct SphFile {
     /// docs/verification.md).
     #[serde(default)]
     pub form: FormKind,
+    /// Kernel gradient of the pair terms. `"standard"`: `grad_i W_ij` (the paper).
+    /// `"corrected"`: the Randles & Libersky (1996) normalisation `L_i = B_i^-1`,
+    /// `B_i = -sum_j V_j grad_i W_ij (x) x_ij`, exact for linear fields near free surfaces: the
+    /// velocity gradient takes `L_i grad_i W_ij`, the conservation equations the antisymmetric
+    /// `(L_i + L_j)/2 grad_i W_ij` (Bonet & Lok 1999), so that momentum and energy stay conserved
+    /// (docs/physics.md#kernel-gradient-correction). An extra neighbour loop per evaluation, and the
+    /// scalar pair loop.
+    #[serde(default)]
+    pub kernel_gradient: KernelGradient,
     /// Smoothing-length scheme, see below.
     #[serde(default)]
     #[schemars(extend("x-default" = "constant, factor 1.2"))]
@@ -229,6 +238,17 @@ pub enum FormKind {
     /// Colagrossi & Landrini (2003), for density jumps: `(sigma_i + sigma_j)/(rho_i rho_j)`,
     /// `drho_i/dt = rho_i sum (m_j/rho_j) v_ij . grad W` (see `solver::pass`).
     ColagrossiLandrini,
+}
+
+/// Kernel gradient of the pair terms (`[sph] kernel_gradient`).
+#[derive(Clone, Copy, Debug, Deserialize, Default, PartialEq, Eq, serde::Serialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum KernelGradient {
+    /// `grad_i W_ij` (the paper).
+    #[default]
+    Standard,
+    /// Randles & Libersky (1996) normalised, symmetrised for conservation (Bonet & Lok 1999).
+    Corrected,
 }
 
 /// `[sph.smoothing]`.

@@ -12,7 +12,7 @@ mod resolve;
 pub mod schema;
 
 pub use crate::neighbors::NeighbourSearch;
-pub use file::{DensityKind, FormKind, SmoothingScheme};
+pub use file::{DensityKind, FormKind, KernelGradient, SmoothingScheme};
 pub use geometry::Shape;
 pub use resolve::{
     deserialize_located, parse_scenario, parse_scenario_file, parse_scenario_with_ceiling,
@@ -297,6 +297,8 @@ pub struct Scenario {
     pub density: DensityKind,
     /// Form of the pair terms.
     pub form: FormKind,
+    /// Kernel gradient of the pair terms.
+    pub kernel_gradient: KernelGradient,
     /// Smoothing-length control.
     pub smoothing: Smoothing,
     /// Artificial viscosity; `None` when absent or both coefficients are zero.

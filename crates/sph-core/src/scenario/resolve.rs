@@ -175,6 +175,7 @@ impl Ctx<'_> {
             kernel: raw.sph.kernel,
             density: raw.sph.density,
             form: raw.sph.form,
+            kernel_gradient: raw.sph.kernel_gradient,
             smoothing: sph.smoothing,
             viscosity: sph.viscosity,
             time_step: sph.time_step,

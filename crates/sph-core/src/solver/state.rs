@@ -46,6 +46,9 @@ pub(crate) struct HalfStep {
     pub(crate) art: Vec<Sym3>,
     /// Initial particle spacing of every row of the evaluation (artificial stress only).
     pub(crate) spacing: Vec<Real>,
+    /// Kernel-correction matrix `L` of every row of the evaluation (`[sph] kernel_gradient =
+    /// "corrected"` only).
+    pub(crate) correction: Vec<Sym3>,
 }
 
 /// The neighbour lists and the state they were built at (the Verlet skin).

@@ -5,6 +5,7 @@ mod common;
 mod fragmentation;
 mod fragmentation_bar;
 mod fuzz_regressions;
+mod kernel_correction;
 mod restart;
 mod scenario_errors;
 mod schema;

@@ -36,6 +36,9 @@ fn resume_gives_the_same_bits_as_an_uninterrupted_run() {
         damaged_collision(),
         // Wall friction (stateless, but its wall goes through the checkpoint with its coefficient).
         common::bar_on_wall("").replace("repulsive = { r0 = 0.25e-3 }", "repulsive = { r0 = 0.25e-3 }\nfriction = 0.2"),
+        // The corrected kernel gradient (a transient of each evaluation, recomputed on the resume),
+        // with mirror ghosts.
+        common::bar_on_wall("kernel_gradient = \"corrected\""),
         // The Morris-Monaghan multipliers are state: they go through the checkpoint.
         common::collision(
             "viscosity = { alpha = 1.0, beta = 1.0, switch = { type = \"morris_monaghan\", min = 0.05, decay = 0.15 } }",

@@ -181,6 +181,7 @@ pub(crate) const MALFORMED: &[(&str, &str, &str, &str)] = &[
         "sph.time_step.viscous",
         "viscosity is off",
     ),
+    ("[sph]", "[sph]\nkernel_gradient = \"renormalised\"", "sph.kernel_gradient", "unknown variant"),
     ("[sph]", "[sph]\ntime_step = { scheme = \"constant\" }", "dt", "missing field `dt`"),
     ("[sph]", "[sph]\nheat = { g1 = 0.1 }", "g2", "missing field `g2`"),
     ("[sph]", "[sph]\nneighbour_skin = 5.0", "sph.neighbour_skin", "[0, 2]"),

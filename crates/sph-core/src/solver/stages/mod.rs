@@ -7,6 +7,7 @@ pub mod accounts;
 pub mod eos;
 pub mod force_pass;
 pub mod health_check;
+pub mod kernel_correction;
 pub mod kick_drift;
 pub mod neighbours;
 pub mod radial_return;
@@ -66,6 +67,7 @@ impl Solver {
             Stage::Eos => self.eos_stage(),
             Stage::YieldProjection => self.radial_return(None),
             Stage::Damage => self.damage_stage(2.0 * ctx.half),
+            Stage::KernelCorrection => self.kernel_correction_stage(),
             Stage::ArtificialStress => self.artificial_stress_stage(),
             Stage::ForcePass => self.force_pass_stage(ctx),
             // Fused: the row ends of the force pass evaluate it (stress_rate.rs).
@@ -85,9 +87,11 @@ impl Solver {
         *match stage {
             Stage::Neighbours => &mut t.neighbours,
             Stage::Ghosts | Stage::Eos | Stage::YieldProjection | Stage::Damage => &mut t.eos_and_ghosts,
-            Stage::SummationDensity | Stage::ArtificialStress | Stage::ForcePass | Stage::StressRate => {
-                &mut t.force_pass
-            }
+            Stage::SummationDensity
+            | Stage::KernelCorrection
+            | Stage::ArtificialStress
+            | Stage::ForcePass
+            | Stage::StressRate => &mut t.force_pass,
             Stage::RepulsiveWall | Stage::WallFriction => &mut t.rates,
             _ => &mut t.integrate,
         } += elapsed;

@@ -16,6 +16,7 @@ pub mod artificial_viscosity;
 pub mod colagrossi_landrini;
 pub mod continuity;
 pub mod energy;
+pub mod kernel_correction;
 pub mod momentum;
 pub mod unilateral_contact;
 pub mod velocity_gradient;

@@ -151,6 +151,7 @@ impl Solver {
             ghost_normal: &qt.ghost_normal,
             colagrossi_landrini: self.scenario.form == FormKind::ColagrossiLandrini,
             damage: &row_damage,
+            correction: if self.plan.kernel_correction { &self.half_step.correction } else { &[] },
             n_real: p.n_real,
             alpha: visc.alpha,
             beta: visc.beta,

@@ -16,8 +16,8 @@ use crate::math::{Mat3, Real, Sym3, Vec3};
 use crate::neighbors::NeighbourList;
 use crate::solver::stages::stress_rate;
 use crate::solver::terms::{
-    artificial_heat, artificial_stress, artificial_viscosity, colagrossi_landrini, continuity, energy, momentum,
-    unilateral_contact, velocity_gradient,
+    artificial_heat, artificial_stress, artificial_viscosity, colagrossi_landrini, continuity, energy,
+    kernel_correction, momentum, unilateral_contact, velocity_gradient,
 };
 use std::ops::Range;
 
@@ -63,6 +63,10 @@ pub struct PassInput<'a> {
     /// already built from the damaged stress; this scales the row's own `S_i` in the deviatoric
     /// power, so that the power pairs with the momentum term as without damage.
     pub damage: &'a [Real],
+    /// Kernel-correction matrix `L` of every row (`[sph] kernel_gradient = "corrected"`, else
+    /// empty): the pair exchanges take `(L_i + L_j)/2 grad_i W_ij`, the velocity gradient
+    /// `L_i grad_i W_ij` ([`kernel_correction`]).
+    pub correction: &'a [Sym3],
     /// Number of real rows; `j >= n_real` is a ghost.
     pub n_real: usize,
     /// Viscosity coefficients `(alpha, beta)`.
@@ -215,9 +219,9 @@ pub fn force_pass<
     let mut strength = strength.map(|st| (st.s, st.ds, st.edot));
     let mut balsara = balsara;
     let mut totals = PassTotals::default();
-    // The vectorised sums (every term but the artificial stress), dispatched to the widest
-    // instruction set of the machine; the scalar loop otherwise.
-    let vector = !ART && vectorised();
+    // The vectorised sums (every term but the artificial stress and the kernel correction),
+    // dispatched to the widest instruction set of the machine; the scalar loop otherwise.
+    let vector = !ART && inp.correction.is_empty() && vectorised();
     let arch = pulp::Arch::new();
     crate::par::ordered_blocks_in(
         rows,
@@ -369,6 +373,7 @@ pub(super) fn pair_sum<
     let (ei, qi) = if HEAT { (inp.e[i], inp.q[i]) } else { (0.0, 0.0) };
     let (ri, dpi) = if ART { (inp.art[i], inp.spacing[i]) } else { (Sym3::ZERO, 0.0) };
     let n_int = artificial_stress::integer_exponent(inp.art_exponent);
+    let li = inp.correction.get(i);
     let mut o = RowSums::default();
     for &j in nl.row(i) {
         let j = j as usize;
@@ -382,6 +387,11 @@ pub(super) fn pair_sum<
         o.pairs += 1;
         let r = r2.sqrt();
         let gw = dx * (K::dw_dr(r, hij) / r);
+        // The corrected gradients when on (a branch the predictor always gets right).
+        let (gw, gw_own) = match li {
+            Some(li) => kernel_correction::pair_gradients(li, &inp.correction[j], gw),
+            None => (gw, gw),
+        };
         let dv = vi - inp.v[j];
         let vdotg = dv.dot(&gw);
         let mj = inp.m[j];
@@ -428,7 +438,7 @@ pub(super) fn pair_sum<
         o.drho += continuity::pair(mj, wi, vdotg);
         o.de_visc += artificial_viscosity::heating(mj, pi_ij, vdotg);
         if GRADV {
-            velocity_gradient::accumulate(&mut o.l, dv, gw, mj, rhoj);
+            velocity_gradient::accumulate(&mut o.l, dv, gw_own, mj, rhoj);
         }
         if STRENGTH {
             let dev = energy::deviatoric_power(mj, wi, dv, &si, gw, rhoi);

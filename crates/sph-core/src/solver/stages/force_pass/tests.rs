@@ -108,6 +108,7 @@ fn input(s: &Scene, colagrossi_landrini: bool) -> PassInput<'_> {
         ghost_normal: &s.ghost_normal,
         colagrossi_landrini,
         damage: &[],
+        correction: &[],
         n_real: s.n_real,
         alpha: 1.5,
         beta: 2.0,
