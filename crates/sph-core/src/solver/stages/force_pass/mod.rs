@@ -9,6 +9,7 @@ mod cols;
 pub mod pass;
 #[cfg(test)]
 mod tests;
+mod totals;
 
 use super::StepCtx;
 use crate::boundary;

@@ -11,6 +11,7 @@
 //! "Vectorised pair pass").
 
 use super::batch;
+pub use super::totals::{PassTotals, RowTerms};
 use crate::kernel::Kernel;
 use crate::math::{Mat3, Real, Sym3, Vec3};
 use crate::neighbors::NeighbourList;
@@ -116,39 +117,6 @@ pub struct PassOut {
 /// stealing, so pieces are kept short (a thread waits at most about one piece at the end of a
 /// block of rows).
 const ROW_GRAIN: usize = 64;
-
-/// What the pass adds up over all particles.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct PassTotals {
-    /// Viscous heating `sum_i m_i (de_i/dt)_visc` (W).
-    pub viscous_power: Real,
-    /// Power of the ghost neighbours on the real particles, `sum_i m_i (v_i . a_i + de_i/dt)_ghosts` (W).
-    pub wall_power: Real,
-    /// Neighbour pairs inside the support.
-    pub pairs: u64,
-}
-
-/// One row's terms of [`PassTotals`], kept for one block of rows and added in row order (or kept
-/// for all the rows of a rank, to be added in row order once every rank's are gathered).
-#[derive(Clone, Copy, Debug, Default)]
-pub struct RowTerms {
-    /// The row's viscous heating `m_i (de_i/dt)_visc` (W).
-    pub viscous_power: Real,
-    /// The ghost neighbours' power on the row (W).
-    pub wall_power: Real,
-    /// The row's neighbour pairs inside the support.
-    pub pairs: u32,
-}
-
-impl PassTotals {
-    /// Add one row's terms (the totals are these additions in row order).
-    #[inline]
-    pub fn add(&mut self, r: &RowTerms) {
-        self.viscous_power += r.viscous_power;
-        self.wall_power += r.wall_power;
-        self.pairs += r.pairs as u64;
-    }
-}
 
 /// What the end of each row does with the row's sums besides writing its [`PassOut`].
 #[derive(Clone, Copy, Debug, PartialEq)]
