@@ -31,6 +31,8 @@ pub enum Stage {
     HalfKick,
     /// Monaghan-Lattanzio smoothing length, after each density update.
     SmoothingLengthMl,
+    /// XSPH velocity of the drift (opt-in: `[sph] xsph`).
+    Xsph,
     /// Move the particles.
     Drift,
     /// Rebuild the neighbour lists when the skin is used up.
@@ -79,6 +81,7 @@ impl Stage {
         match self {
             Stage::TimeStep => "time_step",
             Stage::HalfKick => "half_kick",
+            Stage::Xsph => "xsph",
             Stage::Drift => "drift",
             Stage::Neighbours => "neighbours",
             Stage::Ghosts => "ghosts",
@@ -126,6 +129,8 @@ pub struct Plan {
     pub artificial_stress: Option<ArtificialStress>,
     /// Randles-Libersky kernel-gradient correction on.
     pub kernel_correction: bool,
+    /// XSPH `epsilon`, when on.
+    pub xsph: Option<crate::math::Real>,
     /// Mirror ghosts on.
     pub ghosts: bool,
     /// Repulsive wall particles on.
@@ -156,6 +161,7 @@ fn stage_list(sc: &Scenario, strength: bool, ghosts: bool, repulsive: bool, dama
     push(benz, Stage::SmoothingLengthBenz);
     push(true, Stage::HalfKick);
     push(ml && !summation, Stage::SmoothingLengthMl);
+    push(sc.xsph.is_some(), Stage::Xsph);
     push(true, Stage::Drift);
     // The evaluation of the rates at the new positions (`Plan::evaluation_range`).
     push(true, Stage::Neighbours);
@@ -225,6 +231,7 @@ impl Plan {
             balsara: sc.viscosity.is_some_and(|v| v.balsara),
             artificial_stress: sc.artificial_stress,
             kernel_correction: sc.kernel_gradient == KernelGradient::Corrected,
+            xsph: sc.xsph,
             ghosts,
             repulsive,
             density: sc.density,
@@ -300,7 +307,14 @@ impl Plan {
                 ),
             },
             Stage::HalfKick => "v, e, S += dt/2 rates; rho by exp(dt/2 d ln rho/dt) (leapfrog, kick-drift-kick)".into(),
-            Stage::Drift => "x += dt v^(n+1/2) (paper Eq. 1d)".into(),
+            Stage::Xsph => format!(
+                "v_x = v^(n+1/2) + {} sum_j (m_j/rho_ij) (v_j - v_i) W_ij at x^n, mirror rows included (Monaghan 1989)",
+                self.xsph.unwrap_or(0.0)
+            ),
+            Stage::Drift => match self.xsph {
+                None => "x += dt v^(n+1/2) (paper Eq. 1d)".into(),
+                Some(_) => "x += dt v_x, the XSPH velocity (Monaghan 1989)".into(),
+            },
             Stage::Neighbours => match self.neighbour_search {
                 NeighbourSearch::CellGrid => "cell grid, Verlet skin, sorted CSR rows".into(),
                 NeighbourSearch::KdTree => {

@@ -165,6 +165,14 @@ pub struct SphFile {
     /// scalar pair loop.
     #[serde(default)]
     pub kernel_gradient: KernelGradient,
+    /// XSPH (Monaghan 1989) with this `epsilon` in [0, 1]: the particles move with the velocity
+    /// smoothed over their neighbours, `dx_i/dt = v_i + epsilon sum_j (m_j/rho_ij) (v_j - v_i) W_ij`
+    /// (`rho_ij = (rho_i + rho_j)/2`), while momentum, energy and the continuity equation keep `v`;
+    /// it damps the interpenetration of neighbouring particles and conserves momentum
+    /// (docs/physics.md#xsph). 0 or absent: no XSPH. An extra neighbour loop per step.
+    #[serde(default)]
+    #[schemars(extend("x-unit" = "fraction", "x-default" = "absent: no XSPH", "minimum" = 0, "maximum" = 1))]
+    pub xsph: Option<Real>,
     /// Smoothing-length scheme, see below.
     #[serde(default)]
     #[schemars(extend("x-default" = "constant, factor 1.2"))]

@@ -309,6 +309,8 @@ pub struct Scenario {
     pub heat: Option<Heat>,
     /// Artificial stress; `None` unless asked for.
     pub artificial_stress: Option<ArtificialStress>,
+    /// XSPH `epsilon` (Monaghan 1989); `None` unless asked for.
+    pub xsph: Option<Real>,
     /// Verlet skin as a fraction of the support radius.
     pub skin_fraction: Real,
     /// Neighbour search (the lists, and so the run, do not depend on it).

@@ -181,6 +181,7 @@ impl Ctx<'_> {
             time_step: sph.time_step,
             heat: sph.heat,
             artificial_stress: sph.artificial_stress,
+            xsph: sph.xsph,
             skin_fraction: sph.skin_fraction,
             neighbour_search: raw.sph.neighbour_search,
             max_steps: raw.sph.max_steps,

@@ -49,6 +49,9 @@ pub(crate) struct HalfStep {
     /// Kernel-correction matrix `L` of every row of the evaluation (`[sph] kernel_gradient =
     /// "corrected"` only).
     pub(crate) correction: Vec<Sym3>,
+    /// The XSPH drift velocity of every real particle, from the XSPH stage to the drift (`[sph]
+    /// xsph` only).
+    pub(crate) xsph: Vec<Vec3>,
 }
 
 /// The neighbour lists and the state they were built at (the Verlet skin).

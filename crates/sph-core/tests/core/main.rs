@@ -11,3 +11,4 @@ mod scenario_errors;
 mod schema;
 mod solver;
 mod wall_friction;
+mod xsph;

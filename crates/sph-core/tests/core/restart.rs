@@ -39,6 +39,8 @@ fn resume_gives_the_same_bits_as_an_uninterrupted_run() {
         // The corrected kernel gradient (a transient of each evaluation, recomputed on the resume),
         // with mirror ghosts.
         common::bar_on_wall("kernel_gradient = \"corrected\""),
+        // XSPH (a transient of each step, recomputed on the resume), with mirror ghosts.
+        common::bar_on_wall("xsph = 0.5"),
         // The Morris-Monaghan multipliers are state: they go through the checkpoint.
         common::collision(
             "viscosity = { alpha = 1.0, beta = 1.0, switch = { type = \"morris_monaghan\", min = 0.05, decay = 0.15 } }",

@@ -185,6 +185,7 @@ pub(crate) const MALFORMED: &[(&str, &str, &str, &str)] = &[
     ("[sph]", "[sph]\ntime_step = { scheme = \"constant\" }", "dt", "missing field `dt`"),
     ("[sph]", "[sph]\nheat = { g1 = 0.1 }", "g2", "missing field `g2`"),
     ("[sph]", "[sph]\nneighbour_skin = 5.0", "sph.neighbour_skin", "[0, 2]"),
+    ("[sph]", "[sph]\nxsph = 1.5", "sph.xsph", "[0, 1]"),
     ("[sph]", "[sph]\nneighbour_search = \"kd-tree\"", "sph.neighbour_search", "did you mean `kd_tree`"),
     ("[sph]", "[sph]\nneighbour_search = \"octree\"", "sph.neighbour_search", "cell_grid"),
     ("[sph]", "[sph]\nneighbour_search = 3", "sph.neighbour_search", "wanted string"),

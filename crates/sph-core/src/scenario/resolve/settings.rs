@@ -16,6 +16,7 @@ pub(super) struct SphSettings {
     pub heat: Option<Heat>,
     pub artificial_stress: Option<ArtificialStress>,
     pub skin_fraction: Real,
+    pub xsph: Option<Real>,
 }
 
 impl Ctx<'_> {
@@ -29,6 +30,7 @@ impl Ctx<'_> {
             heat: self.heat(raw)?,
             artificial_stress: self.artificial_stress(raw)?,
             skin_fraction: self.skin_fraction(raw)?,
+            xsph: self.xsph(raw)?,
         })
     }
 
@@ -170,6 +172,16 @@ impl Ctx<'_> {
                 return Err(self.err(&sph.key("neighbour_skin"), format!("neighbour_skin must lie in [0, 2], got {s}")))
             }
             None => SphFile::DEFAULT_NEIGHBOUR_SKIN,
+        })
+    }
+
+    /// `[sph] xsph`: epsilon in [0, 1]; none when absent or 0.
+    fn xsph(&self, raw: &SphFile) -> R<Option<Real>> {
+        let sph = KeyPath::root().key("sph");
+        Ok(match raw.xsph {
+            Some(e) if e.is_finite() && (0.0..=1.0).contains(&e) => (e > 0.0).then_some(e),
+            Some(e) => return Err(self.err(&sph.key("xsph"), format!("xsph (epsilon) must lie in [0, 1], got {e}"))),
+            None => None,
         })
     }
 }

@@ -73,10 +73,12 @@ impl Solver {
         }
     }
 
-    /// Drift: `x += dt v^(n+1/2)`, the half-step velocity from the slot of `a`.
+    /// Drift: `x += dt v^(n+1/2)`, the half-step velocity from the slot of `a`, or with XSPH
+    /// `x += dt v_x`, the stage's drift velocity ([`super::xsph`]).
     pub(crate) fn drift(&mut self, dt: Real) {
         let n = self.particles.n_real;
-        for_each_piece((&mut self.particles.x[..n], &mut self.rates.a[..n]), n, GRAIN, &|_, (x, vh)| {
+        let vx = if self.plan.xsph.is_some() { &mut self.half_step.xsph } else { &mut self.rates.a };
+        for_each_piece((&mut self.particles.x[..n], &mut vx[..n]), n, GRAIN, &|_, (x, vh)| {
             for k in 0..x.len() {
                 x[k] += vh[k] * dt;
             }

@@ -19,6 +19,7 @@ pub mod time_step;
 pub mod verlet_skin;
 pub mod viscosity_switch;
 pub mod wall_friction;
+pub mod xsph;
 
 use super::Solver;
 use crate::error::SimError;
@@ -60,6 +61,7 @@ impl Solver {
             Stage::SmoothingLengthBenz => self.smoothing_length_benz(ctx),
             Stage::HalfKick => self.half_kick(ctx.half),
             Stage::SmoothingLengthMl => self.smoothing_length_ml(),
+            Stage::Xsph => self.xsph_stage(),
             Stage::Drift => self.drift(ctx.dt),
             Stage::Neighbours => self.neighbours_stage(),
             Stage::Ghosts => self.ghosts_stage(),

@@ -20,3 +20,4 @@ pub mod kernel_correction;
 pub mod momentum;
 pub mod unilateral_contact;
 pub mod velocity_gradient;
+pub mod xsph;

@@ -1,0 +1,73 @@
+//! XSPH stage (`[sph] xsph`; [`crate::solver::terms::xsph`], docs/physics.md#xsph): before the
+//! drift, the XSPH velocity of every real particle from the state the drift starts from: the
+//! positions `x^n`, the half-step velocities `v^(n+1/2)` and densities `rho^(n+1/2)` (in the rate
+//! slots after the half kick), over the neighbour lists of the last evaluation (built at `x^n` or
+//! earlier within the Verlet skin) and the mirror rows (a ghost takes its parent's half-step
+//! velocity in its frame, free slip). A function of the state: nothing to checkpoint.
+
+use crate::boundary;
+use crate::kernel::{CubicSpline, Kernel, KernelKind, WendlandC2};
+use crate::math::{Real, Vec3};
+use crate::neighbors::NeighbourList;
+use crate::par::GRAIN;
+use crate::solver::terms::xsph;
+use crate::solver::Solver;
+use rayon::prelude::*;
+
+/// What the XSPH sum reads of every row (real rows and mirror rows).
+pub(crate) struct XsphInput<'a> {
+    pub(crate) x: &'a [Vec3],
+    pub(crate) v: &'a [Vec3],
+    pub(crate) m: &'a [Real],
+    pub(crate) rho: &'a [Real],
+    pub(crate) h: &'a [Real],
+}
+
+impl Solver {
+    /// The XSPH stage: `half_step.xsph` <- the drift velocity of every real row.
+    pub(crate) fn xsph_stage(&mut self) {
+        let eps = self.plan.xsph.expect("the plan runs XSPH only with an epsilon");
+        let p = &self.particles;
+        let (n, rows) = (p.n_real, p.x.len());
+        let (v_half, rho_half) = (&self.rates.a, &self.rates.dlnrho);
+        let frames = boundary::ghost_frames(&self.walls);
+        // Every row's half-step velocity and density: a ghost's are its parent's, in its frame.
+        let mut v: Vec<Vec3> = v_half[..n].to_vec();
+        let mut rho: Vec<Real> = rho_half[..n].to_vec();
+        for &(parent, f) in &p.ghost_of {
+            v.push(frames[f as usize].image_velocity(&self.walls, &v_half[parent as usize]));
+            rho.push(rho_half[parent as usize]);
+        }
+        debug_assert_eq!(v.len(), rows);
+        let inp = XsphInput { x: &p.x, v: &v, m: &p.m, rho: &rho, h: &p.h };
+        let nl = &self.neighbours.nl;
+        self.half_step.xsph = match self.scenario.kernel {
+            KernelKind::CubicSpline => drift_velocities::<CubicSpline>(nl, &inp, n, eps),
+            KernelKind::WendlandC2 => drift_velocities::<WendlandC2>(nl, &inp, n, eps),
+        };
+    }
+}
+
+/// `v_i + epsilon sum_j (m_j/rho_ij) (v_j - v_i) W_ij` of the real rows `0..n_real`, over their
+/// neighbours inside the support `K::SUPPORT h_ij` (the pass's pairs), added in list order.
+pub(crate) fn drift_velocities<K: Kernel>(nl: &NeighbourList, inp: &XsphInput, n_real: usize, eps: Real) -> Vec<Vec3> {
+    (0..n_real)
+        .into_par_iter()
+        .with_min_len(GRAIN)
+        .map(|i| {
+            let mut sum = Vec3::zeros();
+            for &j in nl.row(i) {
+                let j = j as usize;
+                let r2 = (inp.x[i] - inp.x[j]).norm_squared();
+                let hij = 0.5 * (inp.h[i] + inp.h[j]);
+                let rc = K::SUPPORT * hij;
+                if r2 >= rc * rc {
+                    continue;
+                }
+                let w = K::w(r2.sqrt(), hij);
+                sum += xsph::pair(inp.m[j], inp.rho[i], inp.rho[j], &inp.v[i], &inp.v[j], w);
+            }
+            inp.v[i] + sum * eps
+        })
+        .collect()
+}
