@@ -14,13 +14,30 @@ use crate::solver::terms::xsph;
 use crate::solver::Solver;
 use rayon::prelude::*;
 
-/// What the XSPH sum reads of every row (real rows and mirror rows).
+/// What the XSPH sum reads of every row (real rows and mirror rows): positions, masses and
+/// smoothing lengths of all rows; half-step velocities and densities of the real rows (the rate
+/// slots) and, for the mirror rows only, their parents' in their frames.
 pub(crate) struct XsphInput<'a> {
     pub(crate) x: &'a [Vec3],
-    pub(crate) v: &'a [Vec3],
     pub(crate) m: &'a [Real],
-    pub(crate) rho: &'a [Real],
     pub(crate) h: &'a [Real],
+    pub(crate) v_real: &'a [Vec3],
+    pub(crate) rho_real: &'a [Real],
+    pub(crate) v_ghost: &'a [Vec3],
+    pub(crate) rho_ghost: &'a [Real],
+}
+
+impl XsphInput<'_> {
+    /// Half-step velocity and density of row `j`.
+    #[inline]
+    fn state(&self, j: usize) -> (&Vec3, Real) {
+        let n = self.v_real.len();
+        if j < n {
+            (&self.v_real[j], self.rho_real[j])
+        } else {
+            (&self.v_ghost[j - n], self.rho_ghost[j - n])
+        }
+    }
 }
 
 impl Solver {
@@ -28,18 +45,25 @@ impl Solver {
     pub(crate) fn xsph_stage(&mut self) {
         let eps = self.plan.xsph.expect("the plan runs XSPH only with an epsilon");
         let p = &self.particles;
-        let (n, rows) = (p.n_real, p.x.len());
+        let n = p.n_real;
         let (v_half, rho_half) = (&self.rates.a, &self.rates.dlnrho);
         let frames = boundary::ghost_frames(&self.walls);
-        // Every row's half-step velocity and density: a ghost's are its parent's, in its frame.
-        let mut v: Vec<Vec3> = v_half[..n].to_vec();
-        let mut rho: Vec<Real> = rho_half[..n].to_vec();
-        for &(parent, f) in &p.ghost_of {
-            v.push(frames[f as usize].image_velocity(&self.walls, &v_half[parent as usize]));
-            rho.push(rho_half[parent as usize]);
-        }
-        debug_assert_eq!(v.len(), rows);
-        let inp = XsphInput { x: &p.x, v: &v, m: &p.m, rho: &rho, h: &p.h };
+        // A ghost's half-step velocity and density are its parent's, in its frame.
+        let (v_ghost, rho_ghost): (Vec<Vec3>, Vec<Real>) = (p.ghost_of.iter())
+            .map(|&(parent, f)| {
+                let parent = parent as usize;
+                (frames[f as usize].image_velocity(&self.walls, &v_half[parent]), rho_half[parent])
+            })
+            .unzip();
+        let inp = XsphInput {
+            x: &p.x,
+            m: &p.m,
+            h: &p.h,
+            v_real: &v_half[..n],
+            rho_real: &rho_half[..n],
+            v_ghost: &v_ghost,
+            rho_ghost: &rho_ghost,
+        };
         let nl = &self.neighbours.nl;
         self.half_step.xsph = match self.scenario.kernel {
             KernelKind::CubicSpline => drift_velocities::<CubicSpline>(nl, &inp, n, eps),
@@ -56,6 +80,7 @@ pub(crate) fn drift_velocities<K: Kernel>(nl: &NeighbourList, inp: &XsphInput, n
         .with_min_len(GRAIN)
         .map(|i| {
             let mut sum = Vec3::zeros();
+            let (vi, rhoi) = inp.state(i);
             for &j in nl.row(i) {
                 let j = j as usize;
                 let r2 = (inp.x[i] - inp.x[j]).norm_squared();
@@ -65,9 +90,10 @@ pub(crate) fn drift_velocities<K: Kernel>(nl: &NeighbourList, inp: &XsphInput, n
                     continue;
                 }
                 let w = K::w(r2.sqrt(), hij);
-                sum += xsph::pair(inp.m[j], inp.rho[i], inp.rho[j], &inp.v[i], &inp.v[j], w);
+                let (vj, rhoj) = inp.state(j);
+                sum += xsph::pair(inp.m[j], rhoi, rhoj, vi, vj, w);
             }
-            inp.v[i] + sum * eps
+            vi + sum * eps
         })
         .collect()
 }
