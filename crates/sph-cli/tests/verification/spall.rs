@@ -709,7 +709,12 @@ fn grady_kipp_file() -> &'static GkSpall {
 /// the loading time for docs/verification.md.
 #[test]
 fn grady_kipp_spall_strength_tends_to_the_fibre_bundle_limit() {
-    for file in ["spall_grady_kipp.toml", "spall_grady_kipp_coarse.toml", "spall_grady_kipp_wide.toml"] {
+    for file in [
+        "spall_grady_kipp.toml",
+        "spall_grady_kipp_coarse.toml",
+        "spall_grady_kipp_wide.toml",
+        "spall_grady_kipp_wide_fine.toml",
+    ] {
         let target = GkTarget::of(&load(file));
         let (qs, t_g) = (target.quasi_static(), target.growth_time());
         for ratio in [0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 100.0] {
@@ -842,6 +847,33 @@ fn spall_plane_with_grady_kipp_wide() {
 #[ignore = "heavy: 19,200 particles; docs/verification.md section 6, the wide duct"]
 fn spall_pull_back_with_grady_kipp_wide() {
     report("spall_grady_kipp_wide", &[grady_kipp_wide().strength()]);
+}
+
+/// The Grady-Kipp scene in the wide duct at the file's spacing (dx = 10 um, 8 x 8 particles a
+/// layer, 38,400 particles), run once for its two tests.
+fn grady_kipp_wide_fine() -> &'static GkSpall {
+    static RUN: OnceLock<GkSpall> = OnceLock::new();
+    RUN.get_or_init(|| spall_grady_kipp("spall_grady_kipp_wide_fine.toml"))
+}
+
+/// The spall plane of the wide duct at dx = 10 um within 1.5 h of depth t, where the model's
+/// strength (about 0.98 GPa) lies clear of the continuum's threshold (0.80 GPa) below which this
+/// scene fails first nearer the rear face: the check of [`spall_plane_with_grady_kipp`],
+/// expectation stated in docs/verification.md section 6 ("the wide duct at dx = 10 um") before
+/// the run. Ignored for its cost (38,400 particles, about 5,300 steps, an hour on 2 threads).
+#[test]
+#[ignore = "heavy: 38,400 particles; docs/verification.md section 6, the wide duct at dx = 10 um"]
+fn spall_plane_with_grady_kipp_wide_fine() {
+    report("spall_grady_kipp_wide_fine", &grady_kipp_wide_fine().plane());
+}
+
+/// The strength read from the pull-back of the wide duct at dx = 10 um within 15 % of the
+/// model's strength at the loading rate of rule 3. Shares the run of
+/// [`spall_plane_with_grady_kipp_wide_fine`].
+#[test]
+#[ignore = "heavy: 38,400 particles; docs/verification.md section 6, the wide duct at dx = 10 um"]
+fn spall_pull_back_with_grady_kipp_wide_fine() {
+    report("spall_grady_kipp_wide_fine", &[grady_kipp_wide_fine().strength()]);
 }
 
 /// The spall scene as the 1D reference takes it: the target's material (its EOS, `G`, `Y0` and
