@@ -860,18 +860,21 @@ fn grady_kipp_wide_fine() -> &'static GkSpall {
 /// strength (about 0.98 GPa) lies clear of the continuum's threshold (0.80 GPa) below which this
 /// scene fails first nearer the rear face: the check of [`spall_plane_with_grady_kipp`],
 /// expectation stated in docs/verification.md section 6 ("the wide duct at dx = 10 um") before
-/// the run. Ignored for its cost (38,400 particles, about 5,300 steps, an hour on 2 threads).
+/// the run. Measured: the first failure a single particle at z0 = 1.915 mm, -5.67 h (the main
+/// band astride depth t, as the cut-off scene's). Fails; ignored (and for its cost: 38,400
+/// particles, 5,278 steps, about 21 minutes on 2 threads).
 #[test]
-#[ignore = "heavy: 38,400 particles; docs/verification.md section 6, the wide duct at dx = 10 um"]
+#[ignore = "fails: first failure -5.67 h from depth t (as the cut-off's), docs/verification.md section 6, the wide duct at dx = 10 um"]
 fn spall_plane_with_grady_kipp_wide_fine() {
     report("spall_grady_kipp_wide_fine", &grady_kipp_wide_fine().plane());
 }
 
 /// The strength read from the pull-back of the wide duct at dx = 10 um within 15 % of the
-/// model's strength at the loading rate of rule 3. Shares the run of
-/// [`spall_plane_with_grady_kipp_wide_fine`].
+/// model's strength at the loading rate of rule 3. Measured: 0.835 GPa against 1.047 GPa
+/// (-20.3 %), the layers having carried 1.11-1.15 GPa. Fails; ignored as
+/// [`spall_plane_with_grady_kipp_wide_fine`] (the two share one run).
 #[test]
-#[ignore = "heavy: 38,400 particles; docs/verification.md section 6, the wide duct at dx = 10 um"]
+#[ignore = "fails: strength read -20 % from the model's, docs/verification.md section 6, the wide duct at dx = 10 um"]
 fn spall_pull_back_with_grady_kipp_wide_fine() {
     report("spall_grady_kipp_wide_fine", &[grady_kipp_wide_fine().strength()]);
 }
