@@ -22,12 +22,38 @@ trap 'rm -rf "$work"' EXIT
 limit=600   # seconds per mpirun: a hang fails the test instead of stalling CI
 ranks_list="${SPH_MPI_RANKS:-1 2 3}"
 
-sed -e 's/end_time = .*/end_time = 6.0e-6/' scenarios/taylor/case07_iron.toml > "$work/taylor.toml"
+sed -e 's/end_time = .*/end_time = 6.0e-6/' -e 's/^\[output\]/[output]\nevery = 2.0e-6/' \
+    scenarios/taylor/case07_iron.toml > "$work/taylor.toml"
 sed -e 's/spacing = 0.65e-3/spacing = 1.3e-3/' -e 's/spacing = 0.625e-3/spacing = 1.25e-3/' \
     -e 's/center = \[0.0, 0.0, 5.0e-3\]/center = [0.0, 0.0, 5.6e-3]/' \
     -e 's/end_time = .*/end_time = 2.0e-6/' scenarios/impact/normal.toml > "$work/normal.toml"
 
 fail() { echo "test-mpi: FAIL: $*" >&2; exit 1; }
+
+# A run on R ranks writes every snapshot as R pieces (snap_NNNNN_rRRRR.h5), no whole file, and
+# the pieces read back as the serial snapshots: every snapshot drawn by `sph render` (which reads
+# a snapshot's pieces whole) coloured by two fields gives the serial run's pictures byte for byte.
+snapshot_pieces() {
+    local serial="$1" ranked="$2" r="$3" n k field
+    n=$(ls "$serial" | grep -c '^snap_[0-9]*\.h5$')
+    [ "$n" -ge 3 ] || fail "the serial run wrote $n snapshots, the check needs several"
+    [ -z "$(ls "$ranked" | grep '^snap_[0-9]*\.h5$')" ] || fail "$r ranks: a whole snapshot file beside the pieces"
+    for k in $(seq 0 $((n - 1))); do
+        for p in $(seq 0 $((r - 1))); do
+            [ -s "$ranked/$(printf 'snap_%05d_r%04d.h5' "$k" "$p")" ] || fail "$r ranks: no piece $p of snapshot $k"
+        done
+    done
+    for field in speed von_mises_stress; do
+        for d in "$serial" "$ranked"; do
+            "$SPH" render "$d" --all --field "$field" --view side --size 240x180 --no-energy --out "$d/pictures-$field" > /dev/null
+        done
+        for png in "$serial/pictures-$field"/*.png; do
+            cmp "$png" "$ranked/pictures-$field/$(basename "$png")" || fail "$r ranks: $(basename "$png") ($field) differs"
+        done
+    done
+    grep -q 'CollectionType="Spatial"' "$ranked/snapshots.xdmf" || fail "$r ranks: the XDMF does not join the pieces"
+    echo "taylor on $r ranks: $n snapshots in $r pieces each, read back as the serial snapshots"
+}
 
 for sc in taylor normal; do
     "$SERIAL" run "$work/$sc.toml" --out "$work/$sc-serial" --quiet --threads 1
@@ -44,6 +70,9 @@ for sc in taylor normal; do
             cmp "$work/$sc-serial/$f" "$work/$sc-$r/$f" || fail "$sc on $r ranks: $f differs from the serial run"
         done
         printf '%s on %s ranks: particles.csv and energy.csv identical to serial (%.1f s)\n' "$sc" "$r" "$(awk -v a="$t0" -v b="$t1" 'BEGIN { print b - a }')"
+        if [ "$sc" = taylor ] && [ "$r" -gt 1 ]; then
+            snapshot_pieces "$work/taylor-serial" "$work/taylor-$r" "$r"
+        fi
     done
 done
 
@@ -58,7 +87,7 @@ pid=$!
 ( trap 'kill "$nap"; exit' TERM; sleep "$limit" & nap=$!; wait "$nap"; kill -TERM "$pid" ) > /dev/null 2>&1 &
 watchdog=$!
 for _ in $(seq 1 "$((limit * 10))"); do
-    [ -e "$work/resume/checkpoint.bin" ] || ! kill -0 "$pid" 2> /dev/null && break
+    [ -e "$work/resume/checkpoint_r0001.bin" ] || ! kill -0 "$pid" 2> /dev/null && break
     sleep 0.1
 done
 kill -INT "$pid" 2> /dev/null || true   # Ctrl-C: mpirun passes it on to the ranks
@@ -77,7 +106,9 @@ timeout "$limit" mpirun -n 3 "$SPH" run --resume "$work/resume" --quiet --thread
 for f in particles.csv energy.csv; do
     cmp "$work/resume-serial/$f" "$work/resume/$f" || fail "resumed on 3 ranks: $f differs from the serial run"
 done
-echo "interrupted on 2 ranks ($stopped s), resumed on 3: particles.csv and energy.csv identical to serial"
+[ ! -e "$work/resume/checkpoint.bin" ] && [ -e "$work/resume/checkpoint_r0000.bin" ] \
+    || fail "the run on 2 ranks did not write its checkpoint in parts"
+echo "interrupted on 2 ranks ($stopped s, checkpoint in parts), resumed on 3: particles.csv and energy.csv identical to serial"
 
 echo "== an unstable run stops on every rank at the serial step, naming the same particle (global id)"
 cat > "$work/unstable.toml" <<'TOML'

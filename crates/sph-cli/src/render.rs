@@ -122,7 +122,9 @@ pub fn render_pictures(args: &RenderArgs, written: &mut dyn FnMut(&Path)) -> Res
         return Err(failed(format!("{}: {e}", out.display())));
     }
     for s in &snaps {
-        let stem = s.path.file_stem().and_then(|n| n.to_str()).unwrap_or("snap").to_string();
+        // The snapshot's name: `snap_00003` for its file, or for its pieces (`snap_00003_r0000`).
+        let stem = s.path.file_stem().and_then(|n| n.to_str()).unwrap_or("snap");
+        let stem = stem.split_once("_r").map_or(stem, |(name, _)| name).to_string();
         for &view in &views {
             let pic = Picture { view, colouring: colouring.clone(), size, range: shared_range, bounds };
             let path = out.join(format!("{stem}_{}_{}.png", view.name(), colouring.name()));

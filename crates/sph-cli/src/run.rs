@@ -16,7 +16,6 @@
 
 use anyhow::Context;
 use sph_core::output;
-use sph_core::solver::checkpoint::Checkpoint;
 use sph_core::solver::Solver;
 use sph_core::Real;
 use std::path::{Path, PathBuf};
@@ -26,13 +25,13 @@ use std::time::Instant;
 
 use crate::{load, EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK};
 
+pub mod checkpoints;
 mod console;
 #[cfg(feature = "mpi")]
 pub(crate) mod ranks;
+pub use checkpoints::CHECKPOINT;
+use checkpoints::{read_checkpoint, write_checkpoint, Schedule};
 use console::{announce, report_completion, report_failure, Progress};
-
-/// Name of the checkpoint file in a run directory.
-pub const CHECKPOINT: &str = "checkpoint.bin";
 
 /// Name of the failed state of a run the health check stopped (same columns as `particles.csv`).
 pub const FAILED_STATE: &str = "particles_failed.csv";
@@ -123,7 +122,7 @@ pub fn run(o: RunOptions) -> u8 {
 /// `force=True`).
 pub fn holds_results(dir: &Path) -> bool {
     dir.join("summary.json").exists()
-        || dir.join(CHECKPOINT).exists()
+        || checkpoints::holds_checkpoint(dir)
         || sph_io::list_snapshots(dir).is_ok_and(|s| !s.is_empty())
 }
 
@@ -136,19 +135,6 @@ fn may_write(dir: &Path, force: bool) -> Result<(), String> {
         ));
     }
     Ok(())
-}
-
-/// The checkpoint of the run directory `dir` that `--resume` continues, or the message that says
-/// why it cannot be read (naming the file).
-fn read_checkpoint(dir: &Path) -> Result<Checkpoint, String> {
-    let path = dir.join(CHECKPOINT);
-    let bytes = std::fs::read(&path).map_err(|e| format!("{}: cannot read the checkpoint: {e}", path.display()))?;
-    Checkpoint::from_bytes(&bytes, &path.display().to_string()).map_err(|e| e.to_string())
-}
-
-fn write_checkpoint(dir: &Path, s: &Solver) -> anyhow::Result<()> {
-    output::write_atomic(&dir.join(CHECKPOINT), &s.checkpoint().to_bytes())
-        .with_context(|| format!("writing the checkpoint into {}", dir.display()))
 }
 
 /// How a recorded run (or a piece of one) ended, for [`RunRecorder::finish`].
@@ -189,8 +175,7 @@ pub struct Finished {
 pub struct RunRecorder {
     dir: PathBuf,
     snaps: sph_io::SnapshotWriter,
-    checkpoint_every: Real,
-    next_checkpoint: Real,
+    checkpoints: Schedule,
     snap_err: Option<anyhow::Error>,
     ck_err: Option<anyhow::Error>,
 }
@@ -204,13 +189,10 @@ impl RunRecorder {
     pub fn start(dir: &Path, solver: &Solver, resumed: bool, checkpoint_every: Option<Real>) -> anyhow::Result<Self> {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
         let snaps = open_snapshots(dir, resumed, solver)?;
-        let checkpoint_every = checkpoint_every.unwrap_or(solver.scenario.end_time / 10.0);
-        let next_checkpoint = (solver.clock.time / checkpoint_every).floor() * checkpoint_every + checkpoint_every;
         Ok(RunRecorder {
             dir: dir.to_path_buf(),
             snaps,
-            checkpoint_every,
-            next_checkpoint,
+            checkpoints: Schedule::new(solver, checkpoint_every),
             snap_err: None,
             ck_err: None,
         })
@@ -228,12 +210,11 @@ impl RunRecorder {
             self.snap_err = Some(e.into());
             return false;
         }
-        if s.clock.time >= self.next_checkpoint && !s.finished() {
+        if self.checkpoints.due(s) {
             if let Err(e) = write_checkpoint(&self.dir, s) {
                 self.ck_err = Some(e);
                 return false;
             }
-            self.next_checkpoint += self.checkpoint_every;
         }
         true
     }
@@ -300,7 +281,11 @@ fn execute(
     stop_any: &dyn Fn(bool) -> bool,
 ) -> anyhow::Result<Outcome> {
     let started = Instant::now();
-    let mut recorder = RunRecorder::start(dir, &solver, resumed, o.checkpoint_every)?;
+    let recorder = RunRecorder::start(dir, &solver, resumed, o.checkpoint_every);
+    // On several ranks a collective: the other ranks write their snapshot pieces only after it,
+    // once this rank's writer has cleared (or, resumed, pruned) the directory's snapshots.
+    let _ = stop_any(recorder.is_err());
+    let mut recorder = recorder?;
     let threads = rayon::current_num_threads();
     let stop = stop_flag();
     if !o.quiet {

@@ -5,7 +5,7 @@
 use sph_core::output::{energy_csv, particles_csv};
 use sph_core::ranks::Threads;
 use sph_core::scenario::parse_scenario;
-use sph_core::solver::checkpoint::Checkpoint;
+use sph_core::solver::checkpoint::{Checkpoint, CheckpointPart};
 use sph_core::solver::Solver;
 
 /// `rank` run on each of `ranks` ranks that are threads of this process ([`Threads`]), all at
@@ -88,4 +88,54 @@ fn a_checkpoint_resumes_on_any_number_of_ranks_with_the_serial_bits() {
         });
         assert_serial_bits(&format!("resumed on {ranks} ranks"), &got, &want);
     }
+}
+
+/// A checkpoint written in parts, one per rank, by a run on 3 ranks (each rank its own rows,
+/// [`Checkpoint::part`]) joins back into rank 0's whole checkpoint byte for byte (the serial
+/// run's too, but for the stage timers' wall-clock seconds), and resumed from the joined parts on
+/// 2 ranks the run ends with the serial bits. Parts that do not make one
+/// checkpoint (one missing, one of another step) are refused, naming the file.
+#[test]
+fn a_checkpoint_in_parts_joins_into_the_serial_checkpoint() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/");
+    let normal = std::fs::read_to_string(format!("{root}impact/normal.toml"))
+        .expect("scenario file")
+        .replace("spacing = 0.65e-3", "spacing = 1.3e-3")
+        .replace("spacing = 0.625e-3", "spacing = 1.25e-3")
+        .replace("center = [0.0, 0.0, 5.0e-3]", "center = [0.0, 0.0, 5.6e-3]")
+        .replace("end_time = 20e-6", "end_time = 1.0e-6");
+    assert!(normal.contains("end_time = 1.0e-6"), "the impact's end time was not shortened");
+    // The end in the scenario's text: a resumed run re-reads it from the checkpoint.
+    let sc = parse_scenario(&normal, "normal.toml").expect("scenario");
+    let mut serial = Solver::new(sc.clone());
+    serial.run(|_| true).expect("serial run");
+    let want = outputs(&serial);
+    let parts = on_thread_ranks(3, |ex| {
+        let mut s = Solver::new_on_ranks(sc.clone(), Box::new(ex));
+        s.run(|s| s.clock.step < 15).expect("first part on ranks");
+        let (rank, bounds) = s.rank_rows().expect("a run on ranks");
+        let ck = s.checkpoint();
+        (ck.part(bounds, rank).to_bytes(), ck.to_bytes())
+    });
+    let whole = &parts[0].1;
+    let read = |b: &[u8]| CheckpointPart::from_bytes(b, "checkpoint_r.bin").expect("part");
+    let all: Vec<CheckpointPart> = parts.iter().map(|p| read(&p.0)).collect();
+    assert!(all.iter().all(|p| p.pieces == 3 && !p.rows.is_empty()), "three parts of real rows");
+    let joined = Checkpoint::join(all.clone(), "checkpoint parts").expect("the parts join");
+    assert!(joined.to_bytes() == *whole, "the joined parts are not rank 0's checkpoint");
+    let got = on_thread_ranks(2, |ex| {
+        let ck = Checkpoint::join(all.clone(), "checkpoint parts").expect("the parts join");
+        let mut s = Solver::from_checkpoint_on_ranks(ck, Box::new(ex)).expect("restore");
+        s.run(|_| true).expect("resumed run on ranks");
+        outputs(&s)
+    });
+    assert_serial_bits("resumed from parts on 2 ranks", &got, &want);
+    let e = Checkpoint::join(all[..2].to_vec(), "out/normal/checkpoint_r*.bin").expect_err("a part missing");
+    assert!(e.to_string().contains("out/normal/checkpoint_r*.bin") && e.to_string().contains("2 of 3"), "{e}");
+    let mut later = Solver::new(sc);
+    later.run(|s| s.clock.step < 16).expect("one step more");
+    let (_, bounds) = (0, vec![0, all[1].rows.start, all[2].rows.start, all[2].n_real]);
+    let mixed = vec![all[0].clone(), later.checkpoint().part(&bounds, 1), all[2].clone()];
+    let e = Checkpoint::join(mixed, "parts").expect_err("parts of two steps");
+    assert!(e.to_string().contains("step 16"), "{e}");
 }

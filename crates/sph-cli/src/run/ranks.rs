@@ -9,12 +9,14 @@
 //! that panics names itself and aborts every rank (the panic hook of
 //! [`crate::main_with_mpi`]); a rank that dies is MPI's to report, and mpirun stops the others.
 
+use super::checkpoints::{write_checkpoint, Schedule};
 use super::{execute, Outcome, RunOptions};
 use crate::{EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK};
 use sph_core::ranks::mpi::World;
 use sph_core::ranks::Exchange;
 use sph_core::scenario::parse_scenario_file;
 use sph_core::solver::Solver;
+use sph_io::SnapshotWriter;
 use std::path::Path;
 use std::sync::atomic::Ordering;
 
@@ -96,22 +98,85 @@ fn run_checked(o: RunOptions) -> Result<u8, u8> {
             }
         });
     }
-    // The other ranks take the same steps, silently.
+    // The other ranks take the same steps, silently, each writing its piece of every snapshot
+    // (docs/output.md), once rank 0 has prepared the directory (the collective in `execute`).
+    if stop_any(false) {
+        return Ok(EXIT_FAILED);
+    }
+    let every = solver.scenario.snapshot_every;
+    let writer = SnapshotWriter::on_rank(&dir, every, rank, resumed, &solver);
+    let mut outputs = RankOutputs::new(writer, &dir, Schedule::new(&solver, o.checkpoint_every));
     let stop = super::stop_flag();
     let mut interrupted = false;
+    outputs.write(&solver, false);
     let result = solver.run(|s| {
+        let recorded = outputs.write(s, false);
         injected_failure(s);
-        if stop_any(stop.load(Ordering::SeqCst)) {
-            interrupted = true;
+        if stop_any(!recorded || stop.load(Ordering::SeqCst)) {
+            interrupted = recorded;
             return false;
         }
         true
     });
+    // The final state of the outputs, as on rank 0: the last good one after a failure.
+    if result.is_err() && !o.no_last_good {
+        solver.restore_last_good();
+    }
+    outputs.write(&solver, true);
+    if interrupted {
+        outputs.checkpoint(&solver);
+    }
+    if let Some(e) = outputs.failed {
+        eprintln!("error: rank {rank}: {e:#}");
+        return Ok(EXIT_FAILED);
+    }
     Ok(match result {
         Ok(()) if interrupted => EXIT_INTERRUPTED,
         Ok(()) => EXIT_OK,
         Err(_) => EXIT_FAILED,
     })
+}
+
+/// A rank's outputs (the rank's rows of every snapshot and checkpoint, docs/parallel.md), and the
+/// first error it met, after which it writes no more and the run stops at the next step.
+struct RankOutputs {
+    writer: Option<SnapshotWriter>,
+    dir: std::path::PathBuf,
+    checkpoints: Schedule,
+    failed: Option<anyhow::Error>,
+}
+
+impl RankOutputs {
+    fn new(writer: sph_io::Result<SnapshotWriter>, dir: &Path, checkpoints: Schedule) -> RankOutputs {
+        let context = || format!("writing its snapshot pieces into {}", dir.display());
+        let (writer, failed) = match writer {
+            Ok(w) => (Some(w), None),
+            Err(e) => (None, Some(anyhow::Error::from(e).context(context()))),
+        };
+        RankOutputs { writer, dir: dir.to_path_buf(), checkpoints, failed }
+    }
+
+    /// After a step (`last`: at the end, the final snapshot unless written): this rank's
+    /// snapshot piece and checkpoint part when due, as rank 0's [`super::RunRecorder`] writes
+    /// them; false once failed.
+    fn write(&mut self, s: &Solver, last: bool) -> bool {
+        if let (Some(w), None) = (&mut self.writer, &self.failed) {
+            let done = if last { w.finish(s).map(|_| ()) } else { w.maybe_write(s).map(|_| ()) };
+            let context = || format!("writing its snapshot pieces into {}", self.dir.display());
+            self.failed = done.err().map(|e| anyhow::Error::from(e).context(context()));
+        }
+        if !last && self.failed.is_none() && self.checkpoints.due(s) {
+            self.checkpoint(s);
+        }
+        self.failed.is_none()
+    }
+
+    /// This rank's checkpoint part now (the end of an interrupted run).
+    fn checkpoint(&mut self, s: &Solver) {
+        if self.failed.is_none() {
+            self.failed = write_checkpoint(&self.dir, s).err();
+        }
+    }
 }
 
 /// For the tests of a failing rank: with `SPH_MPI_FAIL_RANK=r` and `SPH_MPI_FAIL_STEP=k` in the

@@ -15,6 +15,9 @@ use crate::probe::ProbeState;
 use crate::scenario::{parse_scenario, Scenario, Wall};
 use serde::{Deserialize, Serialize};
 
+mod parts;
+pub use parts::CheckpointPart;
+
 /// Format version of [`Checkpoint`]; a mismatch is refused rather than misread. Format 2 dropped
 /// the continuity rate (only its logarithmic form is used) and stores `divv` and `balsara` only
 /// for scenes with artificial heat and the Balsara switch (empty otherwise). Format 3 added the

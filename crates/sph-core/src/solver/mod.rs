@@ -297,6 +297,17 @@ impl Solver {
         }
     }
 
+    /// On several ranks: this rank and the row bounds of every rank (`R + 1` of them, rank `r`
+    /// owning rows `bounds[r]..bounds[r + 1]` of the real particles), as the last partition cut
+    /// them; the same on every rank. `None` in one process (and before the first partition).
+    /// The outputs that every rank writes for its own rows (snapshot pieces) use these bounds.
+    pub fn rank_rows(&self) -> Option<(usize, &[usize])> {
+        let r = self.ranks.as_ref()?;
+        let n = self.n_particles();
+        (r.bounds.len() == r.exchange.size() + 1 && r.bounds.last() == Some(&n))
+            .then(|| (r.exchange.rank(), r.bounds.as_slice()))
+    }
+
     /// The communication of a run on several ranks so far (`None` in one process).
     pub fn exchange_stats(&self) -> Option<crate::ranks::ExchangeStats> {
         self.ranks.as_ref().map(|r| r.stats())

@@ -1,12 +1,14 @@
 //! Writing one snapshot file: root attributes, one dataset per field of the table, the XDMF
-//! vertex list and the `/meta` group.
+//! vertex list and the `/meta` group. A piece of a snapshot (one rank's rows, docs/output.md)
+//! also holds the global ids of its rows (`/particle_id`) and says which piece of how many it is.
 
-use super::{units, Column, FieldInfo, CONNECTIVITY, FIELDS, STRESS_COMPONENTS};
+use super::{units, Column, FieldInfo, CONNECTIVITY, FIELDS, PARTICLE_ID, STRESS_COMPONENTS};
 use crate::error::{Error, Result};
 use hdf5::file::LibraryVersion;
 use hdf5::types::VarLenUnicode;
 use sph_core::fields::Values;
 use sph_core::solver::Solver;
+use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 fn partial_name(path: &Path) -> PathBuf {
@@ -36,24 +38,42 @@ fn string_list(path: &Path, g: &hdf5::Group, name: &str, values: &[String]) -> R
     g.new_dataset_builder().with_data(v.as_slice()).create(name).map(|_| ()).map_err(Error::hdf5(path))
 }
 
-/// The per-particle columns of the solver's real rows, flattened row-major: every field of the
-/// table that the scene has, in table order.
-fn columns(solver: &Solver) -> Vec<(&'static FieldInfo, Column)> {
+/// The per-particle columns of the solver's real rows `rows`, flattened row-major: every field of
+/// the table that the scene has, in table order.
+fn columns(solver: &Solver, rows: &Range<usize>) -> Vec<(&'static FieldInfo, Column)> {
     let (p, sc) = (&solver.particles, &solver.scenario);
     let column = |v: Values| match v {
-        Values::Scalar(v) => Column::F64 { data: v.to_vec(), components: 1 },
-        Values::Vector(v) => Column::F64 { data: v.iter().flat_map(|x| [x.x, x.y, x.z]).collect(), components: 3 },
-        Values::SymTensor(s) => {
-            Column::F64 { data: s.iter().flat_map(|t| [t.xx, t.yy, t.zz, t.xy, t.xz, t.yz]).collect(), components: 6 }
+        Values::Scalar(v) => Column::F64 { data: v[rows.clone()].to_vec(), components: 1 },
+        Values::Vector(v) => {
+            Column::F64 { data: v[rows.clone()].iter().flat_map(|x| [x.x, x.y, x.z]).collect(), components: 3 }
         }
-        Values::Index(v) => Column::U32(v.into_owned()),
+        Values::SymTensor(s) => Column::F64 {
+            data: s[rows.clone()].iter().flat_map(|t| [t.xx, t.yy, t.zz, t.xy, t.xz, t.yz]).collect(),
+            components: 6,
+        },
+        Values::Index(v) => Column::U32(v[rows.clone()].to_vec()),
     };
     FIELDS.iter().filter_map(|f| sph_core::fields::values(f.id, p, sc).map(|v| (f, column(v)))).collect()
 }
 
-/// Write one snapshot of `solver` to `path` (through `path.partial`, renamed when complete);
-/// returns the fields written.
-pub(crate) fn write_snapshot(path: &Path, solver: &Solver) -> Result<Vec<&'static FieldInfo>> {
+/// Which rows of the solver a file holds: all of them, or piece `piece` of `pieces` (one rank's
+/// rows of a run on several ranks).
+#[derive(Clone, Debug)]
+pub(crate) struct Part {
+    pub rows: Range<usize>,
+    pub piece: Option<(usize, usize)>,
+}
+
+impl Part {
+    /// Every real row, one file.
+    pub fn whole(solver: &Solver) -> Part {
+        Part { rows: 0..solver.n_particles(), piece: None }
+    }
+}
+
+/// Write one snapshot file of `solver`'s rows `part` to `path` (through `path.partial`, renamed
+/// when complete); returns the fields written.
+pub(crate) fn write_snapshot(path: &Path, solver: &Solver, part: &Part) -> Result<Vec<&'static FieldInfo>> {
     let tmp = partial_name(path);
     let fields = {
         // Objects in the HDF5 1.8 format, so that older readers (ParaView, VisIt, h5py) open it.
@@ -61,9 +81,12 @@ pub(crate) fn write_snapshot(path: &Path, solver: &Solver) -> Result<Vec<&'stati
             .with_fapl(|p| p.libver_bounds(LibraryVersion::Earliest, LibraryVersion::V18))
             .create(&tmp)
             .map_err(Error::hdf5(path))?;
-        write_attributes(path, &file, solver)?;
-        let fields = write_fields(path, &file, solver)?;
-        write_connectivity(path, &file, solver.n_particles())?;
+        write_attributes(path, &file, solver, part)?;
+        let fields = write_fields(path, &file, solver, &part.rows)?;
+        write_connectivity(path, &file, part.rows.len())?;
+        if part.piece.is_some() {
+            write_ids(path, &file, &part.rows)?;
+        }
         write_meta(path, &file, solver)?;
         file.close().map_err(Error::hdf5(path))?;
         fields
@@ -72,32 +95,39 @@ pub(crate) fn write_snapshot(path: &Path, solver: &Solver) -> Result<Vec<&'stati
     Ok(fields)
 }
 
-/// The root attributes: time (s), step, particle count, time units.
-fn write_attributes(path: &Path, file: &hdf5::File, solver: &Solver) -> Result<()> {
-    let n = solver.n_particles();
+fn u64_attr(path: &Path, file: &hdf5::File, name: &str, value: u64) -> Result<()> {
+    file.new_attr::<u64>().shape(()).create(name).and_then(|a| a.write_scalar(&value)).map_err(Error::hdf5(path))
+}
+
+/// The root attributes: time (s), step, particle count (of the file), time units; for a piece,
+/// `piece`, `pieces` and the run's particle count `n_particles_total`.
+fn write_attributes(path: &Path, file: &hdf5::File, solver: &Solver, part: &Part) -> Result<()> {
+    let n = part.rows.len();
+    if let Some((piece, pieces)) = part.piece {
+        u64_attr(path, file, "piece", piece as u64)?;
+        u64_attr(path, file, "pieces", pieces as u64)?;
+        u64_attr(path, file, "n_particles_total", solver.n_particles() as u64)?;
+    }
     file.new_attr::<f64>()
         .shape(())
         .create("time")
         .and_then(|a| a.write_scalar(&solver.clock.time))
         .map_err(Error::hdf5(path))?;
-    file.new_attr::<u64>()
-        .shape(())
-        .create("step")
-        .and_then(|a| a.write_scalar(&solver.clock.step))
-        .map_err(Error::hdf5(path))?;
-    file.new_attr::<u64>()
-        .shape(())
-        .create("n_particles")
-        .and_then(|a| a.write_scalar(&(n as u64)))
-        .map_err(Error::hdf5(path))?;
+    u64_attr(path, file, "step", solver.clock.step)?;
+    u64_attr(path, file, "n_particles", n as u64)?;
     string_attr(path, file, "time_units", "s")
 }
 
 /// One dataset per field of the table that the scene has, each with its `units` attribute.
-fn write_fields(path: &Path, file: &hdf5::File, solver: &Solver) -> Result<Vec<&'static FieldInfo>> {
-    let n = solver.n_particles();
+fn write_fields(
+    path: &Path,
+    file: &hdf5::File,
+    solver: &Solver,
+    rows: &Range<usize>,
+) -> Result<Vec<&'static FieldInfo>> {
+    let n = rows.len();
     let mut fields = Vec::new();
-    for (info, col) in columns(solver) {
+    for (info, col) in columns(solver, rows) {
         let ds = match &col {
             Column::F64 { data, components } => {
                 let b = file.new_dataset::<f64>();
@@ -135,6 +165,19 @@ fn write_connectivity(path: &Path, file: &hdf5::File, n: usize) -> Result<()> {
         .and_then(|d| d.write_raw(vertices.as_slice()).map(|_| d))
         .map_err(Error::hdf5(path))?;
     string_attr(path, &ds, "description", "vertex list 0..N-1 of the XDMF polyvertex topology")
+}
+
+/// The global ids of a piece's rows (`/particle_id`: the particle's row in the run, the order of
+/// `particles.csv`).
+fn write_ids(path: &Path, file: &hdf5::File, rows: &Range<usize>) -> Result<()> {
+    let ids: Vec<u32> = rows.clone().map(|i| i as u32).collect();
+    let ds = file
+        .new_dataset::<u32>()
+        .shape([ids.len()])
+        .create(PARTICLE_ID)
+        .and_then(|d| d.write_raw(ids.as_slice()).map(|_| d))
+        .map_err(Error::hdf5(path))?;
+    string_attr(path, &ds, "description", "global id of each row (its row in the whole run and in particles.csv)")
 }
 
 /// The group `/meta`: scenario text, file and name, plan, code version, units, names.

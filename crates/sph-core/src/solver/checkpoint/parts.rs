@@ -1,0 +1,192 @@
+//! A checkpoint in parts, one per rank (docs/parallel.md): each part holds the whole checkpoint's
+//! global state (clock, accounts, history, probes, walls) and, of every per-particle column, only
+//! the real rows its rank owns; part 0 also holds the ghost rows. Joined in rank order the parts
+//! give back the checkpoint one process would have written, bit for bit, so that a run resumes
+//! from them on any number of ranks.
+
+use super::{Checkpoint, CHECKPOINT_FORMAT};
+use crate::error::ConfigError;
+use serde::{Deserialize, Serialize};
+use std::ops::Range;
+
+/// One rank's part of a [`Checkpoint`].
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct CheckpointPart {
+    /// [`CHECKPOINT_FORMAT`].
+    pub format: u32,
+    /// This part's rank, and the number of parts.
+    pub piece: usize,
+    /// Number of parts (the ranks that wrote them).
+    pub pieces: usize,
+    /// The real rows (global ids) this part holds.
+    pub rows: Range<usize>,
+    /// Real particles of the whole checkpoint.
+    pub n_real: usize,
+    ck: Checkpoint,
+}
+
+/// Apply `$m` to every per-particle column of a checkpoint (a plain `Vec` column and an optional
+/// one), named by its path in [`Checkpoint`]. Columns that are not per particle (the ghosts'
+/// parents, the body ranges, walls, probes, the history) are not listed: every part has them whole.
+macro_rules! row_columns {
+    ($m:ident, $o:ident) => {
+        $m!(particles.x);
+        $m!(particles.v);
+        $m!(particles.m);
+        $m!(particles.rho);
+        $m!(particles.e);
+        $m!(particles.h);
+        $m!(particles.p);
+        $m!(particles.c);
+        $o!(particles.s);
+        $o!(particles.eps_p);
+        $o!(particles.sigma_eff);
+        $o!(particles.damage);
+        $o!(particles.temperature);
+        $o!(particles.viscosity_multiplier);
+        $o!(particles.smoothing_tensor);
+        $m!(particles.body);
+        $m!(x_build);
+        $m!(h_build);
+        $m!(h0);
+        $m!(a);
+        $m!(dlnrho);
+        $m!(de);
+        $m!(ds);
+        $m!(edot_eff);
+        $m!(divv);
+        $m!(balsara);
+        $m!(tensor_rate);
+        $m!(volume0_number0);
+    };
+}
+
+/// Rows `rows` of a column of `n_real` real rows (and any ghost rows after them, kept when
+/// `tail`); an empty column (a quantity the scene does not have) stays empty.
+fn cut<T: Clone>(v: &[T], rows: &Range<usize>, n_real: usize, tail: bool) -> Vec<T> {
+    if v.is_empty() {
+        return Vec::new();
+    }
+    assert!(v.len() >= n_real, "a per-particle column of {} rows for {n_real} particles", v.len());
+    let mut out = v[rows.clone()].to_vec();
+    if tail {
+        out.extend_from_slice(&v[n_real..]);
+    }
+    out
+}
+
+/// The column joined from its parts (rank order): every part's real rows, then part 0's ghost
+/// rows. `None` when the parts disagree on its length.
+fn join<T: Clone>(cols: &[&Vec<T>], rows: &[Range<usize>]) -> Option<Vec<T>> {
+    if cols.iter().all(|c| c.is_empty()) {
+        return Some(Vec::new());
+    }
+    let own0 = rows[0].len();
+    if cols[0].len() < own0 || cols.iter().zip(rows).skip(1).any(|(c, r)| c.len() != r.len()) {
+        return None;
+    }
+    let mut out = Vec::with_capacity(cols.iter().map(|c| c.len()).sum());
+    out.extend_from_slice(&cols[0][..own0]);
+    for c in &cols[1..] {
+        out.extend_from_slice(c);
+    }
+    out.extend_from_slice(&cols[0][own0..]);
+    Some(out)
+}
+
+impl Checkpoint {
+    /// Rank `rank`'s part of the checkpoint, the real rows being cut among the ranks at `bounds`
+    /// (`R + 1` row bounds, as `Solver::rank_rows` gives them).
+    pub fn part(&self, bounds: &[usize], rank: usize) -> CheckpointPart {
+        let n_real = self.particles.n_real;
+        assert_eq!(bounds.last(), Some(&n_real), "the bounds cover the real particles");
+        let rows = bounds[rank]..bounds[rank + 1];
+        let tail = rank == 0;
+        let mut ck = self.clone();
+        macro_rules! plain {
+            ($($f:ident).+) => {
+                ck.$($f).+ = cut(&self.$($f).+, &rows, n_real, tail)
+            };
+        }
+        macro_rules! optional {
+            ($($f:ident).+) => {
+                ck.$($f).+ = self.$($f).+.as_ref().map(|v| cut(v, &rows, n_real, tail))
+            };
+        }
+        row_columns!(plain, optional);
+        CheckpointPart { format: CHECKPOINT_FORMAT, piece: rank, pieces: bounds.len() - 1, rows, n_real, ck }
+    }
+
+    /// The checkpoint the parts were cut from: they must be every part of one checkpoint (the
+    /// same step, count and particles, each rank once, their rows covering the particles in
+    /// order). `origin` names the files in the error.
+    pub fn join(mut parts: Vec<CheckpointPart>, origin: &str) -> Result<Checkpoint, ConfigError> {
+        let err = |message: String| ConfigError { file: origin.to_string(), line: None, key: None, message };
+        parts.sort_by_key(|p| p.piece);
+        let first = parts.first().ok_or_else(|| err("no checkpoint part".into()))?;
+        let (pieces, n_real, step) = (first.pieces, first.n_real, first.ck.step);
+        for (k, p) in parts.iter().enumerate() {
+            if p.format != CHECKPOINT_FORMAT {
+                return Err(err(format!("checkpoint format {} is not the supported {}", p.format, CHECKPOINT_FORMAT)));
+            }
+            if (p.piece, p.pieces, p.n_real, p.ck.step) != (k, pieces, n_real, step) {
+                return Err(err(format!(
+                    "part {} of {} (step {}) does not belong with part 0 of {pieces} (step {step})",
+                    p.piece, p.pieces, p.ck.step
+                )));
+            }
+            let start = if k == 0 { 0 } else { parts[k - 1].rows.end };
+            if p.rows.start != start {
+                return Err(err(format!("part {k} starts at row {}, not {start}", p.rows.start)));
+            }
+        }
+        if parts.len() != pieces || parts[pieces - 1].rows.end != n_real {
+            return Err(err(format!("{} of {pieces} checkpoint parts", parts.len())));
+        }
+        let rows: Vec<Range<usize>> = parts.iter().map(|p| p.rows.clone()).collect();
+        let mut ck = parts[0].ck.clone();
+        let bad = |name: &str| err(format!("the parts disagree on the length of `{name}`"));
+        macro_rules! plain {
+            ($($f:ident).+) => {
+                let cols: Vec<_> = parts.iter().map(|p| &p.ck.$($f).+).collect();
+                ck.$($f).+ = join(&cols, &rows).ok_or_else(|| bad(stringify!($($f).+)))?;
+            };
+        }
+        macro_rules! optional {
+            ($($f:ident).+) => {
+                let cols: Option<Vec<_>> = parts.iter().map(|p| p.ck.$($f).+.as_ref()).collect();
+                ck.$($f).+ = match cols {
+                    Some(cols) => Some(join(&cols, &rows).ok_or_else(|| bad(stringify!($($f).+)))?),
+                    None if parts.iter().all(|p| p.ck.$($f).+.is_none()) => None,
+                    None => return Err(bad(stringify!($($f).+))),
+                };
+            };
+        }
+        row_columns!(plain, optional);
+        ck.particles.n_real = n_real;
+        Ok(ck)
+    }
+}
+
+impl CheckpointPart {
+    /// The step of the checkpoint this is a part of.
+    pub fn step(&self) -> u64 {
+        self.ck.step
+    }
+
+    /// Encode (bincode).
+    pub fn to_bytes(&self) -> Vec<u8> {
+        bincode::serialize(self).expect("a checkpoint part always serialises")
+    }
+
+    /// Decode, refusing other formats. `origin` names the file in the error.
+    pub fn from_bytes(bytes: &[u8], origin: &str) -> Result<CheckpointPart, ConfigError> {
+        let err = |message: String| ConfigError { file: origin.to_string(), line: None, key: None, message };
+        let p: CheckpointPart =
+            bincode::deserialize(bytes).map_err(|e| err(format!("not a readable sph checkpoint part: {e}")))?;
+        if p.format != CHECKPOINT_FORMAT {
+            return Err(err(format!("checkpoint format {} is not the supported {}", p.format, CHECKPOINT_FORMAT)));
+        }
+        Ok(p)
+    }
+}
