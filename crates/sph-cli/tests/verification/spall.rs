@@ -4,7 +4,7 @@
 //! the acoustic wave picture and the model's strength at the scene's loading rate.
 
 use super::*;
-use crate::reference::lagrangian_1d::{solve, Material, Slab};
+use crate::reference::lagrangian_1d::{solve, GkSections, Material, Slab, Solution};
 use sph_core::material::damage::{young_modulus, FlawSet, GradyKipp};
 use std::sync::OnceLock;
 
@@ -14,14 +14,15 @@ use std::sync::OnceLock;
 /// The spall strength `sigma_sp` (Pa) of body `body`'s material: the `spall_strength` of its
 /// pressure cut-off damage model (which the scene must have).
 fn spall_strength(sc: &sph_core::scenario::Scenario, body: usize) -> f64 {
-    sc.materials[sc.bodies[body].material]
-        .damage
-        .iter()
-        .find_map(|d| match d {
-            DamageModel::PressureCutOff(c) => Some(c.spall_strength),
-            _ => None,
-        })
-        .expect("a pressure cut-off damage model")
+    cut_off_strength(sc, body).expect("a pressure cut-off damage model")
+}
+
+/// The `spall_strength` (Pa) of body `body`'s pressure cut-off, if its material has one.
+fn cut_off_strength(sc: &sph_core::scenario::Scenario, body: usize) -> Option<f64> {
+    sc.materials[sc.bodies[body].material].damage.iter().find_map(|d| match d {
+        DamageModel::PressureCutOff(c) => Some(c.spall_strength),
+        _ => None,
+    })
 }
 
 /// True when particle `i` has failed: its damage `D` has reached 1.
@@ -590,22 +591,26 @@ impl GkTarget {
 /// `[t_a + 0.75 (2t/c_L), t_min]` with `u_fs >= u_max - 0.1 du_fs`; `t_lo`, the first record
 /// after it with `u_fs <= u_max - 0.9 du_fs`; `sigma_dot = rho0 c0 (0.8 du_fs) / (2 (t_lo - t_hi))`.
 fn loading_rate(run: &SpallRun) -> f64 {
-    let (pb, du) = (&run.pb, run.du());
-    let from = pb.t_a + 0.75 * run.window;
-    let t_hi = run
-        .rec
+    loading_rate_of(&run.rec, &run.pb, run.window, run.rho0 * run.c0)
+}
+
+/// Rule 3 on a free-surface record `rec` with its pull-back `pb` (rule 2), plateau window
+/// `window` and impedance `rho0 c0`.
+fn loading_rate_of(rec: &[(f64, f64)], pb: &PullBack, window: f64, impedance: f64) -> f64 {
+    let du = pb.u_max - pb.u_min;
+    let from = pb.t_a + 0.75 * window;
+    let t_hi = rec
         .iter()
         .rev()
         .find(|r| r.0 >= from && r.0 <= pb.t_min && r.1 >= pb.u_max - 0.1 * du)
         .map(|r| r.0)
         .expect("the plateau before the pull-back");
-    let t_lo = run
-        .rec
+    let t_lo = rec
         .iter()
         .find(|r| r.0 > t_hi && r.1 <= pb.u_max - 0.9 * du)
         .map(|r| r.0)
         .expect("the fall to the first minimum");
-    run.rho0 * run.c0 * 0.8 * du / (2.0 * (t_lo - t_hi))
+    impedance * 0.8 * du / (2.0 * (t_lo - t_hi))
 }
 
 /// A Grady-Kipp spall scene measured: the run (rules 1 and 2) and the model's strength at the
@@ -879,8 +884,158 @@ fn spall_pull_back_with_grady_kipp_wide_fine() {
     report("spall_grady_kipp_wide_fine", &[grady_kipp_wide_fine().strength()]);
 }
 
+/// The Grady-Kipp spall scene `s` as the 1D reference takes it ([`reference_scene`] with the
+/// cut-off replaced by the model on cross-sections): every layer of the flyer and of the target
+/// (one SPH spacing thick) is a section carrying its particles' flaws as the solver draws them
+/// (body `b` with the model's `seed + b`), so that each zone of the reference stands for the
+/// whole cross-section of the SPH body at its depth, with the same flaws.
+fn gk_reference_scene(s: &Solver) -> (Material, [Slab; 2]) {
+    let sc = &s.scenario;
+    let (m, slabs) = reference_scene(sc);
+    let mut sections = Vec::new();
+    for b in 0..2 {
+        let g = grady_kipp(sc, b);
+        let (rho0, _, _) = elastic_constants(sc, b);
+        let range = s.particles.body_ranges[b].clone();
+        let volume: f64 = s.particles.m[range.clone()].iter().map(|m| m / rho0).sum();
+        let flaws = GradyKipp { seed: g.seed.wrapping_add(b as u64), ..g }.flaws(range.len(), volume);
+        let z0: Vec<f64> = s.particles.x[range].iter().map(|x| x.z).collect();
+        let (idx, n_layers) = layer_index(&z0, sc.bodies[b].spacing);
+        let mut layers: Vec<(f64, Vec<Vec<f64>>)> = vec![(0.0, Vec::new()); n_layers];
+        for (i, &l) in idx.iter().enumerate() {
+            layers[l].0 = z0[i];
+            layers[l].1.push(flaws.row(i).to_vec());
+        }
+        sections.extend(layers.into_iter().filter(|l| !l.1.is_empty()));
+    }
+    let target = GkTarget::of(s);
+    let gk = GkSections {
+        law: grady_kipp(sc, 1),
+        young: target.young,
+        crack_speed: target.crack_speed,
+        r_s: target.r_s,
+        sections,
+        half_width: 0.5 * sc.bodies[1].spacing * (1.0 + 1e-9),
+    };
+    (Material { spall_strength: None, grady_kipp: Some(gk), ..m }, slabs)
+}
+
+/// The continuum reference of a Grady-Kipp spall scene (its own equations and flaws in one
+/// dimension, zones of a quarter spacing), measured by the rules of the SPH scene and printed;
+/// with the zones' width.
+fn gk_reference(file: &str) -> (Solution, PullBack, f64) {
+    let s = load(file);
+    let sc = s.scenario.clone();
+    let dx = sc.bodies[1].spacing;
+    let (mat, slabs) = gk_reference_scene(&s);
+    let t0 = std::time::Instant::now();
+    let lag = solve(&mat, &slabs, dx / 4.0, sc.end_time, 2.0 * dx, sc.energy_every);
+    let (rho0, k, g) = elastic_constants(&sc, 1);
+    let (v, t) = (sc.bodies[0].velocity.z, box_of(&sc.bodies[0].shape).1.z - box_of(&sc.bodies[0].shape).0.z);
+    let window = 2.0 * t / ((k + 4.0 * g / 3.0) / rho0).sqrt();
+    let pb = pull_back(&lag.probe, v, window);
+    let c0 = (k / rho0).sqrt();
+    if let Some((tf, z)) = &lag.first_failure {
+        println!(
+            "{file}: Grady-Kipp reference: first failure at {:.4} us: {}",
+            tf * 1e6,
+            first_cluster(z.clone(), 0.3 * dx).1
+        );
+    }
+    let ends: Vec<String> = clusters(lag.failed_at_end.clone(), 0.3 * dx)
+        .iter()
+        .map(|c| format!("{} zones at z0 {:.4}..{:.4} mm", c.len(), c[0] * 1e3, c[c.len() - 1] * 1e3))
+        .collect();
+    println!("{file}: Grady-Kipp reference: zones with a failed row at the end: {}", ends.join("; "));
+    println!(
+        "{file}: Grady-Kipp reference ({:.1} s): u_fs arrival {:.4} us, plateau {:.2} m/s, first minimum {:.2} m/s at {:.4} us; pull-back {:.2} m/s, sigma {:.4} GPa",
+        t0.elapsed().as_secs_f64(),
+        pb.t_a * 1e6,
+        pb.u_max,
+        pb.u_min,
+        pb.t_min * 1e6,
+        pb.u_max - pb.u_min,
+        rho0 * c0 * (pb.u_max - pb.u_min) / 2.0 * 1e-9
+    );
+    (lag, pb, dx / 4.0)
+}
+
+/// The continuum's own reading of the Grady-Kipp wide duct at dx = 10 um: the 1D reference with
+/// the scene's equations and flaws ([`gk_reference_scene`]), measured by rules 2 and 3, reads the
+/// strength from its pull-back within 15 % of the model's strength at its loading rate (the
+/// check the SPH fails by -20 %). Whether the continuum passes it says whether that check can be
+/// met by any solution of these equations. Ignored for its cost (the scene's 38,400 particles
+/// are built for their flaws; the reference itself takes a few seconds).
+#[test]
+#[ignore = "diagnostic of the wide duct at dx = 10 um, docs/verification.md section 6"]
+fn lagrangian_reference_with_grady_kipp_reads_the_model_strength() {
+    let file = "spall_grady_kipp_wide_fine.toml";
+    let s = load(file);
+    let target = GkTarget::of(&s);
+    let (rho0, k, g) = elastic_constants(&s.scenario, 1);
+    let t = box_of(&s.scenario.bodies[0].shape).1.z - box_of(&s.scenario.bodies[0].shape).0.z;
+    let window = 2.0 * t / ((k + 4.0 * g / 3.0) / rho0).sqrt();
+    drop(s);
+    let (lag, pb, _) = gk_reference(file);
+    let impedance = (rho0 * k).sqrt();
+    let rate = loading_rate_of(&lag.probe, &pb, window, impedance);
+    let strength = target.at_rate(rate);
+    let read = impedance * (pb.u_max - pb.u_min) / 2.0;
+    println!(
+        "{file}: Grady-Kipp reference: loading rate {rate:.4e} Pa/s; model strength at that rate {:.4} GPa; read {:.4} GPa",
+        strength * 1e-9,
+        read * 1e-9
+    );
+    report(
+        "lagrangian_1d_grady_kipp",
+        &[Check::rel(
+            "spall strength from the reference's pull-back, model's at its loading rate",
+            strength,
+            read,
+            "Pa",
+            0.15,
+        )],
+    );
+}
+
+/// The Grady-Kipp wide duct at dx = 10 um beside its continuum reference (the same equations and
+/// the same flaws per cross-section in one dimension, [`gk_reference_scene`]), with the two
+/// checks the cut-off scene makes against its reference: the spall plane (rule 1, the
+/// reference's first failing zones grouped as the particles are) within 1.5 h, and the pull-back
+/// within 15 %. (Defined on 23 December after both runs' figures were known: the cut-off's
+/// checks applied unchanged to the new reference.) Shares the SPH run of
+/// [`spall_plane_with_grady_kipp_wide_fine`]; ignored for its cost.
+#[test]
+#[ignore = "heavy: 38,400 particles; docs/verification.md section 6, the wide duct at dx = 10 um"]
+fn spall_with_grady_kipp_wide_fine_against_the_reference() {
+    let file = "spall_grady_kipp_wide_fine.toml";
+    let (lag, pb, dz) = gk_reference(file);
+    let gk = grady_kipp_wide_fine();
+    print_record(file, &gk.run.rec, Some(&lag.probe));
+    let z_ref = first_cluster(lag.first_failure.clone().expect("the reference fails").1, 1.5 * dz).0;
+    report(
+        "spall_grady_kipp_wide_fine",
+        &[
+            Check::in_h(
+                "spall plane (initial z), 1D Lagrangian reference with the same flaws",
+                z_ref,
+                gk.run.z_plane,
+                gk.run.h,
+                1.5,
+            ),
+            Check::rel(
+                "pull-back, 1D Lagrangian reference with the same flaws",
+                pb.u_max - pb.u_min,
+                gk.run.du(),
+                "m/s",
+                0.15,
+            ),
+        ],
+    );
+}
+
 /// The spall scene as the 1D reference takes it: the target's material (its EOS, `G`, `Y0` and
-/// cut-off) and the flyer and target slabs along z with their initial velocities.
+/// cut-off, if it has one) and the flyer and target slabs along z with their initial velocities.
 fn reference_scene(sc: &sph_core::scenario::Scenario) -> (Material, [Slab; 2]) {
     let (fmin, fmax) = box_of(&sc.bodies[0].shape);
     let (tmin, tmax) = box_of(&sc.bodies[1].shape);
@@ -890,7 +1045,8 @@ fn reference_scene(sc: &sph_core::scenario::Scenario) -> (Material, [Slab; 2]) {
         eos: mat.eos.clone(),
         shear_modulus: strength.shear_modulus(),
         yield_stress: strength.yield_stress(&sph_core::material::StrengthState::default()),
-        spall_strength: Some(spall_strength(sc, 1)),
+        spall_strength: cut_off_strength(sc, 1),
+        grady_kipp: None,
     };
     let v = sc.bodies[0].velocity.z;
     (material, [Slab { z: (fmin.z, fmax.z), velocity: v }, Slab { z: (tmin.z, tmax.z), velocity: 0.0 }])

@@ -22,11 +22,18 @@
 //! - artificial viscosity `q = rho (c_2 dx eps_dot)^2 - c_1 rho c dx eps_dot` in compression
 //!   (`eps_dot < 0`), `c_2 = 2`, `c_1 = 0.1`;
 //! - failure (the pressure cut-off): a zone fails for good when its raw EOS pressure
-//!   `p < -sigma_sp`.
+//!   `p < -sigma_sp`;
+//! - or Grady-Kipp damage ([`GkSections`], docs/damage.md): a zone is a cross-section of the SPH
+//!   body and carries the flaw rows of that section's particles; each row's damage follows the
+//!   model's law (`GradyKipp::update`) under the zone's strain `eps = sigma_t / E`, `sigma_t` the
+//!   largest principal value of the undamaged stress (`-p + S` along the axis, `-p - S/2` across
+//!   it), and the zone carries the mean `(1 - D)` of its rows in tension and in its deviator, as
+//!   the section of the SPH body carries the mean of its particles' damaged stresses.
 //!
 //! The zones are much finer than the SPH spacing (the caller chooses), so that the reference's
 //! own error is small beside the SPH tolerance.
 
+use sph_core::material::damage::GradyKipp;
 use sph_core::material::{Eos, EosModel};
 
 /// One slab of material at a uniform initial velocity.
@@ -47,8 +54,25 @@ pub struct Material {
     pub shear_modulus: f64,
     /// Yield stress `Y` (Pa).
     pub yield_stress: f64,
-    /// Spall strength `sigma_sp` of the cut-off (Pa); `None`: no damage model.
+    /// Spall strength `sigma_sp` of the cut-off (Pa); `None`: no cut-off.
     pub spall_strength: Option<f64>,
+    /// Grady-Kipp damage of the sections; `None`: none.
+    pub grady_kipp: Option<GkSections>,
+}
+
+/// Grady-Kipp damage on cross-sections (module doc).
+#[derive(Clone)]
+pub struct GkSections {
+    /// The model (its growth law).
+    pub law: GradyKipp,
+    /// Young's modulus `E` (Pa), crack speed `c_g` (m/s) and crack radius `R_s` (m).
+    pub young: f64,
+    pub crack_speed: f64,
+    pub r_s: f64,
+    /// The sections: initial centre `z0` (m) and the sorted flaw rows of its particles. A zone
+    /// takes the rows of the nearest section within `half_width` of its centre, else none.
+    pub sections: Vec<(f64, Vec<Vec<f64>>)>,
+    pub half_width: f64,
 }
 
 /// What the reference records.
@@ -85,6 +109,10 @@ struct Grid<'a> {
     q: Vec<f64>,
     c: Vec<f64>,
     failed: Vec<bool>,
+    /// Grady-Kipp: every zone's flaw rows, their damage, and the zone's mean damage.
+    flaws: Vec<Vec<Vec<f64>>>,
+    damage: Vec<Vec<f64>>,
+    d_mean: Vec<f64>,
 }
 
 impl<'a> Grid<'a> {
@@ -108,6 +136,17 @@ impl<'a> Grid<'a> {
         let nz = x.len() - 1;
         let m: Vec<f64> = (0..nz).map(|i| rho0 * (x[i + 1] - x[i])).collect();
         let (p, c) = mat.eos.eval(rho0, 0.0);
+        let flaws: Vec<Vec<Vec<f64>>> = match &mat.grady_kipp {
+            Some(gk) => (0..nz)
+                .map(|i| {
+                    let z = 0.5 * (x[i] + x[i + 1]);
+                    let near = gk.sections.iter().min_by(|a, b| (a.0 - z).abs().total_cmp(&(b.0 - z).abs()));
+                    near.filter(|s| (s.0 - z).abs() <= gk.half_width).map_or(Vec::new(), |s| s.1.clone())
+                })
+                .collect(),
+            None => vec![Vec::new(); nz],
+        };
+        let damage = flaws.iter().map(|rows| vec![0.0; rows.len()]).collect();
         Grid {
             mat,
             x0: x.clone(),
@@ -121,6 +160,9 @@ impl<'a> Grid<'a> {
             q: vec![0.0; nz],
             c: vec![c; nz],
             failed: vec![false; nz],
+            flaws,
+            damage,
+            d_mean: vec![0.0; nz],
         }
     }
 
@@ -128,8 +170,31 @@ impl<'a> Grid<'a> {
         if self.failed[i] {
             -(self.p[i].max(0.0) + self.q[i])
         } else {
-            -(self.p[i] + self.q[i]) + self.s[i]
+            // Grady-Kipp: tension and deviator carried in proportion to the intact share.
+            let intact = 1.0 - self.d_mean[i];
+            let p = if self.p[i] < 0.0 { intact * self.p[i] } else { self.p[i] };
+            -(p + self.q[i]) + intact * self.s[i]
         }
+    }
+
+    /// Grady-Kipp: every flaw row of zone `i` under the zone's undamaged stress for `dt`; the
+    /// zone's mean damage; true when a row of the zone fails (`D = 1`) in this update.
+    fn grady_kipp(&mut self, i: usize, dt: f64) -> bool {
+        let Some(gk) = &self.mat.grady_kipp else { return false };
+        if self.flaws[i].is_empty() {
+            return false;
+        }
+        let sigma_t = (-self.p[i] + self.s[i]).max(-self.p[i] - 0.5 * self.s[i]);
+        let eps = sigma_t / gk.young;
+        let mut newly = false;
+        for (d, row) in self.damage[i].iter_mut().zip(&self.flaws[i]) {
+            if *d < 1.0 && row.first().is_some_and(|&e| e <= eps) {
+                *d = gk.law.update(*d, eps, row, dt, gk.crack_speed, gk.r_s);
+                newly |= *d >= 1.0;
+            }
+        }
+        self.d_mean[i] = self.damage[i].iter().sum::<f64>() / self.damage[i].len() as f64;
+        newly
     }
 
     /// The stable step: `COURANT dx / (c_L + |u_rel|)` over the zones.
@@ -192,6 +257,9 @@ impl<'a> Grid<'a> {
                     newly.push(i);
                 }
             }
+            if self.grady_kipp(i, dt) {
+                newly.push(i);
+            }
         }
         newly
     }
@@ -233,13 +301,18 @@ pub fn solve(mat: &Material, slabs: &[Slab], dz: f64, end_time: f64, probe_depth
         t += dt;
         if out.first_failure.is_none() && !newly.is_empty() {
             out.first_failure = Some((t, newly.iter().map(|&i| g.zone_centre0(i)).collect()));
-            let sp = mat.spall_strength.unwrap_or(0.0);
-            let band: Vec<f64> = (0..g.m.len()).filter(|&i| g.p[i] < -0.95 * sp).map(|i| g.zone_centre0(i)).collect();
-            out.band_at_first_failure = band.first().zip(band.last()).map(|(a, b)| (*a, *b));
+            if let Some(sp) = mat.spall_strength {
+                let band: Vec<f64> =
+                    (0..g.m.len()).filter(|&i| g.p[i] < -0.95 * sp).map(|i| g.zone_centre0(i)).collect();
+                out.band_at_first_failure = band.first().zip(band.last()).map(|(a, b)| (*a, *b));
+            }
         }
         dt = dt_new;
     }
-    out.failed_at_end = (0..g.m.len()).filter(|&i| g.failed[i]).map(|i| g.zone_centre0(i)).collect();
+    out.failed_at_end = (0..g.m.len())
+        .filter(|&i| g.failed[i] || g.damage[i].iter().any(|&d| d >= 1.0))
+        .map(|i| g.zone_centre0(i))
+        .collect();
     out
 }
 
