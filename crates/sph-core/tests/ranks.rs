@@ -113,9 +113,11 @@ fn a_checkpoint_in_parts_joins_into_the_serial_checkpoint() {
     let parts = on_thread_ranks(3, |ex| {
         let mut s = Solver::new_on_ranks(sc.clone(), Box::new(ex));
         s.run(|s| s.clock.step < 15).expect("first part on ranks");
+        assert!(!s.finished(), "the first part must stop before the end");
         let (rank, bounds) = s.rank_rows().expect("a run on ranks");
         let ck = s.checkpoint();
-        (ck.part(bounds, rank).to_bytes(), ck.to_bytes())
+        let whole = ck.to_bytes();
+        (ck.part(bounds, rank).to_bytes(), whole)
     });
     let whole = &parts[0].1;
     let read = |b: &[u8]| CheckpointPart::from_bytes(b, "checkpoint_r.bin").expect("part");
@@ -134,7 +136,7 @@ fn a_checkpoint_in_parts_joins_into_the_serial_checkpoint() {
     assert!(e.to_string().contains("out/normal/checkpoint_r*.bin") && e.to_string().contains("2 of 3"), "{e}");
     let mut later = Solver::new(sc);
     later.run(|s| s.clock.step < 16).expect("one step more");
-    let (_, bounds) = (0, vec![0, all[1].rows.start, all[2].rows.start, all[2].n_real]);
+    let bounds = [0, all[1].rows.start, all[2].rows.start, all[2].n_real];
     let mixed = vec![all[0].clone(), later.checkpoint().part(&bounds, 1), all[2].clone()];
     let e = Checkpoint::join(mixed, "parts").expect_err("parts of two steps");
     assert!(e.to_string().contains("step 16"), "{e}");

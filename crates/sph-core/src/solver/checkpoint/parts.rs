@@ -96,21 +96,22 @@ fn join<T: Clone>(cols: &[&Vec<T>], rows: &[Range<usize>]) -> Option<Vec<T>> {
 
 impl Checkpoint {
     /// Rank `rank`'s part of the checkpoint, the real rows being cut among the ranks at `bounds`
-    /// (`R + 1` row bounds, as `Solver::rank_rows` gives them).
-    pub fn part(&self, bounds: &[usize], rank: usize) -> CheckpointPart {
+    /// (`R + 1` row bounds, as `Solver::rank_rows` gives them). Consumes the checkpoint, so that
+    /// only the part's rows are copied.
+    pub fn part(self, bounds: &[usize], rank: usize) -> CheckpointPart {
         let n_real = self.particles.n_real;
         assert_eq!(bounds.last(), Some(&n_real), "the bounds cover the real particles");
         let rows = bounds[rank]..bounds[rank + 1];
         let tail = rank == 0;
-        let mut ck = self.clone();
+        let mut ck = self;
         macro_rules! plain {
             ($($f:ident).+) => {
-                ck.$($f).+ = cut(&self.$($f).+, &rows, n_real, tail)
+                ck.$($f).+ = cut(&ck.$($f).+, &rows, n_real, tail)
             };
         }
         macro_rules! optional {
             ($($f:ident).+) => {
-                ck.$($f).+ = self.$($f).+.as_ref().map(|v| cut(v, &rows, n_real, tail))
+                ck.$($f).+ = ck.$($f).+.as_ref().map(|v| cut(v, &rows, n_real, tail))
             };
         }
         row_columns!(plain, optional);
