@@ -309,14 +309,14 @@ type Files = Vec<(String, usize)>;
 /// rows): one file written by rank 0 in one process, one piece per rank on several.
 fn layout(index: usize, solver: &Solver, rank: usize) -> (Files, Option<(String, Part)>) {
     match solver.rank_rows() {
-        Some((own, bounds)) if bounds.len() > 2 => {
+        Some((own, bounds)) => {
             debug_assert_eq!(own, rank, "the writer's rank is the solver's");
             let ranks = bounds.len() - 1;
             let files = (0..ranks).map(|r| (piece_name(index, r), bounds[r + 1] - bounds[r])).collect();
             let part = Part { rows: bounds[own]..bounds[own + 1], piece: Some((own, ranks)) };
             (files, Some((piece_name(index, own), part)))
         }
-        _ => {
+        None => {
             let name = snapshot_name(index);
             let mine = (rank == 0).then(|| (name.clone(), Part::whole(solver)));
             (vec![(name, solver.n_particles())], mine)

@@ -51,7 +51,7 @@ fn part_files(dir: &Path) -> std::io::Result<Vec<String>> {
 pub fn write_checkpoint(dir: &Path, s: &Solver) -> anyhow::Result<()> {
     let context = || format!("writing the checkpoint into {}", dir.display());
     match s.rank_rows() {
-        Some((rank, bounds)) if bounds.len() > 2 => {
+        Some((rank, bounds)) => {
             let (path, previous) = (dir.join(part_name(rank, false)), dir.join(part_name(rank, true)));
             if path.exists() {
                 std::fs::rename(&path, &previous).with_context(context)?;

@@ -90,10 +90,8 @@ pub(super) fn report_failure(solver: &Solver, dir: &Path, err: &str, restored: b
     eprintln!("error: {err}");
     let last_snap = sph_io::list_snapshots(dir).ok().and_then(|v| v.last().cloned());
     let ck = match (dir.join(CHECKPOINT), solver.rank_rows()) {
-        (_, Some((_, bounds))) if bounds.len() > 2 => {
-            format!("; the last checkpoint is in {} (one part per rank, checkpoint_r*.bin)", dir.display())
-        }
-        (ck, _) if ck.exists() => format!("; the last checkpoint is {}", ck.display()),
+        (_, Some(_)) => format!("; the last checkpoint is in {} (one part per rank, checkpoint_r*.bin)", dir.display()),
+        (ck, None) if ck.exists() => format!("; the last checkpoint is {}", ck.display()),
         _ => String::new(),
     };
     let snap = last_snap.as_ref().and_then(|p| p.file_name()).map_or("-".into(), |n| n.to_string_lossy());

@@ -148,12 +148,17 @@ struct RankOutputs {
 
 impl RankOutputs {
     fn new(writer: sph_io::Result<SnapshotWriter>, dir: &Path, checkpoints: Schedule) -> RankOutputs {
-        let context = || format!("writing its snapshot pieces into {}", dir.display());
         let (writer, failed) = match writer {
             Ok(w) => (Some(w), None),
-            Err(e) => (None, Some(anyhow::Error::from(e).context(context()))),
+            Err(e) => (None, Some(e)),
         };
-        RankOutputs { writer, dir: dir.to_path_buf(), checkpoints, failed }
+        let mut o = RankOutputs { writer, dir: dir.to_path_buf(), checkpoints, failed: None };
+        o.failed = failed.map(|e| o.snapshot_error(e));
+        o
+    }
+
+    fn snapshot_error(&self, e: sph_io::Error) -> anyhow::Error {
+        anyhow::Error::from(e).context(format!("writing its snapshot pieces into {}", self.dir.display()))
     }
 
     /// After a step (`last`: at the end, the final snapshot unless written): this rank's
@@ -162,8 +167,7 @@ impl RankOutputs {
     fn write(&mut self, s: &Solver, last: bool) -> bool {
         if let (Some(w), None) = (&mut self.writer, &self.failed) {
             let done = if last { w.finish(s).map(|_| ()) } else { w.maybe_write(s).map(|_| ()) };
-            let context = || format!("writing its snapshot pieces into {}", self.dir.display());
-            self.failed = done.err().map(|e| anyhow::Error::from(e).context(context()));
+            self.failed = done.err().map(|e| self.snapshot_error(e));
         }
         if !last && self.failed.is_none() && self.checkpoints.due(s) {
             self.checkpoint(s);

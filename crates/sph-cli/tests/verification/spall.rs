@@ -921,13 +921,25 @@ fn gk_reference_scene(s: &Solver) -> (Material, [Slab; 2]) {
 }
 
 /// The continuum reference of a Grady-Kipp spall scene (its own equations and flaws in one
-/// dimension, zones of a quarter spacing), measured by the rules of the SPH scene and printed;
-/// with the zones' width.
-fn gk_reference(file: &str) -> (Solution, PullBack, f64) {
+/// dimension, zones of a quarter spacing), measured by the rules of the SPH scene and printed.
+struct GkReference {
+    lag: Solution,
+    pb: PullBack,
+    /// The zones' width (m), the plateau window of rule 2 (s) and the impedance `rho0 c0`.
+    dz: f64,
+    window: f64,
+    impedance: f64,
+    /// The SPH target's flaws and constants (the model's strength).
+    target: GkTarget,
+}
+
+fn gk_reference(file: &str) -> GkReference {
     let s = load(file);
     let sc = s.scenario.clone();
     let dx = sc.bodies[1].spacing;
     let (mat, slabs) = gk_reference_scene(&s);
+    let target = GkTarget::of(&s);
+    drop(s);
     let t0 = std::time::Instant::now();
     let lag = solve(&mat, &slabs, dx / 4.0, sc.end_time, 2.0 * dx, sc.energy_every);
     let (rho0, k, g) = elastic_constants(&sc, 1);
@@ -957,30 +969,22 @@ fn gk_reference(file: &str) -> (Solution, PullBack, f64) {
         pb.u_max - pb.u_min,
         rho0 * c0 * (pb.u_max - pb.u_min) / 2.0 * 1e-9
     );
-    (lag, pb, dx / 4.0)
+    GkReference { lag, pb, dz: dx / 4.0, window, impedance: rho0 * c0, target }
 }
 
 /// The continuum's own reading of the Grady-Kipp wide duct at dx = 10 um: the 1D reference with
 /// the scene's equations and flaws ([`gk_reference_scene`]), measured by rules 2 and 3, reads the
 /// strength from its pull-back within 15 % of the model's strength at its loading rate (the
 /// check the SPH fails by -20 %). Whether the continuum passes it says whether that check can be
-/// met by any solution of these equations. Ignored for its cost (the scene's 38,400 particles
-/// are built for their flaws; the reference itself takes a few seconds).
+/// met by any solution of these equations. About 4 s (the scene's 38,400 particles are built
+/// for their flaws; the reference itself takes a few seconds).
 #[test]
-#[ignore = "diagnostic of the wide duct at dx = 10 um, docs/verification.md section 6"]
 fn lagrangian_reference_with_grady_kipp_reads_the_model_strength() {
     let file = "spall_grady_kipp_wide_fine.toml";
-    let s = load(file);
-    let target = GkTarget::of(&s);
-    let (rho0, k, g) = elastic_constants(&s.scenario, 1);
-    let t = box_of(&s.scenario.bodies[0].shape).1.z - box_of(&s.scenario.bodies[0].shape).0.z;
-    let window = 2.0 * t / ((k + 4.0 * g / 3.0) / rho0).sqrt();
-    drop(s);
-    let (lag, pb, _) = gk_reference(file);
-    let impedance = (rho0 * k).sqrt();
-    let rate = loading_rate_of(&lag.probe, &pb, window, impedance);
-    let strength = target.at_rate(rate);
-    let read = impedance * (pb.u_max - pb.u_min) / 2.0;
+    let r = gk_reference(file);
+    let rate = loading_rate_of(&r.lag.probe, &r.pb, r.window, r.impedance);
+    let strength = r.target.at_rate(rate);
+    let read = r.impedance * (r.pb.u_max - r.pb.u_min) / 2.0;
     println!(
         "{file}: Grady-Kipp reference: loading rate {rate:.4e} Pa/s; model strength at that rate {:.4} GPa; read {:.4} GPa",
         strength * 1e-9,
@@ -1009,7 +1013,7 @@ fn lagrangian_reference_with_grady_kipp_reads_the_model_strength() {
 #[ignore = "heavy: 38,400 particles; docs/verification.md section 6, the wide duct at dx = 10 um"]
 fn spall_with_grady_kipp_wide_fine_against_the_reference() {
     let file = "spall_grady_kipp_wide_fine.toml";
-    let (lag, pb, dz) = gk_reference(file);
+    let GkReference { lag, pb, dz, .. } = gk_reference(file);
     let gk = grady_kipp_wide_fine();
     print_record(file, &gk.run.rec, Some(&lag.probe));
     let z_ref = first_cluster(lag.first_failure.clone().expect("the reference fails").1, 1.5 * dz).0;

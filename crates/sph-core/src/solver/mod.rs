@@ -299,7 +299,8 @@ impl Solver {
 
     /// On several ranks: this rank and the row bounds of every rank (`R + 1` of them, rank `r`
     /// owning rows `bounds[r]..bounds[r + 1]` of the real particles), as the last partition cut
-    /// them; the same on every rank. `None` in one process (and before the first partition).
+    /// them; the same on every rank. `None` in one process (a run on one rank is one process:
+    /// [`Solver::new_on_ranks`] keeps no ranks then) and before the first partition.
     /// The outputs that every rank writes for its own rows (snapshot pieces) use these bounds.
     pub fn rank_rows(&self) -> Option<(usize, &[usize])> {
         let r = self.ranks.as_ref()?;

@@ -157,27 +157,26 @@ fn write_fields(
 /// The vertex list 0..N-1 of the XDMF polyvertex topology (ParaView's Xdmf3 readers make no
 /// cells without it).
 fn write_connectivity(path: &Path, file: &hdf5::File, n: usize) -> Result<()> {
-    let vertices: Vec<u32> = (0..n as u32).collect();
+    index_dataset(path, file, CONNECTIVITY, 0..n, "vertex list 0..N-1 of the XDMF polyvertex topology")
+}
+
+/// A dataset of the indices `values` (uint32) with its `description` attribute.
+fn index_dataset(path: &Path, file: &hdf5::File, name: &str, values: Range<usize>, description: &str) -> Result<()> {
+    let data: Vec<u32> = values.map(|i| i as u32).collect();
     let ds = file
         .new_dataset::<u32>()
-        .shape([n])
-        .create(CONNECTIVITY)
-        .and_then(|d| d.write_raw(vertices.as_slice()).map(|_| d))
+        .shape([data.len()])
+        .create(name)
+        .and_then(|d| d.write_raw(data.as_slice()).map(|_| d))
         .map_err(Error::hdf5(path))?;
-    string_attr(path, &ds, "description", "vertex list 0..N-1 of the XDMF polyvertex topology")
+    string_attr(path, &ds, "description", description)
 }
 
 /// The global ids of a piece's rows (`/particle_id`: the particle's row in the run, the order of
 /// `particles.csv`).
 fn write_ids(path: &Path, file: &hdf5::File, rows: &Range<usize>) -> Result<()> {
-    let ids: Vec<u32> = rows.clone().map(|i| i as u32).collect();
-    let ds = file
-        .new_dataset::<u32>()
-        .shape([ids.len()])
-        .create(PARTICLE_ID)
-        .and_then(|d| d.write_raw(ids.as_slice()).map(|_| d))
-        .map_err(Error::hdf5(path))?;
-    string_attr(path, &ds, "description", "global id of each row (its row in the whole run and in particles.csv)")
+    let description = "global id of each row (its row in the whole run and in particles.csv)";
+    index_dataset(path, file, PARTICLE_ID, rows.clone(), description)
 }
 
 /// The group `/meta`: scenario text, file and name, plan, code version, units, names.

@@ -109,8 +109,10 @@ struct Grid<'a> {
     q: Vec<f64>,
     c: Vec<f64>,
     failed: Vec<bool>,
-    /// Grady-Kipp: every zone's flaw rows, their damage, and the zone's mean damage.
+    /// Grady-Kipp: every zone's flaw rows, its weakest flaw, their damage, and the zone's mean
+    /// damage.
     flaws: Vec<Vec<Vec<f64>>>,
+    weakest: Vec<f64>,
     damage: Vec<Vec<f64>>,
     d_mean: Vec<f64>,
 }
@@ -147,6 +149,10 @@ impl<'a> Grid<'a> {
             None => vec![Vec::new(); nz],
         };
         let damage = flaws.iter().map(|rows| vec![0.0; rows.len()]).collect();
+        let weakest = flaws
+            .iter()
+            .map(|rows| rows.iter().filter_map(|r| r.first()).fold(f64::INFINITY, |a, &b| a.min(b)))
+            .collect();
         Grid {
             mat,
             x0: x.clone(),
@@ -161,6 +167,7 @@ impl<'a> Grid<'a> {
             c: vec![c; nz],
             failed: vec![false; nz],
             flaws,
+            weakest,
             damage,
             d_mean: vec![0.0; nz],
         }
@@ -181,11 +188,12 @@ impl<'a> Grid<'a> {
     /// zone's mean damage; true when a row of the zone fails (`D = 1`) in this update.
     fn grady_kipp(&mut self, i: usize, dt: f64) -> bool {
         let Some(gk) = &self.mat.grady_kipp else { return false };
-        if self.flaws[i].is_empty() {
-            return false;
-        }
         let sigma_t = (-self.p[i] + self.s[i]).max(-self.p[i] - 0.5 * self.s[i]);
         let eps = sigma_t / gk.young;
+        // No flaw of the zone active (or none at all): nothing changes.
+        if eps < self.weakest[i] {
+            return false;
+        }
         let mut newly = false;
         for (d, row) in self.damage[i].iter_mut().zip(&self.flaws[i]) {
             if *d < 1.0 && row.first().is_some_and(|&e| e <= eps) {

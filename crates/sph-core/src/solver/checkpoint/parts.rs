@@ -126,10 +126,8 @@ impl Checkpoint {
         parts.sort_by_key(|p| p.piece);
         let first = parts.first().ok_or_else(|| err("no checkpoint part".into()))?;
         let (pieces, n_real, step) = (first.pieces, first.n_real, first.ck.step);
+        // A part comes from `part` or `from_bytes`, both of this format.
         for (k, p) in parts.iter().enumerate() {
-            if p.format != CHECKPOINT_FORMAT {
-                return Err(err(format!("checkpoint format {} is not the supported {}", p.format, CHECKPOINT_FORMAT)));
-            }
             if (p.piece, p.pieces, p.n_real, p.ck.step) != (k, pieces, n_real, step) {
                 return Err(err(format!(
                     "part {} of {} (step {}) does not belong with part 0 of {pieces} (step {step})",
