@@ -197,17 +197,22 @@ pub(super) fn group_sums<
 /// listed pairs beyond the support (a wide Verlet skin lists two or three times as many) as the
 /// scalar loop does; the steps' own test of the same pairs keeps them all.
 #[inline(always)]
+///
+/// Branch-free: every entry is written and the length advances only for the pairs kept, so a
+/// list whose skin pairs interleave with the support's costs no mispredicted branch per entry
+/// (the branching form spent about a quarter of the pass's time here on the Taylor bar).
 fn support_filter<K: Kernel>(inp: &PassInput<'_>, row: &[u32], i: usize, out: &mut Vec<u32>) {
     out.clear();
+    out.resize(row.len(), 0);
     let (xi, hi) = (inp.x[i], inp.h[i]);
+    let mut len = 0;
     for &j in row {
         let r2 = (xi - inp.x[j as usize]).norm_squared();
         let rc = K::SUPPORT * (0.5 * (hi + inp.h[j as usize]));
-        if r2 >= rc * rc || r2 == 0.0 {
-            continue;
-        }
-        out.push(j);
+        out[len] = j;
+        len += usize::from(!((r2 >= rc * rc) | (r2 == 0.0)));
     }
+    out.truncate(len);
 }
 
 /// Lane `k` of the accumulators into `out[k]`.
