@@ -2,8 +2,8 @@
 //!
 //! The energy accounts and every other sum over the particles must give the same bits on any
 //! number of threads and, distributed over MPI ranks, on any number of ranks (docs/parallel.md).
-//! A floating-point sum depends on the order of its additions; a sum in a fixed order
-//! ([`crate::par::ordered_sum`]) needs every term in one place. [`ExactSum`] needs neither: it
+//! A floating-point sum depends on the order of its additions; a sum in a fixed order needs every
+//! term in one place. [`ExactSum`] needs neither: it
 //! holds the sum exactly, as a fixed-point integer spanning the whole `f64` range (2^-1074 to
 //! 2^1024, Kulisch & Miranker 1986), in 67 signed 64-bit limbs of 32-bit digits. Adding a term is
 //! exact, so any order and any grouping of the terms give the same integer, and accumulators are

@@ -8,12 +8,16 @@
 //! parallel with `rayon::join`; each row is written by exactly one piece, so the result does not
 //! depend on the number of threads.
 //!
-//! Floating-point sums are not associative, so a parallel reduction (rayon's `sum`, or partial
-//! sums per chunk) would change the last bits of the energy accounts with respect to the
-//! sequential loop the results were validated with. [`ordered_blocks`] keeps those bits: the
-//! terms are computed in parallel one block of [`BLOCK`] rows at a time into a scratch buffer and
-//! then added one by one in row order, so only a block of terms is ever stored.
+//! Floating-point sums are not associative, so a parallel reduction in floating point (rayon's
+//! `sum`, or partial sums per chunk) would make the last bits of the energy accounts depend on
+//! how the rows were cut among threads or ranks. The sums over the particles are therefore exact
+//! ([`exact_sums`], [`crate::exact_sum::ExactSum`]): every term is added exactly and the sum is
+//! rounded once, so any order and grouping of the terms, on any number of threads or ranks, gives
+//! the same bits (the correctly rounded sum). [`ordered_blocks`] evaluates per-row terms in
+//! parallel one block of [`BLOCK`] rows at a time into a scratch buffer and hands them over in
+//! row order, so only a block of terms is ever stored.
 
+use crate::exact_sum::ExactSum;
 use rayon::prelude::*;
 use std::ops::Range;
 
@@ -124,26 +128,29 @@ pub fn ordered_blocks_in<T: Clone + Send, A>(
     }
 }
 
-/// `sum_i term(i)` over `0..n` with the terms evaluated in parallel and added in index order
-/// starting from `zero` (the bits of `(0..n).fold(zero, |s, i| s + term(i))`; `Iterator::sum`
-/// of floats starts from `-0.0`), whatever the number of threads.
-pub fn ordered_sum<const K: usize>(n: usize, zero: f64, term: impl Fn(usize) -> [f64; K] + Sync) -> [f64; K] {
-    let mut acc = [zero; K];
-    ordered_blocks(
-        n,
-        [0.0; K],
-        &mut acc,
-        |range, terms: &mut [[f64; K]]| {
-            let lo = range.start;
-            terms.par_iter_mut().enumerate().for_each(|(k, t)| *t = term(lo + k));
-        },
-        |acc, t| {
-            for (a, v) in acc.iter_mut().zip(t) {
-                *a += v;
+/// The `K` sums `sum_i term(i)[k]` over `0..n`, each exact and rounded once to the nearest `f64`
+/// ([`ExactSum`]): the terms are evaluated and accumulated in parallel pieces and the pieces'
+/// accumulators merged, and the result has the same bits for any number of threads (and for any
+/// split of the rows among ranks whose accumulators are merged). An empty sum, or one that cancels
+/// exactly, is `+0.0`.
+pub fn exact_sums<const K: usize>(n: usize, term: impl Fn(usize) -> [f64; K] + Sync) -> [f64; K] {
+    let blank = || std::array::from_fn::<ExactSum, K, _>(|_| ExactSum::new());
+    (0..n)
+        .into_par_iter()
+        .with_min_len(GRAIN)
+        .fold(blank, |mut acc, i| {
+            for (a, t) in acc.iter_mut().zip(term(i)) {
+                a.add(t);
             }
-        },
-    );
-    acc
+            acc
+        })
+        .reduce(blank, |mut a, b| {
+            for (a, b) in a.iter_mut().zip(&b) {
+                a.merge(b);
+            }
+            a
+        })
+        .map(|s| s.value())
 }
 
 /// Make `dst` a copy of `src`, in parallel pieces when the lengths agree (a buffer refilled every
@@ -189,23 +196,28 @@ mod tests {
         assert!(b.iter().all(|&v| v == 1));
     }
 
-    /// The ordered sum has the bits of the sequential loop, in a pool of any size.
+    /// The exact sums are the correctly rounded sums, the same bits in a pool of any size, and
+    /// differ from a floating-point loop where that loop rounds.
     #[test]
-    fn ordered_sum_matches_the_sequential_loop() {
-        let n = 3 * BLOCK + 123;
-        let term = |i: usize| [((i as f64) * 0.37).sin() * 1e3, 1.0 / (1.0 + i as f64)];
-        let mut seq = [0.0, 0.0];
-        for i in 0..n {
-            let t = term(i);
-            seq[0] += t[0];
-            seq[1] += t[1];
-        }
+    fn exact_sums_are_the_same_on_any_thread_count() {
+        let n = 3 * GRAIN + 123;
+        let big = |i: usize| match i % 4 {
+            0 => 1e100,
+            2 => -1e100,
+            _ => 1.0,
+        };
+        let term = |i: usize| [((i as f64) * 0.37).sin() * 1e3, 1.0 / (1.0 + i as f64), big(i)];
+        let serial = exact_sums(n, term);
         for threads in [1, 2, 3] {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-            let par = pool.install(|| ordered_sum(n, 0.0, term));
-            assert_eq!(par.map(f64::to_bits), seq.map(f64::to_bits));
+            let par = pool.install(|| exact_sums(n, term));
+            assert_eq!(par.map(f64::to_bits), serial.map(f64::to_bits));
         }
-        let s: f64 = (0..n).map(|i| term(i)[0]).sum();
-        assert_eq!(ordered_sum(n, -0.0, |i| [term(i)[0]])[0].to_bits(), s.to_bits());
+        // +-1e100 between the ones: the loop loses every one added to 1e100, the exact sum none.
+        assert_eq!(serial[2], (0..n).filter(|i| i % 2 == 1).count() as f64);
+        let looped = (0..n).fold(0.0, |s, i| s + big(i));
+        assert_ne!(looped, serial[2]);
+        // Terms that cancel exactly give +0.0.
+        assert_eq!(exact_sums(4, |i| [if i % 2 == 0 { 0.1 } else { -0.1 }])[0].to_bits(), 0.0f64.to_bits());
     }
 }

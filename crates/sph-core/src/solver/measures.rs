@@ -4,15 +4,14 @@
 use super::Solver;
 use crate::diagnostics::{relative_drift, taylor_extent, EnergyRecord, ImpactMeasures, TaylorExtent};
 use crate::math::{Real, Vec3};
-use crate::par::ordered_sum;
+use crate::par::exact_sums;
 
 impl Solver {
     /// Current energy record.
     pub fn energy(&self) -> EnergyRecord {
         let p = &self.particles;
-        // Added in particle order from -0.0, as `Iterator::sum` does.
-        let [kinetic, internal] =
-            ordered_sum(p.n_real, -0.0, |i| [0.5 * p.m[i] * p.v[i].norm_squared(), p.m[i] * p.e[i]]);
+        // Exact sums, rounded once: the same bits however the particles are split.
+        let [kinetic, internal] = exact_sums(p.n_real, |i| [0.5 * p.m[i] * p.v[i].norm_squared(), p.m[i] * p.e[i]]);
         let a = &self.accounts;
         // Ghost work is accumulated; the repulsive particles' share is their potential, exact.
         let wall_work = a.wall_work + self.power.repulsive_potential;
@@ -37,7 +36,8 @@ impl Solver {
     /// Linear momentum of the real particles (kg m/s).
     pub fn momentum(&self) -> Vec3 {
         let p = &self.particles;
-        (0..p.n_real).fold(Vec3::zeros(), |acc, i| acc + p.v[i] * p.m[i])
+        let [x, y, z] = exact_sums(p.n_real, |i| (p.v[i] * p.m[i]).into());
+        Vec3::new(x, y, z)
     }
 
     /// Taylor-bar measures: `(L1/L0, R1/R0, extent)`, when the scenario asks for them.

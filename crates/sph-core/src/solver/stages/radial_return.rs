@@ -10,6 +10,7 @@
 //! the final kick commits the plastic strain, the plastic work and the Johnson-Cook fracture
 //! damage (docs/damage.md).
 
+use crate::exact_sum::ExactSum;
 use crate::material::{StrengthKind, StrengthModel, StrengthState};
 use crate::math::{Real, Sym3};
 use crate::par::{for_each_piece, ordered_blocks, GRAIN};
@@ -73,10 +74,9 @@ impl Solver {
                 None => 0.0,
             }
         };
-        // The plastic work is added in particle order (a particle that commits none adds +0.0,
-        // which leaves the sum's bits unchanged: it starts from +0.0 and so is never -0.0).
+        // The plastic work of the step is an exact sum, rounded once (`crate::exact_sum`).
         let (mut damage, mut temperature) = (p.damage.as_deref_mut(), p.temperature.as_deref_mut());
-        let mut work = 0.0;
+        let mut work = ExactSum::new();
         ordered_blocks(
             n,
             0.0,
@@ -99,8 +99,8 @@ impl Solver {
                     }
                 });
             },
-            |w, t| *w += t,
+            |w, t| w.add(*t),
         );
-        self.accounts.plastic_work += work;
+        self.accounts.plastic_work += work.value();
     }
 }

@@ -4,20 +4,20 @@
 //! the energy account, exact rather than integrated.
 
 use crate::boundary;
-use crate::par::{ordered_sum, GRAIN};
+use crate::par::{exact_sums, GRAIN};
 use crate::solver::Solver;
 use rayon::prelude::*;
 
 impl Solver {
     /// The repulsive-wall stage: add the walls' acceleration to the new rates and take their
-    /// potential (added in particle order).
+    /// potential (an exact sum).
     pub(crate) fn repulsive_wall_stage(&mut self) {
         let n = self.particles.n_real;
         let rep = boundary::repulsive_pass(&self.walls, &self.particles.x[..n]);
         let m = &self.particles.m;
         let out = &mut self.half_step.new_rates;
         out.par_iter_mut().zip(&rep).with_min_len(GRAIN).for_each(|(o, (ar, _))| o.a += ar);
-        let [potential] = ordered_sum(n, 0.0, |i| [m[i] * rep[i].1]);
+        let [potential] = exact_sums(n, |i| [m[i] * rep[i].1]);
         self.power.repulsive_potential = potential;
     }
 }

@@ -203,7 +203,7 @@ impl Solver {
 
     /// After the pass on several ranks: every rank's rows of what the pass wrote (the new rates,
     /// the deviatoric state and rates, the new Balsara factors) and of the totals' terms,
-    /// gathered into every rank's columns; the totals added in row order, as in one process.
+    /// gathered into every rank's columns; the totals are exact sums, so they are those of one process.
     fn gather_pass(&mut self, rk: &mut crate::ranks::Ranks) -> PassTotals {
         let n = self.particles.n_real;
         let strength = self.particles.s.is_some();
@@ -227,7 +227,7 @@ impl Solver {
             }
         }
         rk.gather_rows(width);
-        let mut totals = PassTotals::default();
+        let mut totals = pass::PassSums::default();
         let out = &mut self.half_step.new_rates;
         let r = &mut self.rates;
         let mut s = self.particles.s.as_deref_mut();
@@ -245,7 +245,7 @@ impl Solver {
                 r.balsara_next[i] = v[at];
             }
         }
-        totals
+        totals.totals()
     }
 }
 

@@ -11,7 +11,7 @@
 //! "Vectorised pair pass").
 
 use super::batch;
-pub use super::totals::{PassTotals, RowTerms};
+pub use super::totals::{PassSums, PassTotals, RowTerms};
 use crate::kernel::anisotropic::{self, Ellipsoid};
 use crate::kernel::Kernel;
 use crate::math::{Mat3, Real, Sym3, Vec3};
@@ -159,7 +159,7 @@ pub struct StrengthRows<'a> {
 /// Jaumann stress rate ([`stress_rate`]) and the effective strain rate of the row are stored (and
 /// `S` kicked, see [`RowEnd`]); with `balsara` the new Balsara factors
 /// ([`artificial_viscosity::balsara_factor`]) go there (the pass reads the old ones). Returns the
-/// totals, added in row order. `STRENGTH`, `VISC`, `HEAT` select the fused terms; `GRADV`
+/// totals (exact sums, rounded once). `STRENGTH`, `VISC`, `HEAT` select the fused terms; `GRADV`
 /// computes the velocity gradient (always with strength, and for the Balsara switch); `BALSARA`
 /// scales `Pi_ij` by `(f_i + f_j)/2`; `ART` adds the artificial stress.
 ///
@@ -191,7 +191,7 @@ pub fn force_pass<
     let (shear, body) = strength.as_ref().map_or((&[][..], &[][..]), |st| (st.shear, st.body));
     let mut strength = strength.map(|st| (st.s, st.ds, st.edot));
     let mut balsara = balsara;
-    let mut totals = PassTotals::default();
+    let mut totals = PassSums::default();
     // The vectorised sums (every term but the artificial stress, the kernel correction and the
     // anisotropic kernels),
     // dispatched to the widest instruction set of the machine; the scalar loop otherwise.
@@ -272,7 +272,7 @@ pub fn force_pass<
             }
         },
     );
-    totals
+    totals.totals()
 }
 
 /// The scalar sums of the rows `first..first + sums.len()`, `own[k]` the (damaged) deviatoric

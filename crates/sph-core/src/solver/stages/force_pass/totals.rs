@@ -1,7 +1,9 @@
 //! What the pass adds up over its rows: the totals the energy accounts integrate and the pair
-//! count, and one row's terms of them, added in row order (so the sum has the same bits on any
-//! thread or rank count).
+//! count, and one row's terms of them. The powers are exact sums rounded once
+//! ([`crate::exact_sum`]), so they have the same bits whatever order or grouping of the rows
+//! they are added in, on any thread or rank count.
 
+use crate::exact_sum::ExactSum;
 use crate::math::Real;
 
 /// What the pass adds up over all particles.
@@ -15,8 +17,8 @@ pub struct PassTotals {
     pub pairs: u64,
 }
 
-/// One row's terms of [`PassTotals`], kept for one block of rows and added in row order (or kept
-/// for all the rows of a rank, to be added in row order once every rank's are gathered).
+/// One row's terms of [`PassTotals`], kept for one block of rows (or for all the rows of a rank,
+/// to be added once every rank's are gathered).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct RowTerms {
     /// The row's viscous heating `m_i (de_i/dt)_visc` (W).
@@ -27,12 +29,25 @@ pub struct RowTerms {
     pub pairs: u32,
 }
 
-impl PassTotals {
-    /// Add one row's terms (the totals are these additions in row order).
+/// The exact accumulators of [`PassTotals`].
+#[derive(Clone, Debug, Default)]
+pub struct PassSums {
+    viscous_power: ExactSum,
+    wall_power: ExactSum,
+    pairs: u64,
+}
+
+impl PassSums {
+    /// Add one row's terms, exactly.
     #[inline]
     pub fn add(&mut self, r: &RowTerms) {
-        self.viscous_power += r.viscous_power;
-        self.wall_power += r.wall_power;
+        self.viscous_power.add(r.viscous_power);
+        self.wall_power.add(r.wall_power);
         self.pairs += r.pairs as u64;
+    }
+
+    /// The totals, each power rounded once.
+    pub fn totals(&self) -> PassTotals {
+        PassTotals { viscous_power: self.viscous_power.value(), wall_power: self.wall_power.value(), pairs: self.pairs }
     }
 }
