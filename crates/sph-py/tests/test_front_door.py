@@ -374,6 +374,15 @@ def test_progress_is_silent_without_tqdm(monkeypatch: pytest.MonkeyPatch, capsys
 # --- Ctrl-C ----------------------------------------------------------------------------------------
 
 
+def default_sigint() -> None:
+    """In the child before it starts: Ctrl-C's default disposition. A test suite started in the
+    background (`cmd &` in a script, `nohup`) ignores SIGINT, the ignoring is inherited, and an
+    interpreter that starts with SIGINT ignored installs no KeyboardInterrupt handler."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def interrupt_after(proc: subprocess.Popen, marker: str) -> str:
     """Read stderr lines until one holds `marker`, then send SIGINT; the lines read."""
     import signal
@@ -393,7 +402,12 @@ def test_ctrl_c_stops_the_console_run_with_a_checkpoint(tmp_path: Path) -> None:
     """`sph run` from the console script: Ctrl-C stops after the step, writes a checkpoint and the
     outputs, and exits with 130, as the binary does; `--resume` then finishes the run."""
     out = tmp_path / "run"
-    proc = subprocess.Popen([str(console()), "run", str(CASE07), "--out", str(out)], stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [str(console()), "run", str(CASE07), "--out", str(out)],
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=default_sigint,
+    )
     head = interrupt_after(proc, "sph: taylor_iron with")
     _, rest = proc.communicate(timeout=300)
     assert proc.returncode == 130, head + rest
@@ -419,7 +433,9 @@ def test_ctrl_c_in_python_writes_a_checkpoint(tmp_path: Path) -> None:
         "    print('KeyboardInterrupt at step', sim.step_count, file=sys.stderr)\n"
         "    sys.exit(7)\n"
     )
-    proc = subprocess.Popen([sys.executable, "-c", script], stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-c", script], stderr=subprocess.PIPE, text=True, preexec_fn=default_sigint
+    )
     interrupt_after(proc, "running")
     _, rest = proc.communicate(timeout=300)
     assert proc.returncode == 7, rest
