@@ -141,3 +141,29 @@ fn a_checkpoint_in_parts_joins_into_the_serial_checkpoint() {
     let e = Checkpoint::join(mixed, "parts").expect_err("parts of two steps");
     assert!(e.to_string().contains("step 16"), "{e}");
 }
+
+/// The cut among the ranks weighs each row by its measured cost (`ranks::row_weights`: its list
+/// entries and its pairs inside the support at the last pass), not by its list alone: on the
+/// coarse normal impact, after the lists have been rebuilt during the run, the bounds that every
+/// rank reports differ from the cut by list entries alone, and are the same on every rank.
+#[test]
+fn the_ranks_are_cut_by_the_pairs_of_the_last_pass() {
+    use sph_core::ranks::{partition, row_weights};
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/impact/normal.toml"))
+        .expect("scenario")
+        .replace("spacing = 0.65e-3", "spacing = 1.3e-3")
+        .replace("spacing = 0.625e-3", "spacing = 1.25e-3")
+        .replace("center = [0.0, 0.0, 5.0e-3]", "center = [0.0, 0.0, 5.6e-3]");
+    let mut sc = parse_scenario(&text, "normal.toml").expect("scenario");
+    sc.max_steps = Some(25);
+    let cuts = on_thread_ranks(2, |ex| {
+        let mut s = Solver::new_on_ranks(sc.clone(), Box::new(ex));
+        s.run(|_| true).expect("run on ranks");
+        assert!(s.counters.rebuilds > 1, "no rebuild after the first pass");
+        let nl = s.neighbour_list();
+        let by_entries = partition(&row_weights((0..nl.rows()).map(|i| nl.row(i).len()), &[]), 2);
+        (s.rank_rows().expect("two ranks").1.to_vec(), by_entries)
+    });
+    assert_eq!(cuts[0].0, cuts[1].0, "the ranks disagree on the cut");
+    assert_ne!(cuts[0].0, cuts[0].1, "the cut is the one by list entries alone: the pairs are not weighed");
+}
