@@ -21,6 +21,11 @@ pub fn rank_and_size() -> (usize, usize) {
 
 static RANKS: std::sync::OnceLock<(usize, usize)> = std::sync::OnceLock::new();
 
+/// How long a failing rank waits after its message before it stops every rank, so that `mpirun`
+/// can forward the message first.
+#[cfg(feature = "mpi")]
+const ABORT_GRACE: std::time::Duration = std::time::Duration::from_millis(500);
+
 /// [`main_with_args`] in a process that `mpirun` may have started (the `mpi` feature): MPI is
 /// started first and finalised after the command, and on more than one rank a panic of any rank
 /// names the rank and stops every rank (MPI_Abort) instead of leaving the others waiting.
@@ -41,6 +46,9 @@ where
     if size > 1 {
         std::panic::set_hook(Box::new(move |info| {
             eprintln!("error: rank {rank} of {size} failed: {info}; stopping every rank");
+            // mpirun forwards a rank's stderr through its process manager, which MPI_Abort tears
+            // down: without a pause the message was lost in about one run in three (test-mpi.sh).
+            std::thread::sleep(ABORT_GRACE);
             World.abort(i32::from(EXIT_FAILED))
         }));
     }
