@@ -196,11 +196,12 @@ pub(super) fn group_sums<
 /// test `!(r^2 >= (SUPPORT h_ij)^2 || r^2 == 0)` in its arithmetic. The steps then skip the
 /// listed pairs beyond the support (a wide Verlet skin lists two or three times as many) as the
 /// scalar loop does; the steps' own test of the same pairs keeps them all.
-#[inline(always)]
 ///
 /// Branch-free: every entry is written and the length advances only for the pairs kept, so a
 /// list whose skin pairs interleave with the support's costs no mispredicted branch per entry
-/// (the branching form spent about a quarter of the pass's time here on the Taylor bar).
+/// (the branching form mispredicted about 0.54 times per pair of the normal impact, callgrind's
+/// simulation; docs/performance.md).
+#[inline(always)]
 fn support_filter<K: Kernel>(inp: &PassInput<'_>, row: &[u32], i: usize, out: &mut Vec<u32>) {
     out.clear();
     out.resize(row.len(), 0);
