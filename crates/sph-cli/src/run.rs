@@ -243,6 +243,8 @@ impl RunRecorder {
                     "ranks": st.ranks,
                     "exchange_seconds": st.seconds,
                     "exchanged_values": st.values,
+                    "rows_per_rank": st.rows,
+                    "halo_rows_per_rank": st.halo,
                 }),
             );
         }

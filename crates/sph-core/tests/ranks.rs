@@ -145,10 +145,11 @@ fn a_checkpoint_in_parts_joins_into_the_serial_checkpoint() {
 /// The cut among the ranks weighs each row by its measured cost (`ranks::row_weights`: its list
 /// entries and its pairs inside the support at the last pass), not by its list alone: on the
 /// coarse normal impact, after the lists have been rebuilt during the run, the bounds that every
-/// rank reports differ from the cut by list entries alone, and are the same on every rank.
+/// rank reports differ from the cut by list entries alone, and are the same on every rank; the
+/// halo each rank reports (`ExchangeStats::halo`) is that of the reported cut.
 #[test]
 fn the_ranks_are_cut_by_the_pairs_of_the_last_pass() {
-    use sph_core::ranks::{partition, row_weights};
+    use sph_core::ranks::{halo_rows, partition, row_weights};
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/impact/normal.toml"))
         .expect("scenario")
         .replace("spacing = 0.65e-3", "spacing = 1.3e-3")
@@ -162,7 +163,12 @@ fn the_ranks_are_cut_by_the_pairs_of_the_last_pass() {
         assert!(s.counters.rebuilds > 1, "no rebuild after the first pass");
         let nl = s.neighbour_list();
         let by_entries = partition(&row_weights((0..nl.rows()).map(|i| nl.row(i).len()), &[]), 2);
-        (s.rank_rows().expect("two ranks").1.to_vec(), by_entries)
+        let bounds = s.rank_rows().expect("two ranks").1.to_vec();
+        // The halo each rank reports is that of the cut it reports, and not empty.
+        let stats = s.exchange_stats().expect("two ranks");
+        assert_eq!(stats.halo, halo_rows(nl, &bounds, nl.rows()));
+        assert!(stats.halo.iter().all(|&h| h > 0) && stats.rows.iter().sum::<usize>() == nl.rows());
+        (bounds, by_entries)
     });
     assert_eq!(cuts[0].0, cuts[1].0, "the ranks disagree on the cut");
     assert_ne!(cuts[0].0, cuts[0].1, "the cut is the one by list entries alone: the pairs are not weighed");

@@ -73,12 +73,41 @@ pub fn row_weights(entries: impl Iterator<Item = usize>, pairs: &[u32]) -> Vec<u
     entries.enumerate().map(|(i, e)| e as u64 + PAIR_COST * (pairs.get(i).map_or(0, |&p| p as u64) + 1)).collect()
 }
 
+/// For each rank of the cut `bounds` ([`partition`]), its halo: the number of distinct real rows
+/// outside its range that its rows' neighbour lists name (`j < n_real`; ghost rows are images of
+/// real rows and are not counted). That is what a halo decomposition with this cut would have to
+/// receive every step (the neighbours within the search radius plus the Verlet skin); the
+/// replicated state of today holds every row instead.
+pub fn halo_rows(nl: &NeighbourList, bounds: &[usize], n_real: usize) -> Vec<usize> {
+    // `seen[j] == r + 1`: row `j` already counted for rank `r` (no clearing between ranks).
+    let mut seen = vec![0u32; n_real];
+    bounds
+        .windows(2)
+        .enumerate()
+        .map(|(r, b)| {
+            let mut count = 0;
+            for i in b[0]..b[1] {
+                for &j in nl.row(i) {
+                    let j = j as usize;
+                    if j < n_real && !(b[0]..b[1]).contains(&j) && seen[j] != r as u32 + 1 {
+                        seen[j] = r as u32 + 1;
+                        count += 1;
+                    }
+                }
+            }
+            count
+        })
+        .collect()
+}
+
 /// The ranks of a run and the rows each one owns.
 pub(crate) struct Ranks {
     /// The exchange with the other ranks.
     pub(crate) exchange: Box<dyn Exchange>,
     /// Row bounds of the ranks ([`partition`]), set at every neighbour-list rebuild.
     pub(crate) bounds: Vec<usize>,
+    /// Every rank's halo under the last cut ([`halo_rows`]).
+    halo: Vec<usize>,
     /// The neighbour-list rebuild the bounds were set at.
     bounds_at: Option<u64>,
     /// The pass's terms of the totals of this rank's rows, in row order.
@@ -99,6 +128,7 @@ impl Ranks {
         Ranks {
             exchange,
             bounds: Vec::new(),
+            halo: Vec::new(),
             bounds_at: None,
             terms: Vec::new(),
             pairs: Vec::new(),
@@ -120,6 +150,7 @@ impl Ranks {
         let pairs = if self.pairs.len() == nl.rows() { &self.pairs[..] } else { &[][..] };
         let weights = row_weights((0..nl.rows()).map(|i| nl.row(i).len()), pairs);
         self.bounds = partition(&weights, self.exchange.size());
+        self.halo = halo_rows(nl, &self.bounds, nl.rows());
         self.bounds_at = Some(rebuild);
     }
 
@@ -130,6 +161,8 @@ impl Ranks {
             rank: self.exchange.rank(),
             seconds: self.seconds,
             values: self.values,
+            rows: self.bounds.windows(2).map(|b| b[1] - b[0]).collect(),
+            halo: self.halo.clone(),
         }
     }
 
@@ -154,7 +187,7 @@ impl Ranks {
 }
 
 /// What a distributed run has cost in communication (for reports).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct ExchangeStats {
     /// Number of ranks.
     pub ranks: usize,
@@ -164,11 +197,17 @@ pub struct ExchangeStats {
     pub seconds: f64,
     /// Values (f64) received by this rank, all exchanges together.
     pub values: u64,
+    /// Every rank's real rows under the last cut.
+    pub rows: Vec<usize>,
+    /// Every rank's halo under the last cut ([`halo_rows`]).
+    pub halo: Vec<usize>,
 }
 
 #[cfg(test)]
 mod tests {
-    use super::{partition, row_weights, PAIR_COST};
+    use super::{halo_rows, partition, row_weights, PAIR_COST};
+    use crate::math::Vec3;
+    use crate::neighbors::brute_force;
 
     #[test]
     fn partition_covers_the_rows_in_order_and_balances_the_weight() {
@@ -202,5 +241,22 @@ mod tests {
         assert_eq!(by_entries, 50);
         // Half of the total weight: 50 * 624 + 50 * 384 = 50,400; rows of 624 reach it at 40.
         assert_eq!(by_pairs, 40);
+    }
+
+    #[test]
+    fn a_halo_is_the_distinct_rows_of_other_ranks_in_a_ranks_lists() {
+        // Ten points a unit apart on a line, and two ghost rows beyond the ends; search radius
+        // 1.5 (support 1, h 1, skin 0.5): each row lists its two neighbours.
+        let mut x: Vec<Vec3> = (0..10).map(|i| Vec3::new(i as f64, 0.0, 0.0)).collect();
+        x.extend([Vec3::new(-1.0, 0.0, 0.0), Vec3::new(10.0, 0.0, 0.0)]);
+        let nl = brute_force(&x, &[1.0; 12], 10, 1.0, 0.5);
+        assert_eq!(halo_rows(&nl, &[0, 5, 10], 10), vec![1, 1]);
+        assert_eq!(halo_rows(&nl, &[0, 3, 6, 10], 10), vec![1, 2, 1]);
+        // Radius 2.5: two rows deep on each side of a cut; one rank has no halo.
+        let nl = brute_force(&x, &[1.0; 12], 10, 2.0, 0.5);
+        assert_eq!(halo_rows(&nl, &[0, 5, 10], 10), vec![2, 2]);
+        assert_eq!(halo_rows(&nl, &[0, 10], 10), vec![0]);
+        // A rank of one row between two others: both sides, each row once.
+        assert_eq!(halo_rows(&nl, &[0, 4, 5, 10], 10), vec![2, 4, 2]);
     }
 }
