@@ -142,14 +142,13 @@ fn a_checkpoint_in_parts_joins_into_the_serial_checkpoint() {
     assert!(e.to_string().contains("step 16"), "{e}");
 }
 
-/// The cut among the ranks weighs each row by its measured cost (`ranks::row_weights`: its list
-/// entries and its pairs inside the support at the last pass), not by its list alone: on the
-/// coarse normal impact, after the lists have been rebuilt during the run, the bounds that every
-/// rank reports differ from the cut by list entries alone, and are the same on every rank; the
-/// halo each rank reports (`ExchangeStats::halo`) is that of the reported cut.
+/// Every rank reports its rows and its halo under the last cut (`ExchangeStats`: the rows of
+/// other ranks its lists name, `ranks::halo_rows`), the same on every rank: on 2 thread ranks of
+/// the coarse normal impact, after the lists have been rebuilt during the run, the reported halo
+/// is that of the reported cut, and not empty.
 #[test]
-fn the_ranks_are_cut_by_the_pairs_of_the_last_pass() {
-    use sph_core::ranks::{halo_rows, partition, row_weights};
+fn every_rank_reports_the_halo_of_its_cut() {
+    use sph_core::ranks::halo_rows;
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/impact/normal.toml"))
         .expect("scenario")
         .replace("spacing = 0.65e-3", "spacing = 1.3e-3")
@@ -157,19 +156,17 @@ fn the_ranks_are_cut_by_the_pairs_of_the_last_pass() {
         .replace("center = [0.0, 0.0, 5.0e-3]", "center = [0.0, 0.0, 5.6e-3]");
     let mut sc = parse_scenario(&text, "normal.toml").expect("scenario");
     sc.max_steps = Some(25);
-    let cuts = on_thread_ranks(2, |ex| {
+    let reports = on_thread_ranks(2, |ex| {
         let mut s = Solver::new_on_ranks(sc.clone(), Box::new(ex));
         s.run(|_| true).expect("run on ranks");
-        assert!(s.counters.rebuilds > 1, "no rebuild after the first pass");
+        assert!(s.counters.rebuilds > 1, "no rebuild during the run");
         let nl = s.neighbour_list();
-        let by_entries = partition(&row_weights((0..nl.rows()).map(|i| nl.row(i).len()), &[]), 2);
         let bounds = s.rank_rows().expect("two ranks").1.to_vec();
-        // The halo each rank reports is that of the cut it reports, and not empty.
         let stats = s.exchange_stats().expect("two ranks");
         assert_eq!(stats.halo, halo_rows(nl, &bounds, nl.rows()));
-        assert!(stats.halo.iter().all(|&h| h > 0) && stats.rows.iter().sum::<usize>() == nl.rows());
-        (bounds, by_entries)
+        assert_eq!(stats.rows, bounds.windows(2).map(|b| b[1] - b[0]).collect::<Vec<_>>());
+        assert!(stats.halo.iter().all(|&h| h > 0));
+        (stats.rows, stats.halo)
     });
-    assert_eq!(cuts[0].0, cuts[1].0, "the ranks disagree on the cut");
-    assert_ne!(cuts[0].0, cuts[0].1, "the cut is the one by list entries alone: the pairs are not weighed");
+    assert_eq!(reports[0], reports[1], "the ranks disagree on the cut or its halo");
 }

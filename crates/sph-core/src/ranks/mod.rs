@@ -59,20 +59,6 @@ pub fn partition(weights: &[u64], parts: usize) -> Vec<usize> {
     bounds
 }
 
-/// The cost of a row in the pass, relative to one listed neighbour, per pair inside the support
-/// ([`row_weights`]). Measured with `perf record` on the vector pass (1 thread, 24 December 2026,
-/// docs/performance.md): a pair's step costs 3.5 (iron Taylor bar) and 4.8 (normal impact) times
-/// a list entry's support test.
-pub const PAIR_COST: u64 = 4;
-
-/// Each row's weight in the partition, its measured cost in the pass in units of one list
-/// entry's support test: `entries + PAIR_COST (pairs + 1)`, `pairs` the row's pairs inside the
-/// support at the last pass (the `+ 1` the row's own work at its end, about a pair's). Without
-/// pair counts (before the first pass, or after a change of the rows) `entries + PAIR_COST`.
-pub fn row_weights(entries: impl Iterator<Item = usize>, pairs: &[u32]) -> Vec<u64> {
-    entries.enumerate().map(|(i, e)| e as u64 + PAIR_COST * (pairs.get(i).map_or(0, |&p| p as u64) + 1)).collect()
-}
-
 /// For each rank of the cut `bounds` ([`partition`]), its halo: the number of distinct real rows
 /// outside its range that its rows' neighbour lists name (`j < n_real`; ghost rows are images of
 /// real rows and are not counted). That is what a halo decomposition with this cut would have to
@@ -112,9 +98,6 @@ pub(crate) struct Ranks {
     bounds_at: Option<u64>,
     /// The pass's terms of the totals of this rank's rows, in row order.
     pub(crate) terms: Vec<RowTerms>,
-    /// Every row's pairs inside the support at the last pass (gathered from every rank, so the
-    /// same on all of them; empty before the first pass): the measured part of a row's cost.
-    pub(crate) pairs: Vec<u32>,
     /// Scratch: this rank's packed rows, and every rank's.
     pub(crate) local: Vec<f64>,
     pub(crate) all: Vec<f64>,
@@ -131,7 +114,6 @@ impl Ranks {
             halo: Vec::new(),
             bounds_at: None,
             terms: Vec::new(),
-            pairs: Vec::new(),
             local: Vec::new(),
             all: Vec::new(),
             seconds: 0.0,
@@ -139,16 +121,16 @@ impl Ranks {
         }
     }
 
-    /// Cut the rows among the ranks again when the lists were rebuilt since the last cut, each
-    /// row weighted by its cost in the pass ([`row_weights`]: its list entries and its pairs
-    /// inside the support at the last pass). Every rank has the same lists and the same gathered
-    /// pair counts, so every rank computes the same cut.
+    /// Cut the rows among the ranks again when the lists were rebuilt since the last cut: each
+    /// row weighs its neighbour count plus one (the pass tests every listed neighbour against the
+    /// support and evaluates the pairs inside it). Every rank has the same lists, so every rank
+    /// computes the same cut. (A weight that adds the row's pairs inside the support at the last
+    /// pass, four times over, was measured slower on 2 ranks: docs/parallel.md.)
     pub(crate) fn partition(&mut self, nl: &NeighbourList, rebuild: u64) {
         if self.bounds_at == Some(rebuild) && self.bounds.last() == Some(&nl.rows()) {
             return;
         }
-        let pairs = if self.pairs.len() == nl.rows() { &self.pairs[..] } else { &[][..] };
-        let weights = row_weights((0..nl.rows()).map(|i| nl.row(i).len()), pairs);
+        let weights: Vec<u64> = (0..nl.rows()).map(|i| nl.row(i).len() as u64 + 1).collect();
         self.bounds = partition(&weights, self.exchange.size());
         self.halo = halo_rows(nl, &self.bounds, nl.rows());
         self.bounds_at = Some(rebuild);
@@ -205,7 +187,7 @@ pub struct ExchangeStats {
 
 #[cfg(test)]
 mod tests {
-    use super::{halo_rows, partition, row_weights, PAIR_COST};
+    use super::{halo_rows, partition};
     use crate::math::Vec3;
     use crate::neighbors::brute_force;
 
@@ -226,21 +208,6 @@ mod tests {
         // More parts than rows: empty ranges, still covering everything.
         assert_eq!(partition(&[5, 5], 4), vec![0, 0, 1, 1, 2]);
         assert_eq!(partition(&[], 3), vec![0, 0, 0, 0]);
-    }
-
-    #[test]
-    fn the_weights_count_the_pairs_measured_at_the_last_pass() {
-        // 100 rows of 300 listed neighbours (a wide skin), the first half 80 pairs inside the
-        // support each, the second half 20: the pairs move the cut of 2 parts towards the start.
-        let entries = || std::iter::repeat_n(300usize, 100);
-        let pairs: Vec<u32> = (0..100).map(|i| if i < 50 { 80 } else { 20 }).collect();
-        let w = row_weights(entries(), &pairs);
-        assert_eq!((w[0], w[99]), (300 + PAIR_COST * 81, 300 + PAIR_COST * 21));
-        let by_pairs = partition(&w, 2)[1];
-        let by_entries = partition(&row_weights(entries(), &[]), 2)[1];
-        assert_eq!(by_entries, 50);
-        // Half of the total weight: 50 * 624 + 50 * 384 = 50,400; rows of 624 reach it at 40.
-        assert_eq!(by_pairs, 40);
     }
 
     #[test]

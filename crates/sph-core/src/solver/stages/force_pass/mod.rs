@@ -231,11 +231,9 @@ impl Solver {
         let out = &mut self.half_step.new_rates;
         let r = &mut self.rates;
         let mut s = self.particles.s.as_deref_mut();
-        rk.pairs.resize(n, 0);
         for (i, v) in rk.all.chunks_exact(width).enumerate().take(n) {
             out[i] = PassOut { a: Vec3::new(v[0], v[1], v[2]), dlnrho: v[3], de: v[4] };
             totals.add(&pass::RowTerms { viscous_power: v[5], wall_power: v[6], pairs: v[7] as u32 });
-            rk.pairs[i] = v[7] as u32;
             let mut at = 8;
             if let Some(s) = s.as_deref_mut() {
                 s[i] = sym3_from(&v[at..at + 6]);
