@@ -92,8 +92,6 @@ pub(crate) struct Ranks {
     pub(crate) exchange: Box<dyn Exchange>,
     /// Row bounds of the ranks ([`partition`]), set at every neighbour-list rebuild.
     pub(crate) bounds: Vec<usize>,
-    /// Every rank's halo under the last cut ([`halo_rows`]).
-    halo: Vec<usize>,
     /// The neighbour-list rebuild the bounds were set at.
     bounds_at: Option<u64>,
     /// The pass's terms of the totals of this rank's rows, in row order.
@@ -111,7 +109,6 @@ impl Ranks {
         Ranks {
             exchange,
             bounds: Vec::new(),
-            halo: Vec::new(),
             bounds_at: None,
             terms: Vec::new(),
             local: Vec::new(),
@@ -132,19 +129,20 @@ impl Ranks {
         }
         let weights: Vec<u64> = (0..nl.rows()).map(|i| nl.row(i).len() as u64 + 1).collect();
         self.bounds = partition(&weights, self.exchange.size());
-        self.halo = halo_rows(nl, &self.bounds, nl.rows());
         self.bounds_at = Some(rebuild);
     }
 
-    /// Statistics of the exchange so far.
-    pub(crate) fn stats(&self) -> ExchangeStats {
+    /// Statistics of the exchange so far, with the halos of the last cut on the lists `nl` it
+    /// was made on (none if the lists have other rows).
+    pub(crate) fn stats(&self, nl: &NeighbourList) -> ExchangeStats {
+        let cut = self.bounds.last() == Some(&nl.rows());
         ExchangeStats {
             ranks: self.exchange.size(),
             rank: self.exchange.rank(),
             seconds: self.seconds,
             values: self.values,
             rows: self.bounds.windows(2).map(|b| b[1] - b[0]).collect(),
-            halo: self.halo.clone(),
+            halo: if cut { halo_rows(nl, &self.bounds, nl.rows()) } else { Vec::new() },
         }
     }
 

@@ -311,7 +311,7 @@ impl Solver {
 
     /// The communication of a run on several ranks so far (`None` in one process).
     pub fn exchange_stats(&self) -> Option<crate::ranks::ExchangeStats> {
-        self.ranks.as_ref().map(|r| r.stats())
+        self.ranks.as_ref().map(|r| r.stats(&self.neighbours.nl))
     }
 
     /// The evaluation that starts a run: the plan's evaluation stages

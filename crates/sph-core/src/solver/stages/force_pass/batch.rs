@@ -203,7 +203,7 @@ pub(super) fn group_sums<
 /// simulation; docs/performance.md).
 #[inline(always)]
 fn support_filter<K: Kernel>(inp: &PassInput<'_>, row: &[u32], i: usize, out: &mut Vec<u32>) {
-    out.clear();
+    // Every entry up to `len` is written below, so only a longer row needs new (zeroed) slots.
     out.resize(row.len(), 0);
     let (xi, hi) = (inp.x[i], inp.h[i]);
     let mut len = 0;
