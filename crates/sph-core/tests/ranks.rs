@@ -144,10 +144,11 @@ fn a_checkpoint_in_parts_joins_into_the_serial_checkpoint() {
 
 /// Every rank reports its rows and its halo under the last cut (`ExchangeStats`: the rows of
 /// other ranks its lists name, `ranks::halo_rows`), the same on every rank: on 2 thread ranks of
-/// the coarse normal impact, after the lists have been rebuilt during the run, the reported halo
-/// is that of the reported cut, and not empty.
+/// the coarse normal impact, after the lists have been rebuilt during the run, each rank lists its
+/// own rows only, exactly the serial run's rows there, and the reported halo is that of the
+/// reported cut on the serial run's lists, and not empty.
 #[test]
-fn every_rank_reports_the_halo_of_its_cut() {
+fn every_rank_lists_its_own_rows_and_reports_the_halo_of_its_cut() {
     use sph_core::ranks::halo_rows;
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/impact/normal.toml"))
         .expect("scenario")
@@ -156,17 +157,26 @@ fn every_rank_reports_the_halo_of_its_cut() {
         .replace("center = [0.0, 0.0, 5.0e-3]", "center = [0.0, 0.0, 5.6e-3]");
     let mut sc = parse_scenario(&text, "normal.toml").expect("scenario");
     sc.max_steps = Some(25);
+    let mut serial = Solver::new(sc.clone());
+    serial.run(|_| true).expect("serial run");
+    let full = serial.neighbour_list().to_csr();
     let reports = on_thread_ranks(2, |ex| {
         let mut s = Solver::new_on_ranks(sc.clone(), Box::new(ex));
         s.run(|_| true).expect("run on ranks");
         assert!(s.counters.rebuilds > 1, "no rebuild during the run");
-        let nl = s.neighbour_list();
-        let bounds = s.rank_rows().expect("two ranks").1.to_vec();
+        let (rank, bounds) = s.rank_rows().expect("two ranks");
+        let (offsets, entries) = s.neighbour_list().to_csr();
+        for i in 0..s.particles.n_real {
+            let own = (bounds[rank]..bounds[rank + 1]).contains(&i);
+            let want = if own { &full.1[full.0[i]..full.0[i + 1]] } else { &[][..] };
+            assert_eq!(&entries[offsets[i]..offsets[i + 1]], want, "rank {rank}, row {i}");
+        }
         let stats = s.exchange_stats().expect("two ranks");
-        assert_eq!(stats.halo, halo_rows(nl, &bounds, nl.rows()));
         assert_eq!(stats.rows, bounds.windows(2).map(|b| b[1] - b[0]).collect::<Vec<_>>());
         assert!(stats.halo.iter().all(|&h| h > 0));
-        (stats.rows, stats.halo)
+        (bounds.to_vec(), stats.halo)
     });
     assert_eq!(reports[0], reports[1], "the ranks disagree on the cut or its halo");
+    let (bounds, halo) = &reports[0];
+    assert_eq!(halo, &halo_rows(serial.neighbour_list(), bounds, serial.particles.n_real));
 }

@@ -32,6 +32,7 @@
 
 mod grid;
 pub mod kd_tree;
+mod own_rows;
 mod query;
 pub mod row_sort;
 
@@ -150,8 +151,27 @@ impl NeighbourList {
         support: Real,
         skin: Real,
     ) {
+        self.rebuild_rows(search, x, h, (rows, 0..rows), support, skin)
+    }
+
+    /// [`NeighbourList::rebuild_with`] for the rows `own` of `0..rows` only (`rows_own =
+    /// (rows, own)`; a rank's own rows, `crate::ranks`): those rows are exactly the full list's,
+    /// every other row is empty. The one-sided pairs that points outside `own` contribute to its
+    /// rows are found from a grid of the points `own` ([`own_rows::outside_pairs`]), so the work
+    /// is that of the rows `own` plus one cheap test per other point.
+    pub fn rebuild_rows(
+        &mut self,
+        search: NeighbourSearch,
+        x: &[Vec3],
+        h: &[Real],
+        rows_own: (usize, std::ops::Range<usize>),
+        support: Real,
+        skin: Real,
+    ) {
+        let (rows, own) = rows_own;
         let n = x.len();
         assert!(rows <= n && h.len() == n, "neighbour search: {rows} rows of {n} points, {} h", h.len());
+        assert!(own.start <= own.end && own.end <= rows, "neighbour search: own rows {own:?} of {rows}");
         let n_chunks = rows.div_ceil(CHUNK_ROWS);
         self.chunks.resize_with(n_chunks, Vec::new);
         self.ends.clear();
@@ -173,24 +193,27 @@ impl NeighbourList {
         };
         let uniform = rad2.iter().all(|r| *r == rad2[0]);
         let q = Query { index: &index, x, rad2: &rad2, uniform };
-        let one_sided = self.fill_own_rows(&q, rows);
+        let one_sided = self.fill_own_rows(&q, &own);
         if !uniform {
-            let keys: Vec<u64> = one_sided.into_iter().chain(ghost_sided_pairs(&q, rows)).flatten().collect();
+            let outside =
+                if own == (0..rows) { ghost_sided_pairs(&q, rows) } else { own_rows::outside_pairs(&q, &own) };
+            let keys: Vec<u64> = one_sided.into_iter().chain(outside).flatten().collect();
             self.merge_one_sided(keys);
         }
         self.pairs = self.chunks.iter().map(Vec::len).sum();
     }
 
-    /// Own-radius rows of the real points, chunk by chunk; with unequal radii also the one-sided
-    /// pairs of each chunk, as `(j << 32) | i` keys.
-    fn fill_own_rows(&mut self, q: &Query, rows: usize) -> Vec<Vec<u64>> {
+    /// Own-radius rows of the real points `own` (the other rows empty), chunk by chunk; with
+    /// unequal radii also the one-sided pairs of each chunk into the rows `own`, as
+    /// `(j << 32) | i` keys.
+    fn fill_own_rows(&mut self, q: &Query, own: &std::ops::Range<usize>) -> Vec<Vec<u64>> {
         self.chunks
             .par_iter_mut()
             .zip(self.ends.par_chunks_mut(CHUNK_ROWS))
             .enumerate()
             .map(|(c, (buf, ends))| {
                 let mut extra = Vec::new();
-                q.fill_rows(c * CHUNK_ROWS, buf, ends, rows, &mut extra);
+                q.fill_rows(c * CHUNK_ROWS, buf, ends, own, &mut extra);
                 extra
             })
             .collect()

@@ -122,3 +122,42 @@ fn kd_tree_equals_brute_force_on_random_clustered_and_outlying_points() {
     assert_eq!(k.0, b.0);
     assert_eq!(k.1, b.1);
 }
+
+/// A list built for some rows only (a rank's own rows) has exactly the full list's rows there and
+/// empty rows elsewhere, with uniform and unequal radii (the one-sided pairs that points outside
+/// the rows, ghosts included, add to them), with either search.
+#[test]
+fn rows_built_alone_are_the_full_lists_rows() {
+    let mut seed = 11;
+    for trial in 0..4 {
+        let n = 600 + 200 * trial;
+        let x: Vec<Vec3> =
+            (0..n).map(|_| Vec3::new(rng(&mut seed) * 3.0, rng(&mut seed) * 0.6, rng(&mut seed) * 2.0)).collect();
+        // Unequal radii on odd trials, wide enough that many pairs are one-sided.
+        let h: Vec<Real> = (0..n).map(|_| if trial % 2 == 0 { 0.1 } else { 0.05 + 0.12 * rng(&mut seed) }).collect();
+        let rows = n - n / 6; // the rest plays the ghosts
+        let (full_offsets, full) = brute_force(&x, &h, rows, 2.0, 0.02).to_csr();
+        let mut one_sided = 0;
+        for own in [0..rows / 3, rows / 3..rows / 2, rows / 2..rows, 0..0, 7..8] {
+            for search in SEARCHES {
+                let mut nl = NeighbourList::default();
+                nl.rebuild_rows(search, &x, &h, (rows, own.clone()), 2.0, 0.02);
+                assert_eq!(nl.rows(), rows);
+                for i in 0..rows {
+                    let want = if own.contains(&i) { &full[full_offsets[i]..full_offsets[i + 1]] } else { &[][..] };
+                    assert_eq!(nl.row(i), want, "trial {trial}, rows {own:?}, row {i}, {search:?}");
+                }
+            }
+            // How many of those rows' entries only the other side's radius reaches (the test
+            // must exercise them).
+            for i in own.clone() {
+                let r = |k: usize| 2.0 * h[k] + 0.02;
+                one_sided += full[full_offsets[i]..full_offsets[i + 1]]
+                    .iter()
+                    .filter(|&&j| (x[i] - x[j as usize]).norm() >= r(i) && !own.contains(&(j as usize)))
+                    .count();
+            }
+        }
+        assert_eq!(one_sided > 0, trial % 2 == 1, "trial {trial}: one-sided pairs from outside the rows: {one_sided}");
+    }
+}

@@ -2,15 +2,16 @@
 //! exchange the solver calls to share what each rank evaluated (docs/parallel.md).
 //!
 //! **This is the first slice: replicated state.** Every rank holds every particle and runs every
-//! stage of the step on all of them, except the fused pair pass (the bulk of a step's work): each
-//! rank evaluates the pass only for the rows it owns, a contiguous range of global ids weighted
-//! by the rows' neighbour counts ([`partition`]), and the ranks then gather every row's results
+//! stage of the step on all of them, except the fused pair pass (the bulk of a step's work) and,
+//! when no other stage reads the lists, the neighbour queries of a rebuild: each rank lists and
+//! evaluates only the rows it owns, a contiguous range of global ids weighted by the rows'
+//! neighbour counts ([`partition`]), and the ranks then gather every row's results
 //! ([`Exchange::all_gather`]). A row's arithmetic does not depend on which rank evaluates it (its
 //! neighbours are the same, in the same order: ascending global id), the gathered values are
-//! copies of the bits, and the totals of the pass are added in row order after the gather, so a
-//! run on any number of ranks has the bits of the serial run. Halo exchange (each rank holding
-//! only its own rows and their neighbours) is the next step; the partition and the owner-computes
-//! rule are the parts of this slice it keeps.
+//! copies of the bits, and the totals of the pass are exact sums, so a run on any number of ranks
+//! has the bits of the serial run. Halo exchange (each rank holding only its own rows and their
+//! neighbours) is the next step; the partition, the own rows' lists and the owner-computes rule
+//! are the parts of this slice it keeps.
 //!
 //! The exchange is a trait so that the solver does not depend on MPI: the `mpi` cargo feature
 //! provides `mpi::World`, an implementation over rsmpi's world communicator, and [`Threads`] makes
@@ -73,9 +74,15 @@ pub fn halo_rows(nl: &NeighbourList, bounds: &[usize], n_real: usize) -> Vec<usi
         .map(|(r, b)| {
             let mut count = 0;
             for i in b[0]..b[1] {
-                for &j in nl.row(i) {
+                // A row is sorted: the other ranks' real rows are the entries below the range
+                // and those from its end up to the first ghost.
+                let row = nl.row(i);
+                let below = row.partition_point(|&j| (j as usize) < b[0]);
+                let (above, real) =
+                    (row.partition_point(|&j| (j as usize) < b[1]), row.partition_point(|&j| (j as usize) < n_real));
+                for &j in row[..below].iter().chain(&row[above..real]) {
                     let j = j as usize;
-                    if j < n_real && !(b[0]..b[1]).contains(&j) && seen[j] != r as u32 + 1 {
+                    if seen[j] != r as u32 + 1 {
                         seen[j] = r as u32 + 1;
                         count += 1;
                     }
@@ -94,6 +101,15 @@ pub(crate) struct Ranks {
     pub(crate) bounds: Vec<usize>,
     /// The neighbour-list rebuild the bounds were set at.
     bounds_at: Option<u64>,
+    /// True when the cut is made before each rebuild and this rank lists only its own rows
+    /// ([`Ranks::cut_for_build`]); false when every rank holds every row's list and the cut is
+    /// made from them at the pass ([`Ranks::partition`]).
+    own_lists: bool,
+    /// With own lists: every row's weight (its list length plus one) at the last build, gathered
+    /// from the ranks that listed it (empty before the first build: equal weights).
+    weights: Vec<u64>,
+    /// With own lists: every rank's halo at the last build, gathered.
+    halos: Vec<usize>,
     /// The pass's terms of the totals of this rank's rows, in row order.
     pub(crate) terms: Vec<RowTerms>,
     /// Scratch: this rank's packed rows, and every rank's.
@@ -110,6 +126,9 @@ impl Ranks {
             exchange,
             bounds: Vec::new(),
             bounds_at: None,
+            own_lists: false,
+            weights: Vec::new(),
+            halos: Vec::new(),
             terms: Vec::new(),
             local: Vec::new(),
             all: Vec::new(),
@@ -124,12 +143,61 @@ impl Ranks {
     /// computes the same cut. (A weight that adds the row's pairs inside the support at the last
     /// pass, four times over, was measured slower on 2 ranks: docs/parallel.md.)
     pub(crate) fn partition(&mut self, nl: &NeighbourList, rebuild: u64) {
+        if self.own_lists {
+            return;
+        }
         if self.bounds_at == Some(rebuild) && self.bounds.last() == Some(&nl.rows()) {
             return;
         }
         let weights: Vec<u64> = (0..nl.rows()).map(|i| nl.row(i).len() as u64 + 1).collect();
         self.bounds = partition(&weights, self.exchange.size());
         self.bounds_at = Some(rebuild);
+    }
+
+    /// List only this rank's own rows from now on: the cut is then made before every rebuild
+    /// ([`Ranks::cut_for_build`]), from the weights of the previous one.
+    pub(crate) fn use_own_lists(&mut self) {
+        self.own_lists = true;
+    }
+
+    /// True when this rank lists only its own rows.
+    pub(crate) fn own_lists(&self) -> bool {
+        self.own_lists
+    }
+
+    /// Before a rebuild with own lists: cut the `rows` real rows by the weights of the last build
+    /// (its lists' lengths plus one, the cut of [`Ranks::partition`] one rebuild late; equal
+    /// weights at the first build). Every rank has the same weights, so every rank computes the
+    /// same cut; the cut decides only which rank evaluates a row, never its bits.
+    pub(crate) fn cut_for_build(&mut self, rows: usize) {
+        if self.weights.len() != rows {
+            self.weights = vec![1; rows];
+        }
+        self.bounds = partition(&self.weights, self.exchange.size());
+    }
+
+    /// After a rebuild with own lists (`nl` holds this rank's rows of the cut): gather every row's
+    /// weight for the next cut and every rank's halo for the reports. A collective.
+    pub(crate) fn after_build(&mut self, nl: &NeighbourList) {
+        let own = self.own();
+        let t0 = std::time::Instant::now();
+        let size = self.exchange.size();
+        self.local.clear();
+        self.local.extend(own.clone().map(|i| nl.row(i).len() as f64));
+        self.local.push(halo_rows(nl, &self.bounds, nl.rows())[self.exchange.rank()] as f64);
+        let counts: Vec<usize> = self.bounds.windows(2).map(|b| b[1] - b[0] + 1).collect();
+        self.all.resize(nl.rows() + size, 0.0);
+        self.exchange.all_gather(&self.local, &counts, &mut self.all);
+        self.weights.clear();
+        self.halos.clear();
+        let mut at = 0;
+        for c in counts {
+            self.weights.extend(self.all[at..at + c - 1].iter().map(|&len| len as u64 + 1));
+            self.halos.push(self.all[at + c - 1] as usize);
+            at += c;
+        }
+        self.values += (nl.rows() + size) as u64;
+        self.seconds += t0.elapsed().as_secs_f64();
     }
 
     /// Statistics of the exchange so far, with the halos of the last cut on the lists `nl` it
@@ -142,7 +210,11 @@ impl Ranks {
             seconds: self.seconds,
             values: self.values,
             rows: self.bounds.windows(2).map(|b| b[1] - b[0]).collect(),
-            halo: if cut { halo_rows(nl, &self.bounds, nl.rows()) } else { Vec::new() },
+            halo: match (cut, self.own_lists) {
+                (true, true) => self.halos.clone(),
+                (true, false) => halo_rows(nl, &self.bounds, nl.rows()),
+                (false, _) => Vec::new(),
+            },
         }
     }
 

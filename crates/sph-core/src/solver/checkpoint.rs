@@ -146,7 +146,7 @@ impl Solver {
         exchange: Box<dyn crate::ranks::Exchange>,
     ) -> Result<Solver, ConfigError> {
         let mut s = Self::from_checkpoint(ck)?;
-        s.ranks = (exchange.size() > 1).then(|| crate::ranks::Ranks::new(exchange));
+        s.attach_ranks((exchange.size() > 1).then_some(exchange));
         Ok(s)
     }
 

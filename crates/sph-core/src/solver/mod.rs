@@ -254,7 +254,7 @@ impl Solver {
         let consts = constants(&scenario, h0);
         let mut s = Solver::assemble(scenario, plan, p, walls, neighbours, consts, rates, records, damage);
         s.probes = probes;
-        s.ranks = exchange.map(crate::ranks::Ranks::new);
+        s.attach_ranks(exchange);
         s.rebuild_neighbours();
         s.initial_evaluation();
         s.record_energy();
@@ -294,6 +294,23 @@ impl Solver {
             damage,
             trace: Vec::new(),
             ranks: None,
+        }
+    }
+
+    /// Connect this solver to the other ranks of a run (`None`: one process). When no stage but
+    /// the pair pass reads the neighbour lists, each rank lists only its own rows (the rebuild's
+    /// queries are then shared among the ranks instead of repeated on each); the lists, if
+    /// already built (a resumed run), are rebuilt so.
+    pub(crate) fn attach_ranks(&mut self, exchange: Option<Box<dyn crate::ranks::Exchange>>) {
+        self.ranks = exchange.map(crate::ranks::Ranks::new);
+        let only_the_pass = !self.plan.stages.iter().any(|s| {
+            matches!(s, Stage::SummationDensity | Stage::KernelCorrection | Stage::Xsph | Stage::SmoothingTensorRate)
+        });
+        if let (Some(rk), true) = (self.ranks.as_mut(), only_the_pass) {
+            rk.use_own_lists();
+            if !self.neighbours.x_build.is_empty() {
+                self.lists_from_build_state();
+            }
         }
     }
 

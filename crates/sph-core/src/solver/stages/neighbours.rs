@@ -62,15 +62,37 @@ impl Solver {
     /// Build the neighbour lists from the positions and smoothing lengths recorded at the last
     /// rebuild (`x_build`, `h_build`, and the ghost rows chosen then), so that a restart rebuilds
     /// exactly the lists of the uninterrupted run.
+    ///
+    /// On several ranks with own lists (`crate::ranks::Ranks::cut_for_build`), the rows are cut
+    /// first and this rank lists only its own; the ranks then share the lists' lengths.
     pub(crate) fn lists_from_build_state(&mut self) {
         let p = &self.particles;
         let support = self.list_support();
         let search = self.scenario.neighbour_search;
+        let own = match self.ranks.as_mut().filter(|rk| rk.own_lists()) {
+            Some(rk) => {
+                rk.cut_for_build(p.n_real);
+                rk.own()
+            }
+            None => 0..p.n_real,
+        };
         let nb = &mut self.neighbours;
+        let rows = (p.n_real, own);
         if p.ghost_of.is_empty() {
-            nb.nl.rebuild_with(search, &nb.x_build, &nb.h_build, p.n_real, support, nb.skin);
-            return;
+            nb.nl.rebuild_rows(search, &nb.x_build, &nb.h_build, rows, support, nb.skin);
+        } else {
+            let (x, h) = self.build_state_with_ghosts();
+            let nb = &mut self.neighbours;
+            nb.nl.rebuild_rows(search, &x, &h, rows, support, nb.skin);
         }
+        if let Some(rk) = self.ranks.as_mut().filter(|rk| rk.own_lists()) {
+            rk.after_build(&self.neighbours.nl);
+        }
+    }
+
+    /// The positions and smoothing lengths of the last rebuild with the ghost rows appended.
+    fn build_state_with_ghosts(&self) -> (Vec<crate::math::Vec3>, Vec<Real>) {
+        let (p, nb) = (&self.particles, &self.neighbours);
         let mut x = nb.x_build.clone();
         let mut h = nb.h_build.clone();
         let frames = boundary::ghost_frames(&self.walls);
@@ -78,6 +100,6 @@ impl Solver {
             x.push(frames[f as usize].image(&self.walls, &nb.x_build[parent as usize]));
             h.push(nb.h_build[parent as usize]);
         }
-        nb.nl.rebuild_with(search, &x, &h, p.n_real, support, nb.skin);
+        (x, h)
     }
 }
