@@ -19,6 +19,8 @@ pub(super) fn outside_pairs(q: &Query, own: &Range<usize>) -> Vec<Vec<u64>> {
     let (xs, r2s) = (&q.x[own.clone()], &q.rad2[own.clone()]);
     let grid = Grid::new(xs, r2s);
     let (lo, hi) = bounds(xs);
+    // A point reaches a row that does not reach it back only if its radius exceeds that row's.
+    let r2_min = r2s.iter().cloned().fold(Real::INFINITY, Real::min);
     let others: Vec<usize> = (0..own.start).chain(own.end..q.x.len()).collect();
     others
         .par_chunks(CHUNK_ROWS)
@@ -26,7 +28,11 @@ pub(super) fn outside_pairs(q: &Query, own: &Range<usize>) -> Vec<Vec<u64>> {
             let mut extra = Vec::new();
             for &i in points {
                 let (xi, r2) = (q.x[i], q.rad2[i]);
-                // Out of reach of every own point: the usual case, one test.
+                if r2 <= r2_min {
+                    continue;
+                }
+                // Out of reach of the own points' bounding box: one test (the usual case with a
+                // compact cut; an id range of the impact's thin plate reaches most points).
                 let d = (lo - xi).sup(&(xi - hi)).sup(&Vec3::zeros());
                 if d.norm_squared() > r2 * (1.0 + QUERY_MARGIN).powi(2) {
                     continue;
