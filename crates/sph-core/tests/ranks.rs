@@ -60,6 +60,41 @@ fn runs_on_ranks_have_the_serial_bits() {
     }
 }
 
+/// Scenes with a stage that reads every row's neighbours besides the pass (the summation
+/// density, the kernel-gradient correction with XSPH, anisotropic smoothing) keep every row's
+/// lists on every rank and give the serial bits on 2 ranks; the scenes without list only their
+/// own rows there (`every_rank_lists_its_own_rows_and_reports_the_halo_of_its_cut`).
+#[test]
+fn stages_that_read_every_rows_neighbours_keep_the_whole_lists_on_ranks() {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/taylor/case07_iron.toml"))
+        .expect("scenario");
+    let smoothing = "smoothing = { scheme = \"constant\", factor = 1.25 }";
+    assert!(text.contains(smoothing) && text.contains("density = \"continuity\""));
+    let variants = [
+        ("summation density", text.replace("density = \"continuity\"", "density = \"summation\"")),
+        (
+            "corrected gradient and XSPH",
+            text.replace("[sph]\n", "[sph]\nkernel_gradient = \"corrected\"\nxsph = 0.5\n"),
+        ),
+        ("anisotropic smoothing", text.replace(smoothing, "smoothing = { scheme = \"anisotropic\", factor = 1.25 }")),
+    ];
+    for (what, text) in variants {
+        let mut sc = parse_scenario(&text, "taylor.toml").unwrap_or_else(|e| panic!("{what}: {e}"));
+        sc.max_steps = Some(10);
+        let mut serial = Solver::new(sc.clone());
+        serial.run(|_| true).expect("serial run");
+        let want = outputs(&serial);
+        let got = on_thread_ranks(2, |ex| {
+            let mut s = Solver::new_on_ranks(sc.clone(), Box::new(ex));
+            s.run(|_| true).expect("run on ranks");
+            let nl = s.neighbour_list();
+            assert!((0..nl.rows()).all(|i| !nl.row(i).is_empty()), "{what}: a rank's lists miss rows");
+            outputs(&s)
+        });
+        assert_serial_bits(what, &got, &want);
+    }
+}
+
 /// A checkpoint of a serial run, resumed on 2 and 3 ranks ([`Solver::from_checkpoint_on_ranks`],
 /// every rank restoring the same checkpoint), ends with the uninterrupted serial run's
 /// particles.csv and energy.csv byte for byte and its pair count, on every rank.

@@ -303,9 +303,7 @@ impl Solver {
     /// already built (a resumed run), are rebuilt so.
     pub(crate) fn attach_ranks(&mut self, exchange: Option<Box<dyn crate::ranks::Exchange>>) {
         self.ranks = exchange.map(crate::ranks::Ranks::new);
-        let only_the_pass = !self.plan.stages.iter().any(|s| {
-            matches!(s, Stage::SummationDensity | Stage::KernelCorrection | Stage::Xsph | Stage::SmoothingTensorRate)
-        });
+        let only_the_pass = !self.plan.stages.iter().any(|s| s.reads_every_rows_neighbours());
         if let (Some(rk), true) = (self.ranks.as_mut(), only_the_pass) {
             rk.use_own_lists();
             if !self.neighbours.x_build.is_empty() {
