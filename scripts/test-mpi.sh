@@ -69,8 +69,9 @@ for sc in taylor normal; do
             python3 -c 'import json, sys
 m = json.load(open(sys.argv[1]))["mpi"]
 rows, halo = m["rows_per_rank"], m["halo_rows_per_rank"]
-assert len(rows) == len(halo) == int(sys.argv[2]) and min(rows) > 0 and min(halo) > 0, m' \
-                "$work/$sc-$r/summary.json" "$r" || fail "$sc on $r ranks: summary.json lacks the ranks' rows and halos"
+assert len(rows) == len(halo) == int(sys.argv[2]) and min(rows) > 0 and min(halo) > 0, m
+assert m["own_lists"] is True, m' \
+                "$work/$sc-$r/summary.json" "$r" || fail "$sc on $r ranks: summary.json lacks the ranks' rows and halos, or its lists are not the ranks' own"
         fi
         for f in particles.csv energy.csv; do
             cmp "$work/$sc-serial/$f" "$work/$sc-$r/$f" || fail "$sc on $r ranks: $f differs from the serial run"

@@ -245,6 +245,7 @@ impl RunRecorder {
                     "exchanged_values": st.values,
                     "rows_per_rank": st.rows,
                     "halo_rows_per_rank": st.halo,
+                    "own_lists": st.own_lists,
                 }),
             );
         }

@@ -89,6 +89,7 @@ fn stages_that_read_every_rows_neighbours_keep_the_whole_lists_on_ranks() {
             s.run(|_| true).expect("run on ranks");
             let nl = s.neighbour_list();
             assert!((0..nl.rows()).all(|i| !nl.row(i).is_empty()), "{what}: a rank's lists miss rows");
+            assert!(!s.exchange_stats().expect("two ranks").own_lists, "{what}: reported as own lists");
             outputs(&s)
         });
         assert_serial_bits(what, &got, &want);
@@ -209,6 +210,7 @@ fn every_rank_lists_its_own_rows_and_reports_the_halo_of_its_cut() {
         let stats = s.exchange_stats().expect("two ranks");
         assert_eq!(stats.rows, bounds.windows(2).map(|b| b[1] - b[0]).collect::<Vec<_>>());
         assert!(stats.halo.iter().all(|&h| h > 0));
+        assert!(stats.own_lists);
         (bounds.to_vec(), stats.halo)
     });
     assert_eq!(reports[0], reports[1], "the ranks disagree on the cut or its halo");

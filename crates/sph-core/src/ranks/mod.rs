@@ -215,6 +215,7 @@ impl Ranks {
                 (true, false) => halo_rows(nl, &self.bounds, nl.rows()),
                 (false, _) => Vec::new(),
             },
+            own_lists: self.own_lists,
         }
     }
 
@@ -253,6 +254,9 @@ pub struct ExchangeStats {
     pub rows: Vec<usize>,
     /// Every rank's halo under the last cut ([`halo_rows`]).
     pub halo: Vec<usize>,
+    /// True when each rank lists the neighbours of its own rows only (no stage but the pass
+    /// reads the lists; docs/parallel.md), false when every rank lists every row.
+    pub own_lists: bool,
 }
 
 #[cfg(test)]
