@@ -135,12 +135,17 @@ pub fn ordered_blocks_in<T: Clone + Send, A>(
 /// exactly, is `+0.0`.
 pub fn exact_sums<const K: usize>(n: usize, term: impl Fn(usize) -> [f64; K] + Sync) -> [f64; K] {
     let blank = || std::array::from_fn::<ExactSum, K, _>(|_| ExactSum::new());
-    (0..n)
+    // One accumulator per block of rows, added to in place: a `fold` that passes the K
+    // accumulators (about 560 bytes each) by value per row made this the integration's largest
+    // cost on the 1e6 cube.
+    (0..n.div_ceil(GRAIN))
         .into_par_iter()
-        .with_min_len(GRAIN)
-        .fold(blank, |mut acc, i| {
-            for (a, t) in acc.iter_mut().zip(term(i)) {
-                a.add(t);
+        .map(|b| {
+            let mut acc = blank();
+            for i in b * GRAIN..n.min((b + 1) * GRAIN) {
+                for (a, t) in acc.iter_mut().zip(term(i)) {
+                    a.add(t);
+                }
             }
             acc
         })
