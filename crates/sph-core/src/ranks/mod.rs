@@ -99,13 +99,11 @@ pub(crate) struct Ranks {
     pub(crate) exchange: Box<dyn Exchange>,
     /// Row bounds of the ranks ([`partition`]), set at every neighbour-list rebuild.
     pub(crate) bounds: Vec<usize>,
-    /// The neighbour-list rebuild the bounds were set at.
-    bounds_at: Option<u64>,
     /// True when the cut is made before each rebuild and this rank lists only its own rows
     /// ([`Ranks::cut_for_build`]); false when every rank holds every row's list and the cut is
-    /// made from them at the pass ([`Ranks::partition`]).
+    /// made from them after the rebuild ([`Ranks::after_build`]).
     own_lists: bool,
-    /// With own lists: every row's weight (its list length plus one) at the last build, gathered
+    /// Every row's weight (its list length plus one) at the last build; with own lists gathered
     /// from the ranks that listed it (empty before the first build: equal weights).
     weights: Vec<u64>,
     /// With own lists: every rank's halo at the last build, gathered.
@@ -125,7 +123,6 @@ impl Ranks {
         Ranks {
             exchange,
             bounds: Vec::new(),
-            bounds_at: None,
             own_lists: false,
             weights: Vec::new(),
             halos: Vec::new(),
@@ -135,23 +132,6 @@ impl Ranks {
             seconds: 0.0,
             values: 0,
         }
-    }
-
-    /// Cut the rows among the ranks again when the lists were rebuilt since the last cut: each
-    /// row weighs its neighbour count plus one (the pass tests every listed neighbour against the
-    /// support and evaluates the pairs inside it). Every rank has the same lists, so every rank
-    /// computes the same cut. (A weight that adds the row's pairs inside the support at the last
-    /// pass, four times over, was measured slower on 2 ranks: docs/parallel.md.)
-    pub(crate) fn partition(&mut self, nl: &NeighbourList, rebuild: u64) {
-        if self.own_lists {
-            return;
-        }
-        if self.bounds_at == Some(rebuild) && self.bounds.last() == Some(&nl.rows()) {
-            return;
-        }
-        let weights: Vec<u64> = (0..nl.rows()).map(|i| nl.row(i).len() as u64 + 1).collect();
-        self.bounds = partition(&weights, self.exchange.size());
-        self.bounds_at = Some(rebuild);
     }
 
     /// List only this rank's own rows from now on: the cut is then made before every rebuild
@@ -166,9 +146,8 @@ impl Ranks {
     }
 
     /// Before a rebuild with own lists: cut the `rows` real rows by the weights of the last build
-    /// (its lists' lengths plus one, the cut of [`Ranks::partition`] one rebuild late; equal
-    /// weights at the first build). Every rank has the same weights, so every rank computes the
-    /// same cut; the cut decides only which rank evaluates a row, never its bits.
+    /// (equal weights at the first build). Every rank has the same weights, so every rank computes
+    /// the same cut; the cut decides only which rank evaluates a row, never its bits.
     pub(crate) fn cut_for_build(&mut self, rows: usize) {
         if self.weights.len() != rows {
             self.weights = vec![1; rows];
@@ -176,15 +155,25 @@ impl Ranks {
         self.bounds = partition(&self.weights, self.exchange.size());
     }
 
-    /// After a rebuild with own lists (`nl` holds this rank's rows of the cut): gather every row's
-    /// weight for the next cut and every rank's halo for the reports. A collective.
+    /// After every rebuild: each row weighs its list length plus one (the pass tests every listed
+    /// neighbour against the support and evaluates the pairs inside it; a weight that adds the
+    /// row's pairs inside the support, four times over, was measured slower on 2 ranks:
+    /// docs/parallel.md). With whole lists (every rank has them) the rows are cut by them now;
+    /// with own lists (`nl` holds this rank's rows of the cut) the ranks gather every row's
+    /// weight, for the next cut, and every rank's halo, for the reports: a collective.
     pub(crate) fn after_build(&mut self, nl: &NeighbourList) {
-        let own = self.own();
+        if !self.own_lists {
+            self.weights.clear();
+            self.weights.extend((0..nl.rows()).map(|i| nl.row(i).len() as u64 + 1));
+            self.bounds = partition(&self.weights, self.exchange.size());
+            return;
+        }
+        let (own, rank) = (self.own(), self.exchange.rank());
         let t0 = std::time::Instant::now();
         let size = self.exchange.size();
         self.local.clear();
         self.local.extend(own.clone().map(|i| nl.row(i).len() as f64));
-        self.local.push(halo_rows(nl, &self.bounds, nl.rows())[self.exchange.rank()] as f64);
+        self.local.push(halo_rows(nl, &self.bounds[rank..=rank + 1], nl.rows())[0] as f64);
         let counts: Vec<usize> = self.bounds.windows(2).map(|b| b[1] - b[0] + 1).collect();
         self.all.resize(nl.rows() + size, 0.0);
         self.exchange.all_gather(&self.local, &counts, &mut self.all);

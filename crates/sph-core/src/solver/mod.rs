@@ -300,15 +300,15 @@ impl Solver {
     /// Connect this solver to the other ranks of a run (`None`: one process). When no stage but
     /// the pair pass reads the neighbour lists, each rank lists only its own rows (the rebuild's
     /// queries are then shared among the ranks instead of repeated on each); the lists, if
-    /// already built (a resumed run), are rebuilt so.
+    /// already built (a resumed run), are rebuilt on the ranks, which cuts the rows among them.
     pub(crate) fn attach_ranks(&mut self, exchange: Option<Box<dyn crate::ranks::Exchange>>) {
         self.ranks = exchange.map(crate::ranks::Ranks::new);
-        let only_the_pass = !self.plan.stages.iter().any(|s| s.reads_every_rows_neighbours());
-        if let (Some(rk), true) = (self.ranks.as_mut(), only_the_pass) {
+        let Some(rk) = self.ranks.as_mut() else { return };
+        if !self.plan.stages.iter().any(|s| s.reads_every_rows_neighbours()) {
             rk.use_own_lists();
-            if !self.neighbours.x_build.is_empty() {
-                self.lists_from_build_state();
-            }
+        }
+        if !self.neighbours.x_build.is_empty() {
+            self.lists_from_build_state();
         }
     }
 

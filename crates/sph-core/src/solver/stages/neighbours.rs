@@ -63,8 +63,10 @@ impl Solver {
     /// rebuild (`x_build`, `h_build`, and the ghost rows chosen then), so that a restart rebuilds
     /// exactly the lists of the uninterrupted run.
     ///
-    /// On several ranks with own lists (`crate::ranks::Ranks::cut_for_build`), the rows are cut
-    /// first and this rank lists only its own; the ranks then share the lists' lengths.
+    /// On several ranks the rows are cut among the ranks after the build
+    /// (`crate::ranks::Ranks::after_build`); with own lists they are cut first
+    /// (`crate::ranks::Ranks::cut_for_build`), this rank lists only its own, and the ranks then
+    /// share the lists' lengths.
     pub(crate) fn lists_from_build_state(&mut self) {
         let p = &self.particles;
         let support = self.list_support();
@@ -85,7 +87,7 @@ impl Solver {
             let nb = &mut self.neighbours;
             nb.nl.rebuild_rows(search, &x, &h, rows, support, nb.skin);
         }
-        if let Some(rk) = self.ranks.as_mut().filter(|rk| rk.own_lists()) {
+        if let Some(rk) = self.ranks.as_mut() {
             rk.after_build(&self.neighbours.nl);
         }
     }

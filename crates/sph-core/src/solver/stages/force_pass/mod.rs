@@ -181,7 +181,6 @@ impl Solver {
         let mut ranks = self.ranks.take();
         let own = match ranks.as_mut() {
             Some(rk) => {
-                rk.partition(&self.neighbours.nl, self.counters.rebuilds);
                 rk.terms.clear();
                 rk.own()
             }
