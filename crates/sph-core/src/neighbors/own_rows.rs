@@ -31,8 +31,8 @@ pub(super) fn outside_pairs(q: &Query, own: &Range<usize>) -> Vec<Vec<u64>> {
                 if r2 <= r2_min {
                     continue;
                 }
-                // Out of reach of the own points' bounding box: one test (the usual case with a
-                // compact cut; an id range of the impact's thin plate reaches most points).
+                // Out of reach of the own points' bounding box: one test (the usual case: a
+                // rank's rows are a compact piece of each body, `crate::scenario::bisection`).
                 let d = (lo - xi).sup(&(xi - hi)).sup(&Vec3::zeros());
                 if d.norm_squared() > r2 * (1.0 + QUERY_MARGIN).powi(2) {
                     continue;

@@ -5,7 +5,8 @@
 //! stage of the step on all of them, except the fused pair pass (the bulk of a step's work) and,
 //! when no other stage reads the lists, the neighbour queries of a rebuild: each rank lists and
 //! evaluates only the rows it owns, a contiguous range of global ids weighted by the rows'
-//! neighbour counts ([`partition`]), and the ranks then gather every row's results
+//! neighbour counts ([`partition`]; a body's rows are in recursive-bisection order,
+//! `crate::scenario::bisection`, so such a range is a compact piece of the body), and the ranks then gather every row's results
 //! ([`Exchange::all_gather`]). A row's arithmetic does not depend on which rank evaluates it (its
 //! neighbours are the same, in the same order: ascending global id), the gathered values are
 //! copies of the bits, and the totals of the pass are exact sums, so a run on any number of ranks

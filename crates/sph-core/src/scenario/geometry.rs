@@ -101,7 +101,9 @@ impl Shape {
         }
     }
 
-    /// Lattice points filling the shape, rotated by `rotation` about the reference point.
+    /// Lattice points filling the shape, rotated by `rotation` about the reference point, in
+    /// recursive-bisection order ([`super::bisection`]: a range of them is a compact piece of the
+    /// shape).
     pub fn lattice(&self, dx: Real, rotation: Option<&Rotation3<Real>>) -> Vec<Vec3> {
         self.lattice_per_axis(Vec3::repeat(dx), rotation)
     }
@@ -129,7 +131,7 @@ impl Shape {
                             let b = (j as Real + 0.5) * dx;
                             let rr = a * a + b * b;
                             if rr <= radius * radius && rr >= inner_radius * inner_radius {
-                                out.push(base + e1 * a + e2 * b + e3 * c);
+                                out.push(([i, j, k], base + e1 * a + e2 * b + e3 * c));
                             }
                         }
                     }
@@ -144,7 +146,7 @@ impl Shape {
                         for k in -n..n {
                             let p = Vec3::new(i as Real + 0.5, j as Real + 0.5, k as Real + 0.5) * dx;
                             if p.norm_squared() <= radius * radius {
-                                out.push(center + p);
+                                out.push(([i, j, k], center + p));
                             }
                         }
                     }
@@ -159,13 +161,14 @@ impl Shape {
                     for j in 0..n[1] {
                         for i in 0..n[0] {
                             let cell = Vec3::new(i as Real + 0.5, j as Real + 0.5, k as Real + 0.5);
-                            out.push(min + cell.component_mul(&d));
+                            out.push(([i, j, k], min + cell.component_mul(&d)));
                         }
                     }
                 }
                 out
             }
         };
+        let pts = super::bisection::bisection_order(pts);
         match rotation {
             Some(r) => {
                 let o = self.reference_point();
@@ -185,8 +188,8 @@ pub fn rotation(axis: Vec3, degrees: Real) -> Rotation3<Real> {
 mod tests {
     use super::*;
 
-    /// A spacing per axis: the box is filled exactly, the layers are `d_k` apart, and the cells
-    /// add up to the box's volume.
+    /// A spacing per axis: the box is filled exactly, the layers are `d_k` apart, the cells add
+    /// up to the box's volume, and the first point is the lowest corner's.
     #[test]
     fn box_with_a_spacing_per_axis_is_filled_exactly() {
         let s = Shape::Box { min: Vec3::new(0.0, 0.0, -1.0), max: Vec3::new(4.0, 2.0, 0.0) };
@@ -196,9 +199,14 @@ mod tests {
         assert_eq!(s.lattice_size_per_axis(d).0, 512.0);
         assert!((p.len() as Real * d.product() - s.volume()).abs() < 1e-12);
         assert_eq!(p[0], Vec3::new(0.25, 0.125, -1.0 + 0.0625));
-        assert_eq!(p[1] - p[0], Vec3::new(0.5, 0.0, 0.0));
-        assert_eq!(p[8] - p[0], Vec3::new(0.0, 0.25, 0.0));
-        assert_eq!(p[64] - p[0], Vec3::new(0.0, 0.0, 0.125));
+        // The layers along each axis: 8, `d_k` apart.
+        for k in 0..3 {
+            let mut c: Vec<Real> = p.iter().map(|x| x[k]).collect();
+            c.sort_by(Real::total_cmp);
+            c.dedup();
+            assert_eq!(c.len(), 8, "axis {k}");
+            assert!(c.windows(2).all(|w| (w[1] - w[0] - d[k]).abs() < 1e-12), "axis {k}: {c:?}");
+        }
         // The cubic lattice is the special case of equal spacings.
         assert_eq!(s.lattice(0.5, None), s.lattice_per_axis(Vec3::repeat(0.5), None));
     }

@@ -5,6 +5,7 @@
 //!
 //! Every error names the file, the line and the key (see [`crate::error::ConfigError`]).
 
+pub mod bisection;
 pub mod file;
 pub mod geometry;
 pub mod locate;

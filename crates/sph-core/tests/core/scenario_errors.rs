@@ -360,7 +360,11 @@ fn a_spacing_per_axis_is_checked() {
     assert!((b.spacing - (0.5e-3f64 * 0.5e-3 * 0.25e-3).cbrt()).abs() < 1e-15);
     let pts = b.lattice();
     assert_eq!(pts.len(), 4 * 4 * 16);
-    assert!((pts[16].z - pts[0].z - 0.25e-3).abs() < 1e-15, "layers dz apart");
+    let mut z: Vec<f64> = pts.iter().map(|p| p.z).collect();
+    z.sort_by(f64::total_cmp);
+    z.dedup();
+    assert_eq!(z.len(), 16);
+    assert!(z.windows(2).all(|w| (w[1] - w[0] - 0.25e-3).abs() < 1e-15), "layers dz apart: {z:?}");
 }
 
 /// `[measures] fragments`: a body name that does not exist, a body listed twice, an empty list and

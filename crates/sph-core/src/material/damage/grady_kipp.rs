@@ -6,7 +6,7 @@
 //! `eps` is Weibull's `n(eps) = k eps^m`. A body of volume `V` is given flaws `j = 1, 2, ...` with
 //! activation thresholds `eps_j = (j / (k V))^(1/m)`, each assigned to a particle drawn at
 //! random, until every particle has at least one (Benz & Asphaug 1995, eq. 11). The draws come
-//! from a seeded SplitMix64 generator over the body's particles in their lattice order, so the
+//! from a seeded SplitMix64 generator over the body's particles in their row order, so the
 //! flaws are the same on every thread count, restart and platform.
 //!
 //! **Activation and growth.** The local tensile strain of a particle is `eps = sigma_t / E`, the
