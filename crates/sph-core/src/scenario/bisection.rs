@@ -8,7 +8,7 @@
 //! of a lattice in raster order is a thin band across a plate (docs/parallel.md, "Halo
 //! fraction"). The split is always across the longest extent, so a thin plate is cut into
 //! squares and a long bar into slabs (a Hilbert curve through the bounding cube, tried first,
-//! cut the Taylor bar into pieces of 2.7 times the halo of slabs). Rows keep this order as the
+//! cut the Taylor bar on 2 ranks into pieces of 2.5-2.9 times the halo of slabs). Rows keep this order as the
 //! particles move (it is that of the initial lattice), so the pieces are pieces of the material:
 //! they stay compact while the solid deforms and spread with debris.
 
