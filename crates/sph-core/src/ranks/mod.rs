@@ -7,10 +7,10 @@
 //! evaluates only the rows it owns, a contiguous range of global ids weighted by the rows'
 //! neighbour counts ([`partition`]; a body's rows are in recursive-bisection order,
 //! `crate::scenario::bisection`, so such a range is a compact piece of the body), and the ranks
-//! then gather every row's results ([`Exchange::all_gather`]). A row's arithmetic does not depend on which rank evaluates it (its
-//! neighbours are the same, in the same order: ascending global id), the gathered values are
-//! copies of the bits, and the totals of the pass are exact sums, so a run on any number of ranks
-//! has the bits of the serial run. Halo exchange (each rank holding only its own rows and their
+//! then gather every row's results ([`Exchange::all_gather`]). A row's arithmetic does not depend
+//! on which rank evaluates it (its neighbours are the same, in the same order: ascending global
+//! id), the gathered values are copies of the bits, and the totals of the pass are exact sums, so
+//! a run on any number of ranks has the bits of the serial run. Halo exchange (each rank holding only its own rows and their
 //! neighbours) is the next step; the partition, the own rows' lists and the owner-computes rule
 //! are the parts of this slice it keeps.
 //!

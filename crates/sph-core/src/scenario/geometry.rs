@@ -102,8 +102,7 @@ impl Shape {
     }
 
     /// Lattice points filling the shape, rotated by `rotation` about the reference point, in
-    /// recursive-bisection order ([`super::bisection`]: a range of them is a compact piece of the
-    /// shape).
+    /// raster order (the set of points; the rows of a body take [`Shape::lattice_rows`]).
     pub fn lattice(&self, dx: Real, rotation: Option<&Rotation3<Real>>) -> Vec<Vec3> {
         self.lattice_per_axis(Vec3::repeat(dx), rotation)
     }
@@ -113,8 +112,20 @@ impl Shape {
     /// sphere, which take one spacing, uses `d.x` (the scenario reader refuses a spacing per axis
     /// for them).
     pub fn lattice_per_axis(&self, d: Vec3, rotation: Option<&Rotation3<Real>>) -> Vec<Vec3> {
+        self.rotated(self.indexed_lattice(d).into_iter().map(|(_, p)| p).collect(), rotation)
+    }
+
+    /// The points of [`Shape::lattice_per_axis`] in the order in which they become a body's rows:
+    /// recursive-bisection order ([`super::bisection`]: a range of them is a compact piece of the
+    /// shape).
+    pub fn lattice_rows(&self, d: Vec3, rotation: Option<&Rotation3<Real>>) -> Vec<Vec3> {
+        self.rotated(super::bisection::bisection_order(self.indexed_lattice(d)), rotation)
+    }
+
+    /// The unrotated lattice points with their integer lattice indices, in raster order.
+    fn indexed_lattice(&self, d: Vec3) -> Vec<([i64; 3], Vec3)> {
         let dx = d.x;
-        let pts = match self {
+        match self {
             Shape::Cylinder { base, axis, radius, length, inner_radius } => {
                 let e3 = *axis;
                 let trial = if e3.x.abs() < 0.9 { Vec3::x() } else { Vec3::y() };
@@ -167,8 +178,11 @@ impl Shape {
                 }
                 out
             }
-        };
-        let pts = super::bisection::bisection_order(pts);
+        }
+    }
+
+    /// `pts` turned by `rotation` about the reference point.
+    fn rotated(&self, pts: Vec<Vec3>, rotation: Option<&Rotation3<Real>>) -> Vec<Vec3> {
         match rotation {
             Some(r) => {
                 let o = self.reference_point();
@@ -189,7 +203,8 @@ mod tests {
     use super::*;
 
     /// A spacing per axis: the box is filled exactly, the layers are `d_k` apart, the cells add
-    /// up to the box's volume, and the first point is the lowest corner's.
+    /// up to the box's volume, the first point is the lowest corner's, and the rows are the same
+    /// points in another order.
     #[test]
     fn box_with_a_spacing_per_axis_is_filled_exactly() {
         let s = Shape::Box { min: Vec3::new(0.0, 0.0, -1.0), max: Vec3::new(4.0, 2.0, 0.0) };
@@ -207,6 +222,13 @@ mod tests {
             assert_eq!(c.len(), 8, "axis {k}");
             assert!(c.windows(2).all(|w| (w[1] - w[0] - d[k]).abs() < 1e-12), "axis {k}: {c:?}");
         }
+        let mut rows = s.lattice_rows(d, None);
+        assert_ne!(rows, p, "the rows are not in raster order");
+        let key = |a: &Vec3, b: &Vec3| a.as_slice().partial_cmp(b.as_slice()).unwrap();
+        let mut sorted = p.clone();
+        sorted.sort_by(key);
+        rows.sort_by(key);
+        assert_eq!(rows, sorted);
         // The cubic lattice is the special case of equal spacings.
         assert_eq!(s.lattice(0.5, None), s.lattice_per_axis(Vec3::repeat(0.5), None));
     }

@@ -126,9 +126,16 @@ pub struct Body {
 }
 
 impl Body {
-    /// The lattice points of the shape (before any custom particles are considered).
+    /// The lattice points of the shape, in raster order (before any custom particles are
+    /// considered).
     pub fn lattice(&self) -> Vec<Vec3> {
         self.shape.lattice_per_axis(self.lattice_spacing, self.rotation.as_ref())
+    }
+
+    /// [`Body::lattice`] in the order of the body's rows (recursive bisection,
+    /// [`crate::scenario::bisection`]).
+    pub fn lattice_rows(&self) -> Vec<Vec3> {
+        self.shape.lattice_rows(self.lattice_spacing, self.rotation.as_ref())
     }
 
     /// Volume of one lattice cell, `dx dy dz` (m^3).

@@ -170,7 +170,7 @@ fn build_particles(scenario: &Scenario, plan: &Plan) -> (Particles, Vec<Real>) {
             }
             None => {
                 let volume = body.cell_volume();
-                for x in body.lattice() {
+                for x in body.lattice_rows() {
                     push(x, body.velocity, volume);
                 }
             }
