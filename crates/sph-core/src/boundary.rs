@@ -195,24 +195,29 @@ pub fn ghost_frames(walls: &[WallState]) -> Vec<GhostFrame> {
 /// `sum d_a^2 < reach^2` (the corner image is at least that far from every real particle).
 /// Returned as (parent row, frame of [`ghost_frames`]).
 pub fn select_ghosts(walls: &[WallState], p: &Particles, reach: impl Fn(usize) -> Real) -> Vec<(u32, u16)> {
+    select_ghosts_at(walls, &p.x[..p.n_real], reach)
+}
+
+/// [`select_ghosts`] for the real particles at positions `x` (by frame, then by particle).
+pub fn select_ghosts_at(walls: &[WallState], x: &[Vec3], reach: impl Fn(usize) -> Real) -> Vec<(u32, u16)> {
     let frames = ghost_frames(walls);
     let mut out = Vec::new();
     for (f, frame) in frames.iter().enumerate() {
         if frame.walls.len() == 1 && !walls[f].wall.ghosts {
             continue;
         }
-        for i in 0..p.n_real {
+        for (i, xi) in x.iter().enumerate() {
             let r = reach(i);
             let near = if let [w] = frame.walls[..] {
                 // The ghost sits at 2d from its parent but only d + d' from a real particle at d'
                 // from the wall; every real particle at the wall must see the whole ghost layer.
-                let d = walls[w as usize].distance(&p.x[i]);
+                let d = walls[w as usize].distance(xi);
                 d >= 0.0 && d < r
             } else {
                 let mut d2 = 0.0;
                 let mut inside = true;
                 for &w in &frame.walls {
-                    let d = walls[w as usize].distance(&p.x[i]);
+                    let d = walls[w as usize].distance(xi);
                     inside &= d >= 0.0;
                     d2 += d * d;
                 }

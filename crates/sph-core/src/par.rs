@@ -134,6 +134,12 @@ pub fn ordered_blocks_in<T: Clone + Send, A>(
 /// split of the rows among ranks whose accumulators are merged). An empty sum, or one that cancels
 /// exactly, is `+0.0`.
 pub fn exact_sums<const K: usize>(n: usize, term: impl Fn(usize) -> [f64; K] + Sync) -> [f64; K] {
+    exact_accumulators(n, term).map(|s| s.value())
+}
+
+/// The exact accumulators of [`exact_sums`], before rounding: what a rank merges with the other
+/// ranks' (limb by limb, [`crate::ranks::merge_sums`]) when each holds only some of the rows.
+pub fn exact_accumulators<const K: usize>(n: usize, term: impl Fn(usize) -> [f64; K] + Sync) -> [ExactSum; K] {
     let blank = || std::array::from_fn::<ExactSum, K, _>(|_| ExactSum::new());
     // One accumulator per block of rows, added to in place: a `fold` that passes the K
     // accumulators (about 560 bytes each) by value per row made this the integration's largest
@@ -155,7 +161,6 @@ pub fn exact_sums<const K: usize>(n: usize, term: impl Fn(usize) -> [f64; K] + S
             }
             a
         })
-        .map(|s| s.value())
 }
 
 /// Make `dst` a copy of `src`, in parallel pieces when the lengths agree (a buffer refilled every

@@ -31,6 +31,52 @@ fn assert_serial_bits(what: &str, got: &[(String, String, u64)], want: &(String,
     }
 }
 
+/// The iron Taylor bar and the coarse normal impact with the halo decomposition on 2 and 3 thread
+/// ranks: each rank holds only its own rows and their halo (fewer rows than the run has), rows
+/// move between ranks at the rebuilds, and the state gathered at the end has the serial bits.
+#[test]
+fn a_halo_decomposition_keeps_the_serial_bits() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/");
+    let read = |f: &str| std::fs::read_to_string(format!("{root}{f}")).expect("scenario file");
+    let normal = read("impact/normal.toml")
+        .replace("spacing = 0.65e-3", "spacing = 1.3e-3")
+        .replace("spacing = 0.625e-3", "spacing = 1.25e-3")
+        .replace("center = [0.0, 0.0, 5.0e-3]", "center = [0.0, 0.0, 5.6e-3]");
+    for (name, text, steps) in [("taylor", read("taylor/case07_iron.toml"), 60), ("normal", normal, 40)] {
+        let mut sc = parse_scenario(&text, &format!("{name}.toml")).expect("scenario");
+        sc.max_steps = Some(steps);
+        let mut serial = Solver::new(sc.clone());
+        serial.run(|_| true).expect("serial run");
+        let want = outputs(&serial);
+        let n = serial.n_particles();
+        for ranks in [2, 3] {
+            let got = on_thread_ranks(ranks, |ex| {
+                let mut s = Solver::new_on_ranks(sc.clone(), Box::new(ex));
+                // No assertion before the last collective: a rank that stops leaves the others
+                // waiting.
+                let on = s.set_halo_decomposition(true);
+                let built = s.counters.rebuilds;
+                s.run(|_| true).expect("run on ranks");
+                let (halo_only, held, rebuilt) = (s.holds_halo_only(), s.particles.n_real, s.counters.rebuilds - built);
+                let arrived = s.exchange_stats().expect("ranks").arrived_rows;
+                s.replicate();
+                let whole = !s.holds_halo_only() && s.n_particles() == n && s.particles.n_real == n;
+                (outputs(&s), (on && halo_only && whole, held, rebuilt, arrived))
+            });
+            let facts: Vec<_> = got.iter().map(|g| g.1).collect();
+            eprintln!("{name} on {ranks} ranks: (halos, rows held, rebuilds, rows arrived) {facts:?} of {n} rows");
+            for (on, held, rebuilt, _) in &facts {
+                assert!(*on, "{name}, {ranks} ranks: no halo decomposition, or not replicated at the end");
+                assert!(*held < n, "{name}, {ranks} ranks: a rank holds {held} of {n} rows");
+                assert!(*rebuilt > 0, "{name}, {ranks} ranks: no rebuild with halos");
+            }
+            assert!(facts.iter().map(|f| f.3).sum::<u64>() > 0, "{name}, {ranks} ranks: no row moved between ranks");
+            let got: Vec<_> = got.into_iter().map(|g| g.0).collect();
+            assert_serial_bits(&format!("{name} with halos on {ranks} ranks"), &got, &want);
+        }
+    }
+}
+
 /// The iron Taylor bar (strength, ghosts, Balsara, viscosity switch) and the coarse normal impact
 /// (Benz h, CFL step) on 2 and 3 ranks that are threads of this process ([`Threads`]) give
 /// the serial run's particles.csv and energy.csv byte for byte and its pair count, on every rank.

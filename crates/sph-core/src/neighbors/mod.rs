@@ -41,6 +41,7 @@ use grid::Grid;
 use query::{merge_chunk, Index, Query};
 use rayon::prelude::*;
 use serde::Deserialize;
+use std::ops::Range;
 
 /// Which index finds the neighbour candidates (`[sph] neighbour_search`). The lists are the same
 /// with either.
@@ -100,6 +101,26 @@ impl NeighbourList {
     pub fn pairs(&self) -> usize {
         self.pairs
     }
+    /// A list of `rows` rows whose rows `start..start + own.len()` are the rows `own` of this
+    /// one with every entry mapped by `map` (an increasing map, so the rows stay ascending), the
+    /// other rows empty: a rank's own rows, listed among all the points, in its local numbering
+    /// (`crate::solver::Solver::set_halo_decomposition`).
+    pub(crate) fn translated(&self, rows: usize, start: usize, own: Range<usize>, map: impl Fn(u32) -> u32) -> Self {
+        let mut chunks = vec![Vec::new(); rows.div_ceil(CHUNK_ROWS)];
+        let mut ends = vec![0u32; rows];
+        let mut pairs = 0;
+        for (i, end) in ends.iter_mut().enumerate() {
+            let chunk: &mut Vec<u32> = &mut chunks[i / CHUNK_ROWS];
+            if (start..start + own.len()).contains(&i) {
+                let row = self.row(own.start + i - start);
+                chunk.extend(row.iter().map(|&j| map(j)));
+                pairs += row.len();
+            }
+            *end = chunk.len() as u32;
+        }
+        NeighbourList { ends, chunks, pairs }
+    }
+
     /// Bytes held on the heap (capacity, not length: what the allocator gave).
     pub fn heap_bytes(&self) -> usize {
         self.ends.capacity() * 4

@@ -18,9 +18,13 @@
 //! provides `mpi::World`, an implementation over rsmpi's world communicator, and [`Threads`] makes
 //! ranks of the threads of one process (for the tests, in every build).
 
+mod collective;
+pub(crate) mod layout;
 #[cfg(feature = "mpi")]
 pub mod mpi;
 mod threads;
+
+pub use collective::{gather_lists, indices_as_values, max_over_ranks, merge_sums};
 
 pub use threads::Threads;
 
@@ -117,6 +121,13 @@ pub(crate) struct Ranks {
     /// Wall-clock seconds spent in the exchange, and values gathered (for reports).
     pub(crate) seconds: f64,
     pub(crate) values: u64,
+    /// True when this rank holds only its own rows and their halo from the next rebuild on
+    /// ([`crate::solver::Solver::set_halo_decomposition`]).
+    pub(crate) halo: bool,
+    /// The rows this rank holds, when it holds only its own and their halo (`None`: every row).
+    pub(crate) layout: Option<layout::Layout>,
+    /// Rows that arrived from other ranks at the rebuilds with halos (the migration).
+    pub(crate) arrived_rows: u64,
 }
 
 impl Ranks {
@@ -132,6 +143,9 @@ impl Ranks {
             all: Vec::new(),
             seconds: 0.0,
             values: 0,
+            halo: false,
+            layout: None,
+            arrived_rows: 0,
         }
     }
 
@@ -193,7 +207,7 @@ impl Ranks {
     /// Statistics of the exchange so far, with the halos of the last cut on the lists `nl` it
     /// was made on (none if the lists have other rows).
     pub(crate) fn stats(&self, nl: &NeighbourList) -> ExchangeStats {
-        let cut = self.bounds.last() == Some(&nl.rows());
+        let cut = self.layout.is_some() || self.bounds.last() == Some(&nl.rows());
         ExchangeStats {
             ranks: self.exchange.size(),
             rank: self.exchange.rank(),
@@ -206,10 +220,20 @@ impl Ranks {
                 (false, _) => Vec::new(),
             },
             own_lists: self.own_lists,
+            arrived_rows: self.arrived_rows,
         }
     }
 
-    /// The rows this rank owns.
+    /// The rows this rank evaluates the pair pass for: its own, in the local numbering when it
+    /// holds only its own rows and their halo.
+    pub(crate) fn pass_rows(&self) -> Range<usize> {
+        match &self.layout {
+            Some(l) => l.own.clone(),
+            None => self.own(),
+        }
+    }
+
+    /// The rows this rank owns (global ids).
     pub(crate) fn own(&self) -> Range<usize> {
         let r = self.exchange.rank();
         self.bounds[r]..self.bounds[r + 1]
@@ -247,6 +271,9 @@ pub struct ExchangeStats {
     /// True when each rank lists the neighbours of its own rows only (no stage but the pass
     /// reads the lists; docs/parallel.md), false when every rank lists every row.
     pub own_lists: bool,
+    /// Rows that arrived whole from other ranks at the rebuilds of a halo decomposition: rows
+    /// that became this rank's own or its halo (`Solver::set_halo_decomposition`).
+    pub arrived_rows: u64,
 }
 
 #[cfg(test)]

@@ -34,6 +34,11 @@ pub(crate) struct BodyDamage {
 }
 
 impl BodyDamage {
+    /// True when the body's damage does not depend on a row's index (no flaws, no users' laws).
+    pub(crate) fn index_free(&self) -> bool {
+        self.gk.is_none() && self.custom.is_empty()
+    }
+
     fn new(mat: &Material) -> BodyDamage {
         let mut b = BodyDamage::default();
         for m in &mat.damage {
@@ -75,6 +80,16 @@ pub(crate) struct DamageState {
 }
 
 impl DamageState {
+    /// True when no row has flaws.
+    pub(crate) fn flaws_are_empty(&self) -> bool {
+        self.flaws.thresholds.is_empty()
+    }
+
+    /// Replace the flaws.
+    pub(crate) fn set_flaws(&mut self, flaws: FlawSet) {
+        self.flaws = flaws;
+    }
+
     /// `None` when no material has a damage model. The flaws of body `b` are drawn with the seed
     /// of its material's model plus `b`, so two bodies of one material get different flaws.
     pub(crate) fn new(sc: &Scenario, p: &Particles) -> Option<DamageState> {

@@ -4,14 +4,13 @@
 use super::Solver;
 use crate::diagnostics::{relative_drift, taylor_extent, EnergyRecord, ImpactMeasures, TaylorExtent};
 use crate::math::{Real, Vec3};
-use crate::par::exact_sums;
 
 impl Solver {
     /// Current energy record.
     pub fn energy(&self) -> EnergyRecord {
         let p = &self.particles;
         // Exact sums, rounded once: the same bits however the particles are split.
-        let [kinetic, internal] = exact_sums(p.n_real, |i| [0.5 * p.m[i] * p.v[i].norm_squared(), p.m[i] * p.e[i]]);
+        let [kinetic, internal] = self.own_sums(|i| [0.5 * p.m[i] * p.v[i].norm_squared(), p.m[i] * p.e[i]]);
         let a = &self.accounts;
         // Ghost work is accumulated; the repulsive particles' share is their potential, exact.
         let wall_work = a.wall_work + self.power.repulsive_potential;
@@ -36,7 +35,7 @@ impl Solver {
     /// Linear momentum of the real particles (kg m/s).
     pub fn momentum(&self) -> Vec3 {
         let p = &self.particles;
-        let [x, y, z] = exact_sums(p.n_real, |i| (p.v[i] * p.m[i]).into());
+        let [x, y, z] = self.own_sums(|i| (p.v[i] * p.m[i]).into());
         Vec3::new(x, y, z)
     }
 

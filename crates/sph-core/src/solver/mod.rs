@@ -12,8 +12,10 @@
 pub mod checkpoint;
 mod damage;
 mod fragments;
+mod halo;
 mod last_good;
 mod measures;
+mod rows;
 pub mod stages;
 mod state;
 pub mod terms;
@@ -381,7 +383,10 @@ impl Solver {
 
     /// Number of real particles.
     pub fn n_particles(&self) -> usize {
-        self.particles.n_real
+        match self.ranks.as_ref().and_then(|rk| rk.layout.as_ref()) {
+            Some(l) => l.n_global,
+            None => self.particles.n_real,
+        }
     }
 
     /// Repulsive wall particles, all walls together.

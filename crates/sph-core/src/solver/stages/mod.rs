@@ -84,6 +84,7 @@ impl Solver {
             Stage::CommitRates => self.commit_rates(),
             Stage::ViscositySwitch => self.viscosity_switch_stage(ctx.dt),
             Stage::EnergyAccounts => self.energy_accounts(ctx),
+            Stage::HealthCheck if self.holds_halo_only() => self.health_check_over_ranks()?,
             Stage::HealthCheck => self.health_check()?,
             Stage::EnergyRecord => self.energy_record(ctx.dt),
         }

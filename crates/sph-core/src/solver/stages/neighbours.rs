@@ -41,6 +41,10 @@ impl Solver {
 
     /// Rebuild the lists now, with a new selection of ghost rows.
     pub(crate) fn rebuild_neighbours(&mut self) {
+        if self.ranks.as_ref().is_some_and(|rk| rk.halo) {
+            self.rebuild_halo();
+            return;
+        }
         let ghosts = if self.plan.ghosts {
             boundary::select_ghosts(&self.walls, &self.particles, |i| self.reach(i))
         } else {

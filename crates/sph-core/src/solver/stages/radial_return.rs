@@ -28,6 +28,8 @@ impl Solver {
     /// Radial return; with the half-step densities it also commits the plastic strain and the
     /// plastic work of paper Eqs. 3-4, without them it only projects a predicted deviator.
     pub(crate) fn radial_return(&mut self, rho_half: Option<&[Real]>) {
+        // The plastic work counts the rows this rank owns (all rows in one process).
+        let own = self.own_rows();
         let p = &mut self.particles;
         let n = p.n_real;
         let (Some(s), Some(eps), Some(seff)) = (p.s.as_mut(), p.eps_p.as_mut(), p.sigma_eff.as_mut()) else {
@@ -95,12 +97,15 @@ impl Solver {
                     for k in 0..s.len() {
                         let damage = damage.as_deref_mut().map(|f| &mut f[k]);
                         let t = t.as_deref_mut().map(|t| &mut t[k]);
-                        terms[k] = update(lo + start + k, &mut s[k], &mut eps[k], &mut seff[k], damage, t);
+                        let i = lo + start + k;
+                        let w = update(i, &mut s[k], &mut eps[k], &mut seff[k], damage, t);
+                        terms[k] = if own.contains(&i) { w } else { 0.0 };
                     }
                 });
             },
             |w, t| w.add(*t),
         );
+        self.merge_own_sums(std::slice::from_mut(&mut work));
         self.accounts.plastic_work += work.value();
     }
 }

@@ -4,7 +4,7 @@
 //! the energy account, exact rather than integrated.
 
 use crate::boundary;
-use crate::par::{exact_sums, GRAIN};
+use crate::par::GRAIN;
 use crate::solver::Solver;
 use rayon::prelude::*;
 
@@ -17,7 +17,7 @@ impl Solver {
         let m = &self.particles.m;
         let out = &mut self.half_step.new_rates;
         out.par_iter_mut().zip(&rep).with_min_len(GRAIN).for_each(|(o, (ar, _))| o.a += ar);
-        let [potential] = exact_sums(n, |i| [m[i] * rep[i].1]);
+        let [potential] = self.own_sums(|i| [m[i] * rep[i].1]);
         self.power.repulsive_potential = potential;
     }
 }

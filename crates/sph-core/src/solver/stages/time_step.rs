@@ -28,7 +28,8 @@ impl Solver {
     /// The time-step stage: choose `dt`, keep the particle that set it, and set up the step's
     /// context (`dt/2`, the pass's kick of `S`).
     pub(crate) fn time_step(&mut self, ctx: &mut StepCtx) {
-        let (mut dt, who) = self.choose_dt();
+        let (dt, who) = self.choose_dt();
+        let (mut dt, who) = self.step_over_ranks(dt, who);
         self.clock.dt_particle = who;
         if self.clock.step == 0 {
             self.clock.dt_initial = dt;

@@ -59,8 +59,13 @@ impl Solver {
     /// ([`Solver::skin_used_global`]); without, only pairs that are close now can matter, and
     /// [`Solver::skin_used_local`] bounds `|d_i - d_j|` over neighbouring cells only.
     pub(crate) fn neighbours_stale(&self) -> bool {
-        let used =
-            if self.plan.ghosts || self.plan.repulsive { self.skin_used_global() } else { self.skin_used_local() };
+        let used = if self.holds_halo_only() {
+            self.skin_used_over_ranks()
+        } else if self.plan.ghosts || self.plan.repulsive {
+            self.skin_used_global()
+        } else {
+            self.skin_used_local()
+        };
         // A NaN displacement counts as stale, so the health check sees the bad state.
         used.is_nan() || used > self.neighbours.skin
     }

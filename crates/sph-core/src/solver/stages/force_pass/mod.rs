@@ -6,6 +6,7 @@
 
 mod batch;
 mod cols;
+mod exchange;
 pub mod pass;
 #[cfg(test)]
 mod tests;
@@ -182,7 +183,7 @@ impl Solver {
         let own = match ranks.as_mut() {
             Some(rk) => {
                 rk.terms.clear();
-                rk.own()
+                rk.pass_rows()
             }
             None => 0..n,
         };
@@ -193,67 +194,13 @@ impl Solver {
             KernelKind::WendlandC2 => run_pass::<WendlandC2>(flags, &inp, nl, out, rows),
         };
         let totals = match ranks.as_mut() {
+            Some(rk) if rk.layout.is_some() => self.exchange_halo(rk),
             Some(rk) => self.gather_pass(rk),
             None => totals,
         };
         self.ranks = ranks;
         totals
     }
-
-    /// After the pass on several ranks: every rank's rows of what the pass wrote (the new rates,
-    /// the deviatoric state and rates, the new Balsara factors) and of the totals' terms,
-    /// gathered into every rank's columns; the totals are exact sums, so they are those of one process.
-    fn gather_pass(&mut self, rk: &mut crate::ranks::Ranks) -> PassTotals {
-        let n = self.particles.n_real;
-        let strength = self.particles.s.is_some();
-        let balsara = self.plan.balsara;
-        let width = 8 + if strength { 13 } else { 0 } + usize::from(balsara);
-        let own = rk.own();
-        let (out, r) = (&self.half_step.new_rates, &self.rates);
-        let s = self.particles.s.as_deref().unwrap_or(&[]);
-        rk.local.clear();
-        for (k, i) in own.clone().enumerate() {
-            let (o, t) = (&out[i], &rk.terms[k]);
-            rk.local.extend_from_slice(&[o.a.x, o.a.y, o.a.z, o.dlnrho, o.de]);
-            rk.local.extend_from_slice(&[t.viscous_power, t.wall_power, t.pairs as f64]);
-            if strength {
-                rk.local.extend_from_slice(&sym3_values(&s[i]));
-                rk.local.extend_from_slice(&sym3_values(&r.ds[i]));
-                rk.local.push(r.edot_eff[i]);
-            }
-            if balsara {
-                rk.local.push(r.balsara_next[i]);
-            }
-        }
-        rk.gather_rows(width);
-        let mut totals = pass::PassSums::default();
-        let out = &mut self.half_step.new_rates;
-        let r = &mut self.rates;
-        let mut s = self.particles.s.as_deref_mut();
-        for (i, v) in rk.all.chunks_exact(width).enumerate().take(n) {
-            out[i] = PassOut { a: Vec3::new(v[0], v[1], v[2]), dlnrho: v[3], de: v[4] };
-            totals.add(&pass::RowTerms { viscous_power: v[5], wall_power: v[6], pairs: v[7] as u32 });
-            let mut at = 8;
-            if let Some(s) = s.as_deref_mut() {
-                s[i] = sym3_from(&v[at..at + 6]);
-                r.ds[i] = sym3_from(&v[at + 6..at + 12]);
-                r.edot_eff[i] = v[at + 12];
-                at += 13;
-            }
-            if balsara {
-                r.balsara_next[i] = v[at];
-            }
-        }
-        totals.totals()
-    }
-}
-
-fn sym3_values(s: &Sym3) -> [Real; 6] {
-    [s.xx, s.yy, s.zz, s.xy, s.xz, s.yz]
-}
-
-fn sym3_from(v: &[Real]) -> Sym3 {
-    Sym3 { xx: v[0], yy: v[1], zz: v[2], xy: v[3], xz: v[4], yz: v[5] }
 }
 
 /// What the pass writes besides the rates: the deviatoric rows, the new Balsara factors, what the

@@ -46,6 +46,12 @@ impl PassSums {
         self.pairs += r.pairs as u64;
     }
 
+    /// The accumulators of the two powers (viscous, wall) and the pair count, to be merged
+    /// across ranks.
+    pub fn into_parts(self) -> ([ExactSum; 2], u64) {
+        ([self.viscous_power, self.wall_power], self.pairs)
+    }
+
     /// The totals, each power rounded once.
     pub fn totals(&self) -> PassTotals {
         PassTotals { viscous_power: self.viscous_power.value(), wall_power: self.wall_power.value(), pairs: self.pairs }

@@ -1,0 +1,367 @@
+//! The halo decomposition (docs/parallel.md): on several ranks, each rank holds only the rows it
+//! owns and their halo, the other ranks' rows that its own rows' neighbour lists name, in
+//! ascending global id, and keeps the serial run's bits.
+//!
+//! - **At a rebuild** the ranks gather every row's position and smoothing length (32 bytes a
+//!   row, the one replicated part left), cut the rows by the weights of the last build, list
+//!   their own rows among all the points (the same rows as one process's lists), and take their
+//!   new halo: a row new to a rank arrives whole from its former owner, every per-row column
+//!   ([`super::rows`]). The lists are then renumbered locally; an increasing map, so every row
+//!   keeps its neighbours in the serial order.
+//! - **Every step** each rank evaluates the pair pass for its own rows and sends the pass's
+//!   outputs of those rows that other ranks hold in their halos; every other stage is per row
+//!   and runs on the halo rows too, from the same bits, giving the owner's bits. The halo's state
+//!   therefore needs no other exchange.
+//! - **Sums and decisions** are taken over the own rows and merged across the ranks: the exact
+//!   sums limb by limb, the time step as the smallest (with the lowest global id on ties), the
+//!   Verlet check as the largest displacement; a failed health check replicates the state and
+//!   names the particle as one process does.
+//!
+//! Between two calls of [`Solver::replicate`] the public particle fields hold this rank's rows
+//! only; the measures and the writers read the whole state, so call it before them.
+
+use super::rows::Source;
+use super::Solver;
+use crate::boundary;
+use crate::exact_sum::ExactSum;
+use crate::material::damage::FlawSet;
+use crate::math::{Real, Vec3};
+use crate::neighbors::NeighbourList;
+use crate::par::{exact_accumulators, exact_sums};
+use crate::ranks::layout::{exchange_plan, local_of, migration_plan, Layout};
+use crate::ranks::{gather_lists, indices_as_values, max_over_ranks, merge_sums, Exchange, Ranks};
+
+impl Solver {
+    /// Hold only this rank's own rows and their halo from now on (`true`), or every row again
+    /// (`false`, [`Solver::replicate`]). Returns whether the decomposition is on: it needs a run
+    /// on several ranks in which only the pair pass reads the neighbour lists, without probes,
+    /// Grady-Kipp flaws or users' damage laws (which read rows by index), and it keeps no
+    /// last good state. The bits are those of the serial run either way.
+    pub fn set_halo_decomposition(&mut self, on: bool) -> bool {
+        let damage_ok = self.damage.as_ref().is_none_or(|d| d.rows_migrate());
+        let eligible = self.ranks.as_ref().is_some_and(|rk| rk.own_lists()) && self.probes.is_empty() && damage_ok;
+        if !(on && eligible) {
+            self.replicate();
+            if let Some(rk) = self.ranks.as_mut() {
+                rk.halo = false;
+            }
+            return false;
+        }
+        self.set_keep_last_good(false);
+        self.ranks.as_mut().expect("ranks").halo = true;
+        self.rebuild_neighbours();
+        true
+    }
+
+    /// True when this rank holds only its own rows and their halo.
+    pub fn holds_halo_only(&self) -> bool {
+        self.ranks.as_ref().is_some_and(|rk| rk.layout.is_some())
+    }
+
+    /// The global id of every local real row (`None` when this process holds every row).
+    pub fn global_ids(&self) -> Option<&[usize]> {
+        self.ranks.as_ref()?.layout.as_ref().map(|l| l.gids.as_slice())
+    }
+
+    /// The local rows whose sums this rank contributes (all rows when it holds every row).
+    pub(crate) fn own_rows(&self) -> std::ops::Range<usize> {
+        match self.ranks.as_ref().and_then(|rk| rk.layout.as_ref()) {
+            Some(l) => l.own.clone(),
+            None => 0..self.particles.n_real,
+        }
+    }
+
+    /// Merge this rank's exact accumulators with the other ranks' when each holds some rows.
+    pub(crate) fn merge_own_sums(&self, sums: &mut [ExactSum]) {
+        if let Some(rk) = self.ranks.as_ref().filter(|rk| rk.layout.is_some()) {
+            merge_sums(&*rk.exchange, sums);
+        }
+    }
+
+    /// `sum_i term(i)` over every real row of the run, exact ([`crate::par::exact_sums`]): over
+    /// this rank's own rows merged with the other ranks' when each holds some rows.
+    pub(crate) fn own_sums<const K: usize>(&self, term: impl Fn(usize) -> [f64; K] + Sync) -> [f64; K] {
+        if !self.holds_halo_only() {
+            return exact_sums(self.particles.n_real, term);
+        }
+        let own = self.own_rows();
+        let mut acc = exact_accumulators(self.particles.n_real, |i| if own.contains(&i) { term(i) } else { [0.0; K] });
+        self.merge_own_sums(&mut acc);
+        acc.map(|s| s.value())
+    }
+
+    /// The time step and the particle that sets it, over every rank: the smallest step, the
+    /// lowest global id on ties (what one process's scan finds).
+    pub(crate) fn step_over_ranks(&self, dt: Real, who: Option<usize>) -> (Real, Option<usize>) {
+        let Some((rk, l)) = self.ranks.as_ref().and_then(|rk| rk.layout.as_ref().map(|l| (rk, l))) else {
+            return (dt, who);
+        };
+        let size = rk.exchange.size();
+        let mut all = vec![0.0; 2 * size];
+        let gid = who.map_or(-1.0, |i| l.gids[i] as f64);
+        rk.exchange.all_gather(&[dt, gid], &vec![2; size], &mut all);
+        let best = all.chunks_exact(2).fold((Real::INFINITY, -1.0), |b, v| {
+            let better = v[0] < b.0 || (v[0] == b.0 && v[1] >= 0.0 && (b.1 < 0.0 || v[1] < b.1));
+            if better {
+                (v[0], v[1])
+            } else {
+                b
+            }
+        });
+        (best.0, (best.1 >= 0.0).then_some(best.1 as usize))
+    }
+
+    /// The Verlet check over every rank: the displacements of every own row about one centre
+    /// (none with walls, which do not move), `2 max |d - u| + SUPPORT max dh`, the largest over
+    /// the ranks. It bounds the relative displacement of any two rows wherever they are held.
+    pub(crate) fn skin_used_over_ranks(&self) -> Real {
+        let (p, nb) = (&self.particles, &self.neighbours);
+        let widen = self.list_support() / self.scenario.kernel.support();
+        let own = self.own_rows();
+        let rk = self.ranks.as_ref().expect("ranks");
+        let (mut lo, mut hi, mut dh) = (Vec3::repeat(Real::INFINITY), Vec3::repeat(Real::NEG_INFINITY), 0.0);
+        for i in own.clone() {
+            let d = p.x[i] - nb.x_build[i];
+            (lo, hi) = (lo.inf(&d), hi.sup(&d));
+            dh = Real::max(dh, p.h[i] - widen * nb.h_build[i]);
+        }
+        let walls = self.plan.ghosts || self.plan.repulsive;
+        let u = if walls {
+            Vec3::zeros()
+        } else {
+            let size = rk.exchange.size();
+            let mut all = vec![0.0; 6 * size];
+            rk.exchange.all_gather(&[lo.x, lo.y, lo.z, hi.x, hi.y, hi.z], &vec![6; size], &mut all);
+            let (mut glo, mut ghi) = (Vec3::repeat(Real::INFINITY), Vec3::repeat(Real::NEG_INFINITY));
+            for v in all.chunks_exact(6) {
+                glo = glo.inf(&Vec3::new(v[0], v[1], v[2]));
+                ghi = ghi.sup(&Vec3::new(v[3], v[4], v[5]));
+            }
+            0.5 * (glo + ghi)
+        };
+        let mut r2: Real = 0.0;
+        for i in own {
+            let d2 = (p.x[i] - nb.x_build[i] - u).norm_squared();
+            r2 = if d2.is_nan() { Real::NAN } else { r2.max(d2) };
+        }
+        let dh = if dh.is_nan() || r2.is_nan() { Real::NAN } else { dh };
+        let used = 2.0 * r2.sqrt() + self.scenario.kernel.support() * dh;
+        max_over_ranks(&*rk.exchange, used)
+    }
+
+    /// A rebuild of the halo decomposition (the module documentation).
+    pub(crate) fn rebuild_halo(&mut self) {
+        let mut rk = self.ranks.take().expect("a halo rebuild on ranks");
+        let old = rk.layout.take();
+        let (mut x, mut h) = self.every_position(&rk, old.as_ref());
+        let n = x.len();
+        let (support, skin) = (self.list_support(), self.neighbours.skin);
+        let ghosts = if self.plan.ghosts {
+            boundary::select_ghosts_at(&self.walls, &x, |i| support * h[i] + skin)
+        } else {
+            Vec::new()
+        };
+        let frames = boundary::ghost_frames(&self.walls);
+        for &(parent, f) in &ghosts {
+            let image = frames[f as usize].image(&self.walls, &x[parent as usize]);
+            x.push(image);
+            h.push(h[parent as usize]);
+        }
+        rk.cut_for_build(n);
+        let own = rk.own();
+        let mut nl = NeighbourList::default();
+        nl.rebuild_rows(self.scenario.neighbour_search, &x, &h, (n, own.clone()), support, skin);
+        rk.after_build(&nl);
+        let (held, named) = held_rows(&nl, own.clone(), n, &ghosts);
+        let gids: Vec<usize> = (0..n).filter(|&g| held[g]).collect();
+        rk.arrived_rows += self.migrate(&*rk.exchange, &gids, old.as_ref());
+        let local_ghosts: Vec<(u32, u16)> = ghosts
+            .iter()
+            .zip(&named)
+            .filter(|(_, &k)| k)
+            .map(|(&(parent, f), _)| (local_of(&gids, parent as usize).expect("a ghost's parent is held") as u32, f))
+            .collect();
+        self.particles.set_ghosts(local_ghosts);
+        boundary::refresh_ghosts(&self.walls, &mut self.particles);
+        let start = gids.partition_point(|&g| g < own.start);
+        self.neighbours.nl = renumbered(&nl, &gids, &named, start, own.clone());
+        let nloc = gids.len();
+        let nb = &mut self.neighbours;
+        nb.x_build.clear();
+        nb.x_build.extend_from_slice(&self.particles.x[..nloc]);
+        nb.h_build.clear();
+        nb.h_build.extend_from_slice(&self.particles.h[..nloc]);
+        let halo = gids.iter().copied().filter(|g| !own.contains(g));
+        let halos: Vec<Vec<usize>> = gather_lists(&*rk.exchange, &indices_as_values(halo))
+            .into_iter()
+            .map(|l| l.into_iter().map(|g| g as usize).collect())
+            .collect();
+        let (export, export_counts, import) = exchange_plan(&halos, &rk.bounds, rk.exchange.rank(), &gids);
+        let own_local = start..start + own.len();
+        rk.layout = Some(Layout {
+            gids,
+            own: own_local,
+            n_global: n,
+            bounds: rk.bounds.clone(),
+            export,
+            export_counts,
+            import,
+        });
+        self.ranks = Some(rk);
+        self.counters.rebuilds += 1;
+    }
+
+    /// Every real row's position and smoothing length, in global order: this rank's own when it
+    /// holds every row, else gathered from the rows' owners.
+    fn every_position(&self, rk: &Ranks, old: Option<&Layout>) -> (Vec<Vec3>, Vec<Real>) {
+        let p = &self.particles;
+        let Some(l) = old else { return (p.x[..p.n_real].to_vec(), p.h[..p.n_real].to_vec()) };
+        let local: Vec<f64> = l.own.clone().flat_map(|i| [p.x[i].x, p.x[i].y, p.x[i].z, p.h[i]]).collect();
+        let counts: Vec<usize> = l.bounds.windows(2).map(|b| 4 * (b[1] - b[0])).collect();
+        let mut all = vec![0.0; 4 * l.n_global];
+        rk.exchange.all_gather(&local, &counts, &mut all);
+        all.chunks_exact(4).map(|v| (Vec3::new(v[0], v[1], v[2]), v[3])).unzip()
+    }
+
+    /// Make the local rows those of `gids`: the rows this rank holds stay, the others arrive
+    /// whole from their owners under the old layout (all rows are held without one).
+    fn migrate(&mut self, ex: &dyn Exchange, gids: &[usize], old: Option<&Layout>) -> u64 {
+        let width = self.row_width();
+        let (sources, packed) = match old {
+            None => (gids.iter().map(|&g| Source::Local(g)).collect::<Vec<_>>(), Vec::new()),
+            Some(l) => {
+                let missing = gids.iter().copied().filter(|&g| local_of(&l.gids, g).is_none());
+                let requests: Vec<Vec<usize>> = gather_lists(ex, &indices_as_values(missing))
+                    .into_iter()
+                    .map(|r| r.into_iter().map(|g| g as usize).collect())
+                    .collect();
+                let (packs, mine) = migration_plan(&requests, &l.bounds, ex.rank());
+                let mut local = Vec::with_capacity(packs.len() * width);
+                for g in packs {
+                    self.pack_row(local_of(&l.gids, g).expect("an owner holds its rows"), &mut local);
+                }
+                let packed = gather_lists(ex, &local).concat();
+                let mut arriving = mine.into_iter();
+                let sources = gids
+                    .iter()
+                    .map(|&g| match local_of(&l.gids, g) {
+                        Some(i) => Source::Local(i),
+                        None => Source::Packed(arriving.next().expect("every missing row is sent")),
+                    })
+                    .collect();
+                (sources, packed)
+            }
+        };
+        let arrived = sources.iter().filter(|s| matches!(s, Source::Packed(_))).count();
+        self.assemble_rows(&sources, &packed, width);
+        if let Some(d) = self.damage.as_mut() {
+            d.set_rows(gids.len());
+        }
+        arrived as u64
+    }
+
+    /// Hold every row again, bit for bit the serial state, with the lists of every row rebuilt
+    /// (the pairs inside the support are the same whenever a list is built). A collective when
+    /// the ranks hold halos; nothing to do otherwise. The measures and the writers read the whole
+    /// state: call this before them.
+    pub fn replicate(&mut self) {
+        let Some(mut rk) = self.ranks.take() else { return };
+        let Some(l) = rk.layout.take() else {
+            self.ranks = Some(rk);
+            return;
+        };
+        let width = self.row_width();
+        let mut local = Vec::with_capacity(l.own.len() * width);
+        for i in l.own.clone() {
+            self.pack_row(i, &mut local);
+        }
+        let counts: Vec<usize> = l.bounds.windows(2).map(|b| (b[1] - b[0]) * width).collect();
+        let mut all = vec![0.0; l.n_global * width];
+        rk.exchange.all_gather(&local, &counts, &mut all);
+        let sources: Vec<Source> = (0..l.n_global).map(Source::Packed).collect();
+        self.assemble_rows(&sources, &all, width);
+        if let Some(d) = self.damage.as_mut() {
+            d.set_rows(l.n_global);
+        }
+        let halo = std::mem::replace(&mut rk.halo, false);
+        self.ranks = Some(rk);
+        self.rebuild_neighbours();
+        self.ranks.as_mut().expect("ranks").halo = halo;
+    }
+
+    /// The health check on several ranks holding halos: each rank checks its rows; if any fails,
+    /// the state is replicated and checked as in one process, which names the same particle
+    /// with the same values on every rank.
+    pub(crate) fn health_check_over_ranks(&mut self) -> Result<(), crate::error::SimError> {
+        let failed = self.health_check().is_err();
+        let rk = self.ranks.as_ref().expect("ranks");
+        if max_over_ranks(&*rk.exchange, f64::from(u8::from(failed))) == 0.0 {
+            return Ok(());
+        }
+        self.replicate();
+        self.health_check()
+    }
+}
+
+/// The rows a rank must hold for its own rows `own` (of `n` real rows): its own, every real row
+/// their lists name, and the parent of every ghost row they name; and which ghost rows are named.
+fn held_rows(
+    nl: &NeighbourList,
+    own: std::ops::Range<usize>,
+    n: usize,
+    ghosts: &[(u32, u16)],
+) -> (Vec<bool>, Vec<bool>) {
+    let mut held = vec![false; n];
+    let mut named = vec![false; ghosts.len()];
+    for i in own {
+        held[i] = true;
+        for &j in nl.row(i) {
+            let j = j as usize;
+            if j < n {
+                held[j] = true;
+            } else {
+                named[j - n] = true;
+                held[ghosts[j - n].0 as usize] = true;
+            }
+        }
+    }
+    (held, named)
+}
+
+/// The lists of the own rows `own`, built among all the points, in the local numbering: real row
+/// `gids[k]` is local `k`, the named ghost rows follow the real rows in their global order.
+fn renumbered(
+    nl: &NeighbourList,
+    gids: &[usize],
+    named: &[bool],
+    start: usize,
+    own: std::ops::Range<usize>,
+) -> NeighbourList {
+    let n = nl.rows();
+    let mut local = vec![u32::MAX; n + named.len()];
+    for (k, &g) in gids.iter().enumerate() {
+        local[g] = k as u32;
+    }
+    let mut next = gids.len() as u32;
+    for (k, &is) in named.iter().enumerate() {
+        if is {
+            local[n + k] = next;
+            next += 1;
+        }
+    }
+    nl.translated(gids.len(), start, own, |j| local[j as usize])
+}
+
+impl super::damage::DamageState {
+    /// True when nothing of the damage state is tied to a row's index (no Grady-Kipp flaws, no
+    /// users' laws), so that rows can move between ranks with their damage columns alone.
+    pub(crate) fn rows_migrate(&self) -> bool {
+        self.bodies.iter().all(|b| b.index_free()) && self.flaws_are_empty()
+    }
+
+    /// After the rows changed: `n` rows without flaws.
+    pub(crate) fn set_rows(&mut self, n: usize) {
+        debug_assert!(self.flaws_are_empty());
+        self.set_flaws(FlawSet::empty_rows(n));
+    }
+}

@@ -1,0 +1,148 @@
+//! Every column of the solver's state that a real row carries from step to step, so that a row
+//! can move to another rank whole (the halo decomposition's migration, docs/parallel.md): the
+//! particle fields, the rates (which hold the half-step state while a step runs), the
+//! per-particle constants and the damage model's undamaged pressure. A column left out of
+//! [`Solver::row_columns`] would arrive stale on its new rank and change the bits, which the
+//! thread-rank tests compare with the serial run.
+
+use super::Solver;
+use crate::math::{Real, Sym3, Vec3};
+
+/// One per-row column, by value type.
+pub(crate) enum Column<'a> {
+    Real(&'a mut Vec<Real>),
+    Vec3(&'a mut Vec<Vec3>),
+    Sym3(&'a mut Vec<Sym3>),
+    Index(&'a mut Vec<u32>),
+}
+
+/// Where a row of a new layout comes from: a row this rank holds, or a packed row received.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Source {
+    Local(usize),
+    Packed(usize),
+}
+
+impl Column<'_> {
+    fn width(&self) -> usize {
+        match self {
+            Column::Real(_) | Column::Index(_) => 1,
+            Column::Vec3(_) => 3,
+            Column::Sym3(_) => 6,
+        }
+    }
+
+    fn pack(&self, i: usize, out: &mut Vec<f64>) {
+        match self {
+            Column::Real(c) => out.push(c[i]),
+            Column::Index(c) => out.push(f64::from(c[i])),
+            Column::Vec3(c) => out.extend_from_slice(&[c[i].x, c[i].y, c[i].z]),
+            Column::Sym3(c) => {
+                let s = &c[i];
+                out.extend_from_slice(&[s.xx, s.yy, s.zz, s.xy, s.xz, s.yz]);
+            }
+        }
+    }
+
+    /// The column of the new layout: row `k` from `sources[k]`, a packed row's values starting at
+    /// `at` within it (rows of `width` values).
+    fn assemble(&mut self, sources: &[Source], packed: &[f64], width: usize, at: usize) {
+        let v = |k: usize| &packed[k * width + at..];
+        match self {
+            Column::Real(c) => rebuild(c, sources, |k| v(k)[0]),
+            Column::Index(c) => rebuild(c, sources, |k| v(k)[0] as u32),
+            Column::Vec3(c) => rebuild(c, sources, |k| Vec3::new(v(k)[0], v(k)[1], v(k)[2])),
+            Column::Sym3(c) => rebuild(c, sources, |k| {
+                let s = v(k);
+                Sym3 { xx: s[0], yy: s[1], zz: s[2], xy: s[3], xz: s[4], yz: s[5] }
+            }),
+        }
+    }
+}
+
+fn rebuild<T: Copy>(c: &mut Vec<T>, sources: &[Source], packed: impl Fn(usize) -> T) {
+    let new = sources
+        .iter()
+        .map(|s| match *s {
+            Source::Local(i) => c[i],
+            Source::Packed(k) => packed(k),
+        })
+        .collect();
+    *c = new;
+}
+
+impl Solver {
+    /// The per-row columns of the real rows (those present in this scene's plan).
+    pub(crate) fn row_columns(&mut self) -> Vec<Column<'_>> {
+        let n = self.particles.n_real;
+        let (p, r, c, hs) = (&mut self.particles, &mut self.rates, &mut self.consts, &mut self.half_step);
+        let mut cols = vec![
+            Column::Vec3(&mut p.x),
+            Column::Vec3(&mut p.v),
+            Column::Real(&mut p.m),
+            Column::Real(&mut p.rho),
+            Column::Real(&mut p.e),
+            Column::Real(&mut p.h),
+            Column::Real(&mut p.p),
+            Column::Real(&mut p.c),
+            Column::Index(&mut p.body),
+            Column::Vec3(&mut r.a),
+            Column::Real(&mut r.de),
+            Column::Real(&mut r.dlnrho),
+            Column::Real(&mut r.edot_eff),
+            Column::Real(&mut c.h0),
+        ];
+        for col in [&mut p.eps_p, &mut p.sigma_eff, &mut p.damage, &mut p.temperature, &mut p.viscosity_multiplier] {
+            cols.extend(col.as_mut().map(Column::Real));
+        }
+        cols.extend(p.s.as_mut().map(Column::Sym3));
+        cols.extend(p.smoothing_tensor.as_mut().map(Column::Sym3));
+        // Rates kept only where the plan has them (empty otherwise).
+        // The Benz `h^(n+1/2)` lives across the rebuild of a step.
+        for col in [&mut r.divv, &mut r.balsara, &mut c.volume0_number0, &mut hs.h_half] {
+            if col.len() >= n && n > 0 {
+                cols.push(Column::Real(col));
+            }
+        }
+        if r.ds.len() >= n && n > 0 {
+            cols.push(Column::Sym3(&mut r.ds));
+        }
+        if let Some(d) = self.damage.as_mut() {
+            cols.push(Column::Real(&mut d.p_raw));
+        }
+        cols
+    }
+
+    /// Values per packed row.
+    pub(crate) fn row_width(&mut self) -> usize {
+        self.row_columns().iter().map(Column::width).sum()
+    }
+
+    /// Append real row `i`'s values, column by column, to `out`.
+    pub(crate) fn pack_row(&mut self, i: usize, out: &mut Vec<f64>) {
+        for c in self.row_columns() {
+            c.pack(i, out);
+        }
+    }
+
+    /// Make the real rows those of `sources` (rows held or packed rows received, `width` values
+    /// each), in that order; the ghost rows are dropped (select them again after).
+    pub(crate) fn assemble_rows(&mut self, sources: &[Source], packed: &[f64], width: usize) {
+        let mut at = 0;
+        for mut c in self.row_columns() {
+            c.assemble(sources, packed, width, at);
+            at += c.width();
+        }
+        debug_assert_eq!(at, width);
+        let p = &mut self.particles;
+        p.n_real = sources.len();
+        p.ghost_of.clear();
+        p.set_ghosts(Vec::new());
+        // Bodies are consecutive global ids, so consecutive local rows too.
+        for (b, range) in p.body_ranges.iter_mut().enumerate() {
+            let lo = p.body.partition_point(|&x| (x as usize) < b);
+            let hi = p.body.partition_point(|&x| (x as usize) <= b);
+            *range = lo..hi;
+        }
+    }
+}

@@ -1,0 +1,113 @@
+//! What the ranks share after the pass (docs/parallel.md): the outputs of a row's pass (the new
+//! rates, the deviatoric state and rates, the new Balsara factor) and the row's terms of the
+//! totals. With every row on every rank they are gathered for every row; with halos each rank
+//! sends the outputs of its rows that other ranks hold, and the totals are merged exactly.
+
+use super::pass::{self, PassOut, PassTotals};
+use crate::math::{Real, Sym3, Vec3};
+use crate::ranks::{merge_sums, Ranks};
+use crate::solver::Solver;
+
+impl Solver {
+    /// Values of one row's pass outputs.
+    fn output_width(&self) -> usize {
+        5 + if self.particles.s.is_some() { 13 } else { 0 } + usize::from(self.plan.balsara)
+    }
+
+    /// Append row `i`'s pass outputs.
+    fn pack_outputs(&self, i: usize, out: &mut Vec<f64>) {
+        let (o, r) = (&self.half_step.new_rates[i], &self.rates);
+        out.extend_from_slice(&[o.a.x, o.a.y, o.a.z, o.dlnrho, o.de]);
+        if let Some(s) = self.particles.s.as_deref() {
+            out.extend_from_slice(&sym3_values(&s[i]));
+            out.extend_from_slice(&sym3_values(&r.ds[i]));
+            out.push(r.edot_eff[i]);
+        }
+        if self.plan.balsara {
+            out.push(r.balsara_next[i]);
+        }
+    }
+
+    /// Set row `i`'s pass outputs from `v` (as [`Solver::pack_outputs`] wrote them).
+    fn unpack_outputs(&mut self, i: usize, v: &[f64]) {
+        self.half_step.new_rates[i] = PassOut { a: Vec3::new(v[0], v[1], v[2]), dlnrho: v[3], de: v[4] };
+        let r = &mut self.rates;
+        let mut at = 5;
+        if let Some(s) = self.particles.s.as_deref_mut() {
+            s[i] = sym3_from(&v[at..at + 6]);
+            r.ds[i] = sym3_from(&v[at + 6..at + 12]);
+            r.edot_eff[i] = v[at + 12];
+            at += 13;
+        }
+        if self.plan.balsara {
+            r.balsara_next[i] = v[at];
+        }
+    }
+
+    /// After the pass on ranks holding every row: every rank's rows of the outputs and of the
+    /// totals' terms, gathered into every rank's columns; the totals are exact sums, so they are
+    /// those of one process.
+    pub(super) fn gather_pass(&mut self, rk: &mut Ranks) -> PassTotals {
+        let n = self.particles.n_real;
+        let width = self.output_width() + 3;
+        rk.local.clear();
+        for (k, i) in rk.own().enumerate() {
+            self.pack_outputs(i, &mut rk.local);
+            let t = &rk.terms[k];
+            rk.local.extend_from_slice(&[t.viscous_power, t.wall_power, t.pairs as f64]);
+        }
+        rk.gather_rows(width);
+        let mut totals = pass::PassSums::default();
+        for (i, v) in rk.all.chunks_exact(width).enumerate().take(n) {
+            self.unpack_outputs(i, v);
+            let t = &v[width - 3..];
+            totals.add(&pass::RowTerms { viscous_power: t[0], wall_power: t[1], pairs: t[2] as u32 });
+        }
+        totals.totals()
+    }
+
+    /// After the pass on ranks holding halos: the outputs of the rows other ranks hold in their
+    /// halos, from their owners, and the totals of the own rows merged across the ranks.
+    pub(super) fn exchange_halo(&mut self, rk: &mut Ranks) -> PassTotals {
+        let t0 = std::time::Instant::now();
+        let l = rk.layout.take().expect("a halo layout");
+        let width = self.output_width();
+        rk.local.clear();
+        for &i in &l.export {
+            self.pack_outputs(i, &mut rk.local);
+        }
+        let counts: Vec<usize> = l.export_counts.iter().map(|c| c * width).collect();
+        rk.all.resize(counts.iter().sum(), 0.0);
+        rk.exchange.all_gather(&rk.local, &counts, &mut rk.all);
+        let all = std::mem::take(&mut rk.all);
+        for &(k, i) in &l.import {
+            self.unpack_outputs(i, &all[k * width..(k + 1) * width]);
+        }
+        rk.values += all.len() as u64;
+        rk.all = all;
+        let mut sums = pass::PassSums::default();
+        for t in &rk.terms {
+            sums.add(t);
+        }
+        let (mut powers, pairs) = sums.into_parts();
+        merge_sums(&*rk.exchange, &mut powers);
+        let size = rk.exchange.size();
+        let mut every = vec![0.0; size];
+        rk.exchange.all_gather(&[pairs as f64], &vec![1; size], &mut every);
+        rk.layout = Some(l);
+        rk.seconds += t0.elapsed().as_secs_f64();
+        PassTotals {
+            viscous_power: powers[0].value(),
+            wall_power: powers[1].value(),
+            pairs: every.iter().sum::<f64>() as u64,
+        }
+    }
+}
+
+fn sym3_values(s: &Sym3) -> [Real; 6] {
+    [s.xx, s.yy, s.zz, s.xy, s.xz, s.yz]
+}
+
+fn sym3_from(v: &[Real]) -> Sym3 {
+    Sym3 { xx: v[0], yy: v[1], zz: v[2], xy: v[3], xz: v[4], yz: v[5] }
+}
