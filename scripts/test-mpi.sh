@@ -83,12 +83,33 @@ assert m["own_lists"] is True, m' \
     done
 done
 
+echo "== the halo decomposition (--halo): each rank holds its own rows and their halo, same bits"
+for sc in taylor normal; do
+    for r in $ranks_list; do
+        [ "$r" -gt 1 ] || continue
+        timeout "$limit" mpirun -n "$r" "$SPH" run "$work/$sc.toml" --out "$work/$sc-halo-$r" --quiet --threads 1 --halo \
+            || fail "$sc on $r ranks with --halo: exit code $?"
+        python3 -c 'import json, sys
+m = json.load(open(sys.argv[1]))["mpi"]
+assert m["halo_decomposition"] is True, m' "$work/$sc-halo-$r/summary.json" \
+            || fail "$sc on $r ranks with --halo: summary.json does not report the halo decomposition"
+        for f in particles.csv energy.csv; do
+            cmp "$work/$sc-serial/$f" "$work/$sc-halo-$r/$f" || fail "$sc on $r ranks with --halo: $f differs from the serial run"
+        done
+        echo "$sc on $r ranks with --halo: particles.csv and energy.csv identical to serial"
+        if [ "$sc" = taylor ]; then
+            snapshot_pieces "$work/taylor-serial" "$work/taylor-halo-$r" "$r"
+        fi
+    done
+done
+
 echo "== a run interrupted on 2 ranks resumes on 3 with the serial bits"
 sed -e 's/end_time = .*/end_time = 20.0e-6/' scenarios/taylor/case07_iron.toml > "$work/resume.toml"
 "$SERIAL" run "$work/resume.toml" --out "$work/resume-serial" --quiet --threads 1
 # mpirun in the background without timeout (which would pass a Ctrl-C on to its whole process
 # group as well, and a second Ctrl-C makes mpirun abort the ranks); a watchdog bounds it instead.
-mpirun -n 2 "$SPH" run "$work/resume.toml" --out "$work/resume" --quiet --threads 1 \
+# The interrupted run holds halos (--halo), the resumed one every row: the checkpoint is the same.
+mpirun -n 2 "$SPH" run "$work/resume.toml" --out "$work/resume" --quiet --threads 1 --halo \
     --checkpoint-every 1e-6 > /dev/null 2> "$work/resume.err" &
 pid=$!
 ( trap 'kill "$nap"; exit' TERM; sleep "$limit" & nap=$!; wait "$nap"; kill -TERM "$pid" ) > /dev/null 2>&1 &
@@ -115,7 +136,7 @@ for f in particles.csv energy.csv; do
 done
 [ ! -e "$work/resume/checkpoint.bin" ] && [ -e "$work/resume/checkpoint_r0000.bin" ] \
     || fail "the run on 2 ranks did not write its checkpoint in parts"
-echo "interrupted on 2 ranks ($stopped s, checkpoint in parts), resumed on 3: particles.csv and energy.csv identical to serial"
+echo "interrupted on 2 ranks with --halo ($stopped s, checkpoint in parts), resumed on 3: particles.csv and energy.csv identical to serial"
 
 echo "== an unstable run stops on every rank at the serial step, naming the same particle (global id)"
 cat > "$work/unstable.toml" <<'TOML'
@@ -152,6 +173,18 @@ grep 'unstable at step' "$work/unstable-3.err" > "$work/unstable-3.msg" || fail 
 cmp "$work/unstable-serial.msg" "$work/unstable-3.msg" || fail "unstable run: the reports differ"
 for f in particles.csv particles_failed.csv energy.csv; do
     cmp "$work/unstable-serial/$f" "$work/unstable-3/$f" || fail "unstable run: $f differs from the serial run"
+done
+# With halos the failed state and the last good one are gathered from the ranks' rows.
+set +e
+timeout "$limit" mpirun -n 2 "$SPH" run "$work/unstable.toml" --out "$work/unstable-halo" --quiet --threads 1 --halo \
+    2> "$work/unstable-halo.err"
+code=$?
+set -e
+[ "$code" -eq 1 ] || fail "unstable run with --halo: exit code $code"
+grep 'unstable at step' "$work/unstable-halo.err" > "$work/unstable-halo.msg" || fail "unstable run with --halo: no report"
+cmp "$work/unstable-serial.msg" "$work/unstable-halo.msg" || fail "unstable run with --halo: the reports differ"
+for f in particles.csv particles_failed.csv energy.csv; do
+    cmp "$work/unstable-serial/$f" "$work/unstable-halo/$f" || fail "unstable run with --halo: $f differs from the serial run"
 done
 echo "unstable run on 3 ranks: exit code 1, $(cat "$work/unstable-3.msg")"
 

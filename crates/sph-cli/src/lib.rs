@@ -101,6 +101,11 @@ enum Command {
         /// the health check stops then writes the failed state as its final one.
         #[arg(long)]
         no_last_good: bool,
+        /// Under mpirun: each rank holds only its own particles and their halo between outputs
+        /// instead of every particle (the halo decomposition, docs/parallel.md); the results are
+        /// the same bits. Not yet faster nor smaller than the default (measured there).
+        #[arg(long)]
+        halo: bool,
     },
     /// Validate a scenario without running it.
     Check {
@@ -156,8 +161,8 @@ where
 
 fn dispatch(command: Command) -> u8 {
     match command {
-        Command::Run { file, out, force, quiet, threads, checkpoint_every, resume, no_last_good } => {
-            run::run(run::RunOptions { file, out, force, quiet, threads, checkpoint_every, resume, no_last_good })
+        Command::Run { file, out, force, quiet, threads, checkpoint_every, resume, no_last_good, halo } => {
+            run::run(run::RunOptions { file, out, force, quiet, threads, checkpoint_every, resume, no_last_good, halo })
         }
         Command::Render(args) => render::render(args),
         Command::Study(args) => study::study(args),

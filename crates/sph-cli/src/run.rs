@@ -54,6 +54,8 @@ pub struct RunOptions {
     pub resume: Option<PathBuf>,
     /// Do not keep a copy of the last good state.
     pub no_last_good: bool,
+    /// On several ranks: each holds only its own particles and their halo between outputs.
+    pub halo: bool,
 }
 
 /// How a run ended.
@@ -205,6 +207,12 @@ impl RunRecorder {
 
     /// After a step: the snapshot and the checkpoint when due. False when one could not be
     /// written (the run should stop; [`RunRecorder::finish`] reports the error).
+    /// True when an output due after this step reads the whole state (a snapshot or a
+    /// checkpoint): decided by the simulated time, the same on every rank.
+    pub fn needs_whole(&self, s: &Solver) -> bool {
+        self.snaps.due(s) || self.checkpoints.is_due(s)
+    }
+
     pub fn after_step(&mut self, s: &Solver) -> bool {
         if let Err(e) = self.snaps.maybe_write(s) {
             self.snap_err = Some(e.into());
@@ -246,6 +254,8 @@ impl RunRecorder {
                     "rows_per_rank": st.rows,
                     "halo_rows_per_rank": st.halo,
                     "own_lists": st.own_lists,
+                    "halo_decomposition": st.halo_decomposition,
+                    "rows_arrived": st.arrived_rows,
                 }),
             );
         }
@@ -276,6 +286,33 @@ impl RunRecorder {
 /// Run `solver` to its end, recording it into `dir`. `stop_any` turns this process's wish to stop
 /// after a step into the run's decision (one process: the wish itself; on several ranks: whether
 /// any rank wishes so, so that every rank takes the same steps).
+/// Step `solver` until its end or until `progress` returns false, as [`Solver::run`] does; on
+/// ranks holding halos the whole state is gathered first whenever `whole` says that an output
+/// reads it after the step (a decision from the simulated time alone, so every rank makes the
+/// same one), and at the end.
+pub(crate) fn run_steps(
+    solver: &mut Solver,
+    mut whole: impl FnMut(&Solver) -> bool,
+    mut progress: impl FnMut(&Solver) -> bool,
+) -> Result<(), sph_core::error::SimError> {
+    let result = loop {
+        if solver.finished() {
+            break Ok(());
+        }
+        if let Err(e) = solver.step() {
+            break Err(e);
+        }
+        if solver.holds_halo_only() && whole(solver) {
+            solver.replicate();
+        }
+        if !progress(solver) {
+            break Ok(());
+        }
+    };
+    solver.replicate();
+    result
+}
+
 fn execute(
     mut solver: Solver,
     dir: &Path,
@@ -288,28 +325,38 @@ fn execute(
     // On several ranks a collective: the other ranks write their snapshot pieces only after it,
     // once this rank's writer has cleared (or, resumed, pruned) the directory's snapshots.
     let _ = stop_any(recorder.is_err());
-    let mut recorder = recorder?;
+    let recorder = recorder?;
     let threads = rayon::current_num_threads();
     let stop = stop_flag();
     if !o.quiet {
-        announce(&solver, resumed, threads);
+        announce(&solver, resumed, threads, o.halo);
     }
     let mut progress = Progress::new(&solver, o.quiet);
     let mut interrupted = false;
-    let result = solver.run(|s| {
-        let recorded = recorder.after_step(s);
-        if recorded {
-            progress.show(s, started);
-        }
-        #[cfg(feature = "mpi")]
-        ranks::injected_failure(s);
-        if !stop_any(!recorded || stop.load(Ordering::SeqCst)) {
-            return true;
-        }
-        interrupted = recorded;
-        false
-    });
+    // With `--halo` on several ranks, each holds its own particles and their halo (a no-op in
+    // one process).
+    solver.set_halo_decomposition(o.halo);
+    // Both closures read the recorder, one between the steps' outputs.
+    let cell = std::cell::RefCell::new(recorder);
+    let result = run_steps(
+        &mut solver,
+        |s| cell.borrow().needs_whole(s),
+        |s| {
+            let recorded = cell.borrow_mut().after_step(s);
+            if recorded {
+                progress.show(s, started);
+            }
+            #[cfg(feature = "mpi")]
+            ranks::injected_failure(s);
+            if !stop_any(!recorded || stop.load(Ordering::SeqCst)) {
+                return true;
+            }
+            interrupted = recorded;
+            false
+        },
+    );
     progress.finish();
+    let recorder = cell.into_inner();
     let wall = started.elapsed().as_secs_f64();
     let end = match &result {
         Ok(()) if interrupted => RunEnd::Interrupted,

@@ -137,10 +137,15 @@ impl Schedule {
         Schedule { every, next: (solver.clock.time / every).floor() * every + every }
     }
 
+    /// True when [`Schedule::due`] would be, without moving on.
+    pub fn is_due(&self, s: &Solver) -> bool {
+        s.clock.time >= self.next && !s.finished()
+    }
+
     /// True when a checkpoint is due after this step (the schedule then moves on); never at the
     /// end of the run, whose outputs are complete.
     pub fn due(&mut self, s: &Solver) -> bool {
-        let due = s.clock.time >= self.next && !s.finished();
+        let due = self.is_due(s);
         if due {
             self.next += self.every;
         }

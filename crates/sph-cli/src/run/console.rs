@@ -22,7 +22,7 @@ fn progress_bar(quiet: bool) -> Option<ProgressBar> {
 }
 
 /// The first line of a run: scene, particles, threads, end time.
-pub(super) fn announce(solver: &Solver, resumed: bool, threads: usize) {
+pub(super) fn announce(solver: &Solver, resumed: bool, threads: usize, halo: bool) {
     eprintln!(
         "sph: {}{} with {} particles ({} repulsive wall particles) on {} threads, to t = {:e} s",
         if resumed { "resuming " } else { "" },
@@ -34,8 +34,9 @@ pub(super) fn announce(solver: &Solver, resumed: bool, threads: usize) {
     );
     if let Some(st) = solver.exchange_stats() {
         eprintln!(
-            "sph: on {} MPI ranks (replicated state; each rank evaluates the pair pass of its own rows)",
-            st.ranks
+            "sph: on {} MPI ranks ({}; each rank evaluates the pair pass of its own rows)",
+            st.ranks,
+            if halo { "halo decomposition: each rank holds its own rows and their halo" } else { "replicated state" }
         );
     }
 }

@@ -221,6 +221,7 @@ impl Ranks {
             },
             own_lists: self.own_lists,
             arrived_rows: self.arrived_rows,
+            halo_decomposition: self.halo,
         }
     }
 
@@ -274,6 +275,8 @@ pub struct ExchangeStats {
     /// Rows that arrived whole from other ranks at the rebuilds of a halo decomposition: rows
     /// that became this rank's own or its halo (`Solver::set_halo_decomposition`).
     pub arrived_rows: u64,
+    /// True when the ranks hold only their own rows and their halos between outputs.
+    pub halo_decomposition: bool,
 }
 
 #[cfg(test)]

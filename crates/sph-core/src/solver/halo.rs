@@ -20,7 +20,7 @@
 //! Between two calls of [`Solver::replicate`] the public particle fields hold this rank's rows
 //! only; the measures and the writers read the whole state, so call it before them.
 
-use super::rows::Source;
+use super::rows::{self, Source};
 use super::Solver;
 use crate::boundary;
 use crate::exact_sum::ExactSum;
@@ -35,8 +35,8 @@ impl Solver {
     /// Hold only this rank's own rows and their halo from now on (`true`), or every row again
     /// (`false`, [`Solver::replicate`]). Returns whether the decomposition is on: it needs a run
     /// on several ranks in which only the pair pass reads the neighbour lists, without probes,
-    /// Grady-Kipp flaws or users' damage laws (which read rows by index), and it keeps no
-    /// last good state. The bits are those of the serial run either way.
+    /// Grady-Kipp flaws or users' damage laws (which read rows by index). The bits are those of
+    /// the serial run either way.
     pub fn set_halo_decomposition(&mut self, on: bool) -> bool {
         let damage_ok = self.damage.as_ref().is_none_or(|d| d.rows_migrate());
         let eligible = self.ranks.as_ref().is_some_and(|rk| rk.own_lists()) && self.probes.is_empty() && damage_ok;
@@ -47,7 +47,6 @@ impl Solver {
             }
             return false;
         }
-        self.set_keep_last_good(false);
         self.ranks.as_mut().expect("ranks").halo = true;
         self.rebuild_neighbours();
         true
@@ -227,8 +226,8 @@ impl Solver {
     /// whole from their owners under the old layout (all rows are held without one).
     fn migrate(&mut self, ex: &dyn Exchange, gids: &[usize], old: Option<&Layout>) -> u64 {
         let width = self.row_width();
-        let (sources, packed) = match old {
-            None => (gids.iter().map(|&g| Source::Local(g)).collect::<Vec<_>>(), Vec::new()),
+        let (sources, packed): (Vec<Source>, Vec<f64>) = match old {
+            None => (gids.iter().map(|&g| Source::Local(g)).collect(), Vec::new()),
             Some(l) => {
                 let missing = gids.iter().copied().filter(|&g| local_of(&l.gids, g).is_none());
                 let requests: Vec<Vec<usize>> = gather_lists(ex, &indices_as_values(missing))
@@ -237,9 +236,8 @@ impl Solver {
                     .collect();
                 let (packs, mine) = migration_plan(&requests, &l.bounds, ex.rank());
                 let mut local = Vec::with_capacity(packs.len() * width);
-                for g in packs {
-                    self.pack_row(local_of(&l.gids, g).expect("an owner holds its rows"), &mut local);
-                }
+                let rows = packs.into_iter().map(|g| local_of(&l.gids, g).expect("an owner holds its rows"));
+                self.pack_row_values(rows, &mut local);
                 let packed = gather_lists(ex, &local).concat();
                 let mut arriving = mine.into_iter();
                 let sources = gids
@@ -253,7 +251,7 @@ impl Solver {
             }
         };
         let arrived = sources.iter().filter(|s| matches!(s, Source::Packed(_))).count();
-        self.assemble_rows(&sources, &packed, width);
+        self.assemble_rows(&sources, &packed);
         if let Some(d) = self.damage.as_mut() {
             d.set_rows(gids.len());
         }
@@ -272,16 +270,24 @@ impl Solver {
         };
         let width = self.row_width();
         let mut local = Vec::with_capacity(l.own.len() * width);
-        for i in l.own.clone() {
-            self.pack_row(i, &mut local);
-        }
-        let counts: Vec<usize> = l.bounds.windows(2).map(|b| (b[1] - b[0]) * width).collect();
-        let mut all = vec![0.0; l.n_global * width];
-        rk.exchange.all_gather(&local, &counts, &mut all);
+        self.pack_row_values(l.own.clone(), &mut local);
+        let all = gather_own_rows(&*rk.exchange, &local, &l, width);
         let sources: Vec<Source> = (0..l.n_global).map(Source::Packed).collect();
-        self.assemble_rows(&sources, &all, width);
+        self.assemble_rows(&sources, &all);
         if let Some(d) = self.damage.as_mut() {
             d.set_rows(l.n_global);
+        }
+        // The last good state, in the layout it was saved in.
+        if let Some(lg) = self.last_good.as_mut().filter(|lg| lg.valid) {
+            if let Some(ll) = lg.layout.take() {
+                let mut cols = rows::particle_columns(&mut lg.particles);
+                let width = rows::width(&cols);
+                let mut local = Vec::with_capacity(ll.own.len() * width);
+                rows::pack_rows(&cols, ll.own.clone(), &mut local);
+                let all = gather_own_rows(&*rk.exchange, &local, &ll, width);
+                rows::assemble_columns(&mut cols, &sources, &all);
+                rows::finish_rows(&mut lg.particles, ll.n_global);
+            }
         }
         let halo = std::mem::replace(&mut rk.halo, false);
         self.ranks = Some(rk);
@@ -301,6 +307,14 @@ impl Solver {
         self.replicate();
         self.health_check()
     }
+}
+
+/// Every rank's own rows of `layout` (packed, `width` values a row) in global order.
+fn gather_own_rows(ex: &dyn Exchange, local: &[f64], layout: &Layout, width: usize) -> Vec<f64> {
+    let counts: Vec<usize> = layout.bounds.windows(2).map(|b| (b[1] - b[0]) * width).collect();
+    let mut all = vec![0.0; layout.n_global * width];
+    ex.all_gather(local, &counts, &mut all);
+    all
 }
 
 /// The rows a rank must hold for its own rows `own` (of `n` real rows): its own, every real row

@@ -19,7 +19,9 @@ pub(crate) struct LastGood {
     accounts: Accounts,
     repulsive_potential: Real,
     /// True once a state has been copied in.
-    valid: bool,
+    pub(crate) valid: bool,
+    /// The rows the particles were saved in when the ranks hold halos (`crate::ranks::layout`).
+    pub(crate) layout: Option<crate::ranks::layout::Layout>,
 }
 
 impl Solver {
@@ -75,6 +77,7 @@ impl Solver {
             lg.accounts = self.accounts;
             lg.repulsive_potential = self.power.repulsive_potential;
             lg.valid = true;
+            lg.layout = self.ranks.as_ref().and_then(|r| r.layout.clone());
         }
     }
 }

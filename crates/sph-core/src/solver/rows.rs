@@ -7,6 +7,7 @@
 
 use super::Solver;
 use crate::math::{Real, Sym3, Vec3};
+use crate::particles::Particles;
 
 /// One per-row column, by value type.
 pub(crate) enum Column<'a> {
@@ -71,32 +72,78 @@ fn rebuild<T: Copy>(c: &mut Vec<T>, sources: &[Source], packed: impl Fn(usize) -
     *c = new;
 }
 
+/// The particle fields' per-row columns (those present).
+pub(crate) fn particle_columns(p: &mut Particles) -> Vec<Column<'_>> {
+    let mut cols = vec![
+        Column::Vec3(&mut p.x),
+        Column::Vec3(&mut p.v),
+        Column::Real(&mut p.m),
+        Column::Real(&mut p.rho),
+        Column::Real(&mut p.e),
+        Column::Real(&mut p.h),
+        Column::Real(&mut p.p),
+        Column::Real(&mut p.c),
+        Column::Index(&mut p.body),
+    ];
+    for col in [&mut p.eps_p, &mut p.sigma_eff, &mut p.damage, &mut p.temperature, &mut p.viscosity_multiplier] {
+        cols.extend(col.as_mut().map(Column::Real));
+    }
+    cols.extend(p.s.as_mut().map(Column::Sym3));
+    cols.extend(p.smoothing_tensor.as_mut().map(Column::Sym3));
+    cols
+}
+
+/// Pack the rows `rows` of `cols` (`width` values a row) into `out`.
+pub(crate) fn pack_rows(cols: &[Column<'_>], rows: impl Iterator<Item = usize>, out: &mut Vec<f64>) {
+    for i in rows {
+        for c in cols {
+            c.pack(i, out);
+        }
+    }
+}
+
+/// Make `cols` the rows of `sources`; returns the width of a packed row.
+pub(crate) fn assemble_columns(cols: &mut [Column<'_>], sources: &[Source], packed: &[f64]) -> usize {
+    let width = cols.iter().map(Column::width).sum();
+    let mut at = 0;
+    for c in cols.iter_mut() {
+        c.assemble(sources, packed, width, at);
+        at += c.width();
+    }
+    width
+}
+
+/// Values per packed row of `cols`.
+pub(crate) fn width(cols: &[Column<'_>]) -> usize {
+    cols.iter().map(Column::width).sum()
+}
+
+/// The real rows of `p` made those of `sources`, the ghost rows dropped, the bodies' ranges
+/// found again (bodies are consecutive global ids, so consecutive local rows too).
+pub(crate) fn finish_rows(p: &mut Particles, n: usize) {
+    p.n_real = n;
+    p.ghost_of.clear();
+    p.set_ghosts(Vec::new());
+    for (b, range) in p.body_ranges.iter_mut().enumerate() {
+        let lo = p.body.partition_point(|&x| (x as usize) < b);
+        let hi = p.body.partition_point(|&x| (x as usize) <= b);
+        *range = lo..hi;
+    }
+}
+
 impl Solver {
     /// The per-row columns of the real rows (those present in this scene's plan).
     pub(crate) fn row_columns(&mut self) -> Vec<Column<'_>> {
         let n = self.particles.n_real;
         let (p, r, c, hs) = (&mut self.particles, &mut self.rates, &mut self.consts, &mut self.half_step);
-        let mut cols = vec![
-            Column::Vec3(&mut p.x),
-            Column::Vec3(&mut p.v),
-            Column::Real(&mut p.m),
-            Column::Real(&mut p.rho),
-            Column::Real(&mut p.e),
-            Column::Real(&mut p.h),
-            Column::Real(&mut p.p),
-            Column::Real(&mut p.c),
-            Column::Index(&mut p.body),
+        let mut cols = particle_columns(p);
+        cols.extend([
             Column::Vec3(&mut r.a),
             Column::Real(&mut r.de),
             Column::Real(&mut r.dlnrho),
             Column::Real(&mut r.edot_eff),
             Column::Real(&mut c.h0),
-        ];
-        for col in [&mut p.eps_p, &mut p.sigma_eff, &mut p.damage, &mut p.temperature, &mut p.viscosity_multiplier] {
-            cols.extend(col.as_mut().map(Column::Real));
-        }
-        cols.extend(p.s.as_mut().map(Column::Sym3));
-        cols.extend(p.smoothing_tensor.as_mut().map(Column::Sym3));
+        ]);
         // Rates kept only where the plan has them (empty otherwise).
         // The Benz `h^(n+1/2)` lives across the rebuild of a step.
         for col in [&mut r.divv, &mut r.balsara, &mut c.volume0_number0, &mut hs.h_half] {
@@ -115,34 +162,18 @@ impl Solver {
 
     /// Values per packed row.
     pub(crate) fn row_width(&mut self) -> usize {
-        self.row_columns().iter().map(Column::width).sum()
+        width(&self.row_columns())
     }
 
-    /// Append real row `i`'s values, column by column, to `out`.
-    pub(crate) fn pack_row(&mut self, i: usize, out: &mut Vec<f64>) {
-        for c in self.row_columns() {
-            c.pack(i, out);
-        }
+    /// Append the real rows `rows`' values, column by column, to `out`.
+    pub(crate) fn pack_row_values(&mut self, rows: impl Iterator<Item = usize>, out: &mut Vec<f64>) {
+        pack_rows(&self.row_columns(), rows, out);
     }
 
-    /// Make the real rows those of `sources` (rows held or packed rows received, `width` values
-    /// each), in that order; the ghost rows are dropped (select them again after).
-    pub(crate) fn assemble_rows(&mut self, sources: &[Source], packed: &[f64], width: usize) {
-        let mut at = 0;
-        for mut c in self.row_columns() {
-            c.assemble(sources, packed, width, at);
-            at += c.width();
-        }
-        debug_assert_eq!(at, width);
-        let p = &mut self.particles;
-        p.n_real = sources.len();
-        p.ghost_of.clear();
-        p.set_ghosts(Vec::new());
-        // Bodies are consecutive global ids, so consecutive local rows too.
-        for (b, range) in p.body_ranges.iter_mut().enumerate() {
-            let lo = p.body.partition_point(|&x| (x as usize) < b);
-            let hi = p.body.partition_point(|&x| (x as usize) <= b);
-            *range = lo..hi;
-        }
+    /// Make the real rows those of `sources` (rows held or packed rows received), in that
+    /// order; the ghost rows are dropped (select them again after).
+    pub(crate) fn assemble_rows(&mut self, sources: &[Source], packed: &[f64]) {
+        assemble_columns(&mut self.row_columns(), sources, packed);
+        finish_rows(&mut self.particles, sources.len());
     }
 }
