@@ -46,9 +46,10 @@ fn a_halo_decomposition_keeps_the_serial_bits() {
         let mut sc = parse_scenario(&text, &format!("{name}.toml")).expect("scenario");
         sc.max_steps = Some(steps);
         let mut serial = Solver::new(sc.clone());
+        let first = serial.counters.rebuilds;
         serial.run(|_| true).expect("serial run");
         let want = outputs(&serial);
-        let n = serial.n_particles();
+        let (n, serial_rebuilds) = (serial.n_particles(), serial.counters.rebuilds - first);
         for ranks in [2, 3] {
             let got = on_thread_ranks(ranks, |ex| {
                 let mut s = Solver::new_on_ranks(sc.clone(), Box::new(ex));
@@ -68,7 +69,9 @@ fn a_halo_decomposition_keeps_the_serial_bits() {
             for (on, held, rebuilt, _) in &facts {
                 assert!(*on, "{name}, {ranks} ranks: no halo decomposition, or not replicated at the end");
                 assert!(*held < n, "{name}, {ranks} ranks: a rank holds {held} of {n} rows");
+                // The Verlet check over the ranks decides as one process does.
                 assert!(*rebuilt > 0, "{name}, {ranks} ranks: no rebuild with halos");
+                assert_eq!(*rebuilt, serial_rebuilds, "{name}, {ranks} ranks: rebuilds with halos and serial");
             }
             assert!(facts.iter().map(|f| f.3).sum::<u64>() > 0, "{name}, {ranks} ranks: no row moved between ranks");
             let got: Vec<_> = got.into_iter().map(|g| g.0).collect();

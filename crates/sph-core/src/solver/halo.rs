@@ -110,38 +110,19 @@ impl Solver {
         (best.0, (best.1 >= 0.0).then_some(best.1 as usize))
     }
 
-    /// The Verlet check over every rank: the displacements of every own row about one centre
-    /// (none with walls, which do not move), `2 max |d - u| + SUPPORT max dh`, the largest over
-    /// the ranks. It bounds the relative displacement of any two rows wherever they are held.
+    /// The Verlet check of a scene with walls over every rank (walls do not move: absolute
+    /// displacements), `2 max |d| + SUPPORT max dh`, the largest over the ranks: the value of
+    /// `skin_used_global` in one process.
     pub(crate) fn skin_used_over_ranks(&self) -> Real {
         let (p, nb) = (&self.particles, &self.neighbours);
         let widen = self.list_support() / self.scenario.kernel.support();
         let own = self.own_rows();
         let rk = self.ranks.as_ref().expect("ranks");
-        let (mut lo, mut hi, mut dh) = (Vec3::repeat(Real::INFINITY), Vec3::repeat(Real::NEG_INFINITY), 0.0);
-        for i in own.clone() {
-            let d = p.x[i] - nb.x_build[i];
-            (lo, hi) = (lo.inf(&d), hi.sup(&d));
-            dh = Real::max(dh, p.h[i] - widen * nb.h_build[i]);
-        }
-        let walls = self.plan.ghosts || self.plan.repulsive;
-        let u = if walls {
-            Vec3::zeros()
-        } else {
-            let size = rk.exchange.size();
-            let mut all = vec![0.0; 6 * size];
-            rk.exchange.all_gather(&[lo.x, lo.y, lo.z, hi.x, hi.y, hi.z], &vec![6; size], &mut all);
-            let (mut glo, mut ghi) = (Vec3::repeat(Real::INFINITY), Vec3::repeat(Real::NEG_INFINITY));
-            for v in all.chunks_exact(6) {
-                glo = glo.inf(&Vec3::new(v[0], v[1], v[2]));
-                ghi = ghi.sup(&Vec3::new(v[3], v[4], v[5]));
-            }
-            0.5 * (glo + ghi)
-        };
-        let mut r2: Real = 0.0;
+        let (mut dh, mut r2): (Real, Real) = (0.0, 0.0);
         for i in own {
-            let d2 = (p.x[i] - nb.x_build[i] - u).norm_squared();
-            r2 = if d2.is_nan() { Real::NAN } else { r2.max(d2) };
+            dh = dh.max(p.h[i] - widen * nb.h_build[i]);
+            let d2 = (p.x[i] - nb.x_build[i]).norm_squared();
+            r2 = if d2.is_nan() || r2.is_nan() { Real::NAN } else { r2.max(d2) };
         }
         let dh = if dh.is_nan() || r2.is_nan() { Real::NAN } else { dh };
         let used = 2.0 * r2.sqrt() + self.scenario.kernel.support() * dh;

@@ -17,6 +17,7 @@ pub mod smoothing_tensor;
 pub mod stress_rate;
 pub mod summation_density;
 pub mod time_step;
+pub mod verlet_ranks;
 pub mod verlet_skin;
 pub mod viscosity_switch;
 pub mod wall_friction;

@@ -12,22 +12,22 @@ use std::ops::Range;
 /// Per cell of [`Solver::skin_used_local`]: the displacement bounding box and the largest `h`
 /// growth beyond the headroom.
 #[derive(Clone, Copy)]
-struct Cell {
-    lo: Vec3,
-    hi: Vec3,
-    dh: Real,
-    used: bool,
+pub(crate) struct Cell {
+    pub(crate) lo: Vec3,
+    pub(crate) hi: Vec3,
+    pub(crate) dh: Real,
+    pub(crate) used: bool,
 }
 
 impl Cell {
-    const EMPTY: Cell = Cell {
+    pub(crate) const EMPTY: Cell = Cell {
         lo: Vec3::new(Real::INFINITY, Real::INFINITY, Real::INFINITY),
         hi: Vec3::new(Real::NEG_INFINITY, Real::NEG_INFINITY, Real::NEG_INFINITY),
         dh: 0.0,
         used: false,
     };
 
-    fn merge(&mut self, o: &Cell) {
+    pub(crate) fn merge(&mut self, o: &Cell) {
         self.lo = self.lo.inf(&o.lo);
         self.hi = self.hi.sup(&o.hi);
         self.dh = self.dh.max(o.dh);
@@ -36,12 +36,56 @@ impl Cell {
 }
 
 /// The binning grid of [`Solver::skin_used_local`].
-struct Grid {
-    lo: Vec3,
-    cell: Real,
-    dims: [usize; 3],
+pub(crate) struct Grid {
+    pub(crate) lo: Vec3,
+    pub(crate) cell: Real,
+    pub(crate) dims: [usize; 3],
     /// `list_support / SUPPORT`: the headroom factor of `h`.
-    widen: Real,
+    pub(crate) widen: Real,
+}
+
+impl Grid {
+    /// The grid of `n` particles with positions in `lo..hi` and the largest `h` `hmax`: cells of
+    /// at least the interaction reach `support hmax`, and at most about one per particle; `None`
+    /// when the bounds are not finite.
+    pub(crate) fn new(lo: Vec3, hi: Vec3, hmax: Real, n: usize, support: Real, widen: Real) -> Option<Grid> {
+        let ext = hi - lo;
+        if !(ext.iter().all(|e| e.is_finite()) && hmax.is_finite()) {
+            return None;
+        }
+        let mut cell = (support * hmax * (1.0 + 1e-9)).max(ext.max() * 1e-9).max(Real::MIN_POSITIVE);
+        let dims_for = |c: Real| [(ext.x / c) as usize + 1, (ext.y / c) as usize + 1, (ext.z / c) as usize + 1];
+        while dims_for(cell).iter().fold(1usize, |a, k| a.saturating_mul(*k)) > n.max(64) {
+            cell *= 1.25;
+        }
+        Some(Grid { lo, cell, dims: dims_for(cell), widen })
+    }
+
+    /// The cell holding `x`.
+    pub(crate) fn index(&self, x: &Vec3) -> usize {
+        let dims = self.dims;
+        let at = |v: Real, d: usize| (((v - self.lo[d]) / self.cell) as usize).min(dims[d] - 1);
+        (at(x.z, 2) * dims[1] + at(x.y, 1)) * dims[0] + at(x.x, 0)
+    }
+
+    /// The largest bound of cell `k` (`a`) against itself and its neighbours (`cell(j)`, `None`
+    /// where empty): the diameter of their displacements' box plus the cut-off's growth.
+    pub(crate) fn used_at(&self, k: usize, a: &Cell, support: Real, cell: impl Fn(usize) -> Option<Cell>) -> Real {
+        let dims = self.dims;
+        let mut used: Real = 0.0;
+        let (ix, iy, iz) = (k % dims[0], (k / dims[0]) % dims[1], k / (dims[0] * dims[1]));
+        for jz in iz.saturating_sub(1)..=(iz + 1).min(dims[2] - 1) {
+            for jy in iy.saturating_sub(1)..=(iy + 1).min(dims[1] - 1) {
+                for jx in ix.saturating_sub(1)..=(ix + 1).min(dims[0] - 1) {
+                    if let Some(b) = cell((jz * dims[1] + jy) * dims[0] + jx) {
+                        let diam = (a.hi.sup(&b.hi) - a.lo.inf(&b.lo)).norm();
+                        used = used.max(diam + support * a.dh.max(b.dh));
+                    }
+                }
+            }
+        }
+        used
+    }
 }
 
 /// The Verlet skin: a fraction of the support radius at the smallest initial `h`.
@@ -59,9 +103,13 @@ impl Solver {
     /// ([`Solver::skin_used_global`]); without, only pairs that are close now can matter, and
     /// [`Solver::skin_used_local`] bounds `|d_i - d_j|` over neighbouring cells only.
     pub(crate) fn neighbours_stale(&self) -> bool {
-        let used = if self.holds_halo_only() {
+        let walls = self.plan.ghosts || self.plan.repulsive;
+        // On ranks holding halos the same values, over every rank's rows.
+        let used = if self.holds_halo_only() && walls {
             self.skin_used_over_ranks()
-        } else if self.plan.ghosts || self.plan.repulsive {
+        } else if self.holds_halo_only() {
+            self.skin_used_local_over_ranks()
+        } else if walls {
             self.skin_used_global()
         } else {
             self.skin_used_local()
@@ -109,19 +157,9 @@ impl Solver {
         let support = self.scenario.kernel.support();
         let widen = self.list_support() / support;
         let (lo, hi, hmax) = par_bounds(n, |i| (p.x[i], p.h[i]));
-        let ext = hi - lo;
-        if !(ext.iter().all(|e| e.is_finite()) && hmax.is_finite()) {
-            return Real::NAN;
-        }
-        // Cells of at least the interaction reach, and at most about one per particle.
-        let mut cell = (support * hmax * (1.0 + 1e-9)).max(ext.max() * 1e-9).max(Real::MIN_POSITIVE);
-        let dims_for = |c: Real| [(ext.x / c) as usize + 1, (ext.y / c) as usize + 1, (ext.z / c) as usize + 1];
-        while dims_for(cell).iter().fold(1usize, |a, k| a.saturating_mul(*k)) > n.max(64) {
-            cell *= 1.25;
-        }
-        let grid = Grid { lo, cell, dims: dims_for(cell), widen };
+        let Some(grid) = Grid::new(lo, hi, hmax, n, support, widen) else { return Real::NAN };
         let Some(cells) = self.bin_displacements(&grid) else { return Real::NAN };
-        let (dims, n_cells) = (grid.dims, grid.dims[0] * grid.dims[1] * grid.dims[2]);
+        let n_cells = grid.dims[0] * grid.dims[1] * grid.dims[2];
         // The largest bound over every cell and its neighbours (each unordered pair seen from
         // both sides); a maximum, so the order of the parallel reduction does not matter.
         (0..n_cells)
@@ -129,23 +167,10 @@ impl Solver {
             .with_min_len(GRAIN)
             .map(|k| {
                 let a = cells[k];
-                let mut used: Real = 0.0;
                 if !a.used {
-                    return used;
+                    return 0.0;
                 }
-                let (ix, iy, iz) = (k % dims[0], (k / dims[0]) % dims[1], k / (dims[0] * dims[1]));
-                for jz in iz.saturating_sub(1)..=(iz + 1).min(dims[2] - 1) {
-                    for jy in iy.saturating_sub(1)..=(iy + 1).min(dims[1] - 1) {
-                        for jx in ix.saturating_sub(1)..=(ix + 1).min(dims[0] - 1) {
-                            let b = cells[(jz * dims[1] + jy) * dims[0] + jx];
-                            if b.used {
-                                let diam = (a.hi.sup(&b.hi) - a.lo.inf(&b.lo)).norm();
-                                used = used.max(diam + support * a.dh.max(b.dh));
-                            }
-                        }
-                    }
-                }
-                used
+                grid.used_at(k, &a, support, |j| cells[j].used.then_some(cells[j]))
             })
             .reduce(|| 0.0, Real::max)
     }
@@ -161,12 +186,11 @@ impl Solver {
         let n = p.n_real;
         let (dims, empty) = (grid.dims, Cell::EMPTY);
         let n_cells = dims[0] * dims[1] * dims[2];
-        let index = |v: Real, d: usize| (((v - grid.lo[d]) / grid.cell) as usize).min(dims[d] - 1);
         // Bin the particles `range` into `cells`; false if a displacement is NaN.
         let bin = |range: Range<usize>, cells: &mut [Cell]| {
             for i in range {
                 let x = &p.x[i];
-                let k = (index(x.z, 2) * dims[1] + index(x.y, 1)) * dims[0] + index(x.x, 0);
+                let k = grid.index(x);
                 let d = x - self.neighbours.x_build[i];
                 let dh = p.h[i] - grid.widen * self.neighbours.h_build[i];
                 if d.iter().any(|v| v.is_nan()) || dh.is_nan() {
@@ -206,7 +230,7 @@ impl Solver {
 /// The componentwise bounds `(min, max)` of `f(i).0` and the largest `f(i).1` (never below 0)
 /// over `0..n`, in parallel. Minima and maxima do not depend on the order they are taken in
 /// (NaN is ignored by `min`/`max` either way), so the result is that of a sequential loop.
-fn par_bounds(n: usize, f: impl Fn(usize) -> (Vec3, Real) + Sync) -> (Vec3, Vec3, Real) {
+pub(crate) fn par_bounds(n: usize, f: impl Fn(usize) -> (Vec3, Real) + Sync) -> (Vec3, Vec3, Real) {
     let empty = (Vec3::repeat(Real::INFINITY), Vec3::repeat(Real::NEG_INFINITY), 0.0);
     (0..n)
         .into_par_iter()
