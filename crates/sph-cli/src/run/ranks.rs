@@ -2,7 +2,8 @@
 //!
 //! Every rank reads the scenario and builds the same solver ([`Solver::new_on_ranks`]); each step
 //! the ranks share the rows of the pair pass that each evaluated, so that every rank holds the
-//! state of the serial run, bit for bit. Rank 0 alone prints and writes the outputs (the same files
+//! state of the serial run, bit for bit (with `--halo`, only its own rows and their halo between
+//! outputs, [`Solver::set_halo_decomposition`]). Rank 0 alone prints and writes the outputs (the same files
 //! as one process). The ranks agree before they start (a bad scenario or option fails on every
 //! rank, with one message, that of rank 0, or of the rank that alone failed, named) and after every
 //! step (a rank that stops, on Ctrl-C or a failed write, stops them all at the same step). A rank

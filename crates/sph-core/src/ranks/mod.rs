@@ -10,9 +10,10 @@
 //! then gather every row's results ([`Exchange::all_gather`]). A row's arithmetic does not depend
 //! on which rank evaluates it (its neighbours are the same, in the same order: ascending global
 //! id), the gathered values are copies of the bits, and the totals of the pass are exact sums, so
-//! a run on any number of ranks has the bits of the serial run. Halo exchange (each rank holding only its own rows and their
-//! neighbours) is the next step; the partition, the own rows' lists and the owner-computes rule
-//! are the parts of this slice it keeps.
+//! a run on any number of ranks has the bits of the serial run. The halo decomposition
+//! (`crate::solver::Solver::set_halo_decomposition`: each rank holding only its own rows and
+//! their halo, [`layout`]) keeps the partition, the own rows' lists and the owner-computes rule
+//! of this slice.
 //!
 //! The exchange is a trait so that the solver does not depend on MPI: the `mpi` cargo feature
 //! provides `mpi::World`, an implementation over rsmpi's world communicator, and [`Threads`] makes
