@@ -12,7 +12,7 @@
 //! id), the gathered values are copies of the bits, and the totals of the pass are exact sums, so
 //! a run on any number of ranks has the bits of the serial run. The halo decomposition
 //! (`crate::solver::Solver::set_halo_decomposition`: each rank holding only its own rows and
-//! their halo, [`layout`]) keeps the partition, the own rows' lists and the owner-computes rule
+//! their halo, `layout`) keeps the partition, the own rows' lists and the owner-computes rule
 //! of this slice.
 //!
 //! The exchange is a trait so that the solver does not depend on MPI: the `mpi` cargo feature
