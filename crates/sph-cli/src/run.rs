@@ -205,14 +205,14 @@ impl RunRecorder {
         &self.dir
     }
 
-    /// After a step: the snapshot and the checkpoint when due. False when one could not be
-    /// written (the run should stop; [`RunRecorder::finish`] reports the error).
     /// True when an output due after this step reads the whole state (a snapshot or a
     /// checkpoint): decided by the simulated time, the same on every rank.
     pub fn needs_whole(&self, s: &Solver) -> bool {
         self.snaps.due(s) || self.checkpoints.is_due(s)
     }
 
+    /// After a step: the snapshot and the checkpoint when due. False when one could not be
+    /// written (the run should stop; [`RunRecorder::finish`] reports the error).
     pub fn after_step(&mut self, s: &Solver) -> bool {
         if let Err(e) = self.snaps.maybe_write(s) {
             self.snap_err = Some(e.into());
@@ -283,9 +283,6 @@ impl RunRecorder {
     }
 }
 
-/// Run `solver` to its end, recording it into `dir`. `stop_any` turns this process's wish to stop
-/// after a step into the run's decision (one process: the wish itself; on several ranks: whether
-/// any rank wishes so, so that every rank takes the same steps).
 /// Step `solver` until its end or until `progress` returns false, as [`Solver::run`] does; on
 /// ranks holding halos the whole state is gathered first whenever `whole` says that an output
 /// reads it after the step (a decision from the simulated time alone, so every rank makes the
@@ -313,6 +310,9 @@ pub(crate) fn run_steps(
     result
 }
 
+/// Run `solver` to its end, recording it into `dir`. `stop_any` turns this process's wish to stop
+/// after a step into the run's decision (one process: the wish itself; on several ranks: whether
+/// any rank wishes so, so that every rank takes the same steps).
 fn execute(
     mut solver: Solver,
     dir: &Path,

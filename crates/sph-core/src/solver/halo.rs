@@ -36,7 +36,9 @@ impl Solver {
     /// (`false`, [`Solver::replicate`]). Returns whether the decomposition is on: it needs a run
     /// on several ranks in which only the pair pass reads the neighbour lists, without probes,
     /// Grady-Kipp flaws or users' damage laws (which read rows by index). The bits are those of
-    /// the serial run either way.
+    /// the serial run either way. While on, the public `particles` hold this rank's rows only
+    /// ([`Solver::global_ids`]) between the calls of [`Solver::replicate`], which the measures
+    /// and the writers need first.
     pub fn set_halo_decomposition(&mut self, on: bool) -> bool {
         let damage_ok = self.damage.as_ref().is_none_or(|d| d.rows_migrate());
         let eligible = self.ranks.as_ref().is_some_and(|rk| rk.own_lists()) && self.probes.is_empty() && damage_ok;

@@ -318,7 +318,9 @@ impl Solver {
     /// owning rows `bounds[r]..bounds[r + 1]` of the real particles), as the last partition cut
     /// them; the same on every rank. `None` in one process (a run on one rank is one process:
     /// [`Solver::new_on_ranks`] keeps no ranks then) and before the first partition.
-    /// The outputs that every rank writes for its own rows (snapshot pieces) use these bounds.
+    /// The outputs that every rank writes for its own rows (snapshot pieces) use these bounds;
+    /// they index the rows by global id, so while the ranks hold halos
+    /// ([`Solver::holds_halo_only`]) gather the rows first ([`Solver::replicate`]).
     pub fn rank_rows(&self) -> Option<(usize, &[usize])> {
         let r = self.ranks.as_ref()?;
         let n = self.n_particles();
