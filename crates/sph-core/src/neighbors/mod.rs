@@ -104,17 +104,28 @@ impl NeighbourList {
     /// A list of `rows` rows whose rows `start..start + own.len()` are the rows `own` of this
     /// one with every entry mapped by `map` (an increasing map, so the rows stay ascending), the
     /// other rows empty: a rank's own rows, listed among all the points, in its local numbering
-    /// (`crate::solver::Solver::set_halo_decomposition`).
-    pub(crate) fn translated(&self, rows: usize, start: usize, own: Range<usize>, map: impl Fn(u32) -> u32) -> Self {
+    /// (`crate::solver::Solver::set_halo_decomposition`). Each chunk of this list is freed once
+    /// its rows are copied, so the two lists are never both whole in memory.
+    pub(crate) fn into_translated(
+        mut self,
+        rows: usize,
+        start: usize,
+        own: Range<usize>,
+        map: impl Fn(u32) -> u32,
+    ) -> Self {
         let mut chunks = vec![Vec::new(); rows.div_ceil(CHUNK_ROWS)];
         let mut ends = vec![0u32; rows];
         let mut pairs = 0;
         for (i, end) in ends.iter_mut().enumerate() {
             let chunk: &mut Vec<u32> = &mut chunks[i / CHUNK_ROWS];
             if (start..start + own.len()).contains(&i) {
-                let row = self.row(own.start + i - start);
+                let g = own.start + i - start;
+                let row = self.row(g);
                 chunk.extend(row.iter().map(|&j| map(j)));
                 pairs += row.len();
+                if g % CHUNK_ROWS == CHUNK_ROWS - 1 {
+                    self.chunks[g / CHUNK_ROWS] = Vec::new();
+                }
             }
             *end = chunk.len() as u32;
         }

@@ -151,7 +151,8 @@ impl Solver {
         }
         rk.cut_for_build(n);
         let own = rk.own();
-        let mut nl = NeighbourList::default();
+        // The old lists' buffers are reused for the new ones (not both in memory).
+        let mut nl = std::mem::take(&mut self.neighbours.nl);
         nl.rebuild_rows(self.scenario.neighbour_search, &x, &h, (n, own.clone()), support, skin);
         rk.after_build(&nl);
         let (held, named) = held_rows(&nl, own.clone(), n, &ghosts);
@@ -166,7 +167,7 @@ impl Solver {
         self.particles.set_ghosts(local_ghosts);
         boundary::refresh_ghosts(&self.walls, &mut self.particles);
         let start = gids.partition_point(|&g| g < own.start);
-        self.neighbours.nl = renumbered(&nl, &gids, &named, start, own.clone());
+        self.neighbours.nl = renumbered(nl, &gids, &named, start, own.clone());
         let nloc = gids.len();
         let nb = &mut self.neighbours;
         nb.x_build.clear();
@@ -328,7 +329,7 @@ fn held_rows(
 /// The lists of the own rows `own`, built among all the points, in the local numbering: real row
 /// `gids[k]` is local `k`, the named ghost rows follow the real rows in their global order.
 fn renumbered(
-    nl: &NeighbourList,
+    nl: NeighbourList,
     gids: &[usize],
     named: &[bool],
     start: usize,
@@ -346,7 +347,7 @@ fn renumbered(
             next += 1;
         }
     }
-    nl.translated(gids.len(), start, own, |j| local[j as usize])
+    nl.into_translated(gids.len(), start, own, |j| local[j as usize])
 }
 
 impl super::damage::DamageState {
