@@ -101,6 +101,19 @@ impl Sym3 {
         Sym3::sym_part(&(r * self.to_mat() * r.transpose()))
     }
 
+    /// The six components `[xx, yy, zz, xy, xz, yz]` (the order of the outputs and of the
+    /// ranks' exchanges).
+    #[inline]
+    pub fn components(&self) -> [Real; 6] {
+        [self.xx, self.yy, self.zz, self.xy, self.xz, self.yz]
+    }
+
+    /// The tensor of the first six values of `v`, in the order of [`Sym3::components`].
+    #[inline]
+    pub fn from_components(v: &[Real]) -> Sym3 {
+        Sym3 { xx: v[0], yy: v[1], zz: v[2], xy: v[3], xz: v[4], yz: v[5] }
+    }
+
     /// True when every component is finite.
     #[inline]
     pub fn is_finite(&self) -> bool {

@@ -22,6 +22,17 @@ fn outputs(s: &Solver) -> (String, String, u64) {
     (particles_csv(s), energy_csv(&s.history), s.counters.pair_interactions)
 }
 
+/// The iron Taylor bar (case 7) and the normal impact at twice the paper's spacing, as text.
+fn bar_and_coarse_impact() -> [String; 2] {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/");
+    let read = |f: &str| std::fs::read_to_string(format!("{root}{f}")).expect("scenario file");
+    let normal = read("impact/normal.toml")
+        .replace("spacing = 0.65e-3", "spacing = 1.3e-3")
+        .replace("spacing = 0.625e-3", "spacing = 1.25e-3")
+        .replace("center = [0.0, 0.0, 5.0e-3]", "center = [0.0, 0.0, 5.6e-3]");
+    [read("taylor/case07_iron.toml"), normal]
+}
+
 /// Every rank's outputs `got` are the serial run's `want`; `what` names the run in the messages.
 fn assert_serial_bits(what: &str, got: &[(String, String, u64)], want: &(String, String, u64)) {
     for (rank, g) in got.iter().enumerate() {
@@ -36,13 +47,8 @@ fn assert_serial_bits(what: &str, got: &[(String, String, u64)], want: &(String,
 /// move between ranks at the rebuilds, and the state gathered at the end has the serial bits.
 #[test]
 fn a_halo_decomposition_keeps_the_serial_bits() {
-    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/");
-    let read = |f: &str| std::fs::read_to_string(format!("{root}{f}")).expect("scenario file");
-    let normal = read("impact/normal.toml")
-        .replace("spacing = 0.65e-3", "spacing = 1.3e-3")
-        .replace("spacing = 0.625e-3", "spacing = 1.25e-3")
-        .replace("center = [0.0, 0.0, 5.0e-3]", "center = [0.0, 0.0, 5.6e-3]");
-    for (name, text, steps) in [("taylor", read("taylor/case07_iron.toml"), 60), ("normal", normal, 40)] {
+    let [taylor, normal] = bar_and_coarse_impact();
+    for (name, text, steps) in [("taylor", taylor, 60), ("normal", normal, 40)] {
         let mut sc = parse_scenario(&text, &format!("{name}.toml")).expect("scenario");
         sc.max_steps = Some(steps);
         let mut serial = Solver::new(sc.clone());
@@ -85,13 +91,8 @@ fn a_halo_decomposition_keeps_the_serial_bits() {
 /// the serial run's particles.csv and energy.csv byte for byte and its pair count, on every rank.
 #[test]
 fn runs_on_ranks_have_the_serial_bits() {
-    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/");
-    let read = |f: &str| std::fs::read_to_string(format!("{root}{f}")).expect("scenario file");
-    let normal = read("impact/normal.toml")
-        .replace("spacing = 0.65e-3", "spacing = 1.3e-3")
-        .replace("spacing = 0.625e-3", "spacing = 1.25e-3")
-        .replace("center = [0.0, 0.0, 5.0e-3]", "center = [0.0, 0.0, 5.6e-3]");
-    for (name, text, steps) in [("taylor", read("taylor/case07_iron.toml"), 40), ("normal", normal, 25)] {
+    let [taylor, normal] = bar_and_coarse_impact();
+    for (name, text, steps) in [("taylor", taylor, 40), ("normal", normal, 25)] {
         let mut sc = parse_scenario(&text, &format!("{name}.toml")).expect("scenario");
         sc.max_steps = Some(steps);
         let mut serial = Solver::new(sc.clone());

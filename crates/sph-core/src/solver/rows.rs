@@ -38,10 +38,7 @@ impl Column<'_> {
             Column::Real(c) => out.push(c[i]),
             Column::Index(c) => out.push(f64::from(c[i])),
             Column::Vec3(c) => out.extend_from_slice(&[c[i].x, c[i].y, c[i].z]),
-            Column::Sym3(c) => {
-                let s = &c[i];
-                out.extend_from_slice(&[s.xx, s.yy, s.zz, s.xy, s.xz, s.yz]);
-            }
+            Column::Sym3(c) => out.extend_from_slice(&c[i].components()),
         }
     }
 
@@ -53,10 +50,7 @@ impl Column<'_> {
             Column::Real(c) => rebuild(c, sources, |k| v(k)[0]),
             Column::Index(c) => rebuild(c, sources, |k| v(k)[0] as u32),
             Column::Vec3(c) => rebuild(c, sources, |k| Vec3::new(v(k)[0], v(k)[1], v(k)[2])),
-            Column::Sym3(c) => rebuild(c, sources, |k| {
-                let s = v(k);
-                Sym3 { xx: s[0], yy: s[1], zz: s[2], xy: s[3], xz: s[4], yz: s[5] }
-            }),
+            Column::Sym3(c) => rebuild(c, sources, |k| Sym3::from_components(v(k))),
         }
     }
 }
@@ -104,7 +98,7 @@ pub(crate) fn pack_rows(cols: &[Column<'_>], rows: impl Iterator<Item = usize>, 
 
 /// Make `cols` the rows of `sources`; returns the width of a packed row.
 pub(crate) fn assemble_columns(cols: &mut [Column<'_>], sources: &[Source], packed: &[f64]) -> usize {
-    let width = cols.iter().map(Column::width).sum();
+    let width = width(cols);
     let mut at = 0;
     for c in cols.iter_mut() {
         c.assemble(sources, packed, width, at);

@@ -47,10 +47,9 @@ fn columns(solver: &Solver, rows: &Range<usize>) -> Vec<(&'static FieldInfo, Col
         Values::Vector(v) => {
             Column::F64 { data: v[rows.clone()].iter().flat_map(|x| [x.x, x.y, x.z]).collect(), components: 3 }
         }
-        Values::SymTensor(s) => Column::F64 {
-            data: s[rows.clone()].iter().flat_map(|t| [t.xx, t.yy, t.zz, t.xy, t.xz, t.yz]).collect(),
-            components: 6,
-        },
+        Values::SymTensor(s) => {
+            Column::F64 { data: s[rows.clone()].iter().flat_map(|t| t.components()).collect(), components: 6 }
+        }
         Values::Index(v) => Column::U32(v[rows.clone()].to_vec()),
     };
     FIELDS.iter().filter_map(|f| sph_core::fields::values(f.id, p, sc).map(|v| (f, column(v)))).collect()

@@ -4,7 +4,7 @@
 //! sends the outputs of its rows that other ranks hold, and the totals are merged exactly.
 
 use super::pass::{self, PassOut, PassTotals};
-use crate::math::{Real, Sym3, Vec3};
+use crate::math::{Sym3, Vec3};
 use crate::ranks::{merge_sums, Ranks};
 use crate::solver::Solver;
 
@@ -19,8 +19,8 @@ impl Solver {
         let (o, r) = (&self.half_step.new_rates[i], &self.rates);
         out.extend_from_slice(&[o.a.x, o.a.y, o.a.z, o.dlnrho, o.de]);
         if let Some(s) = self.particles.s.as_deref() {
-            out.extend_from_slice(&sym3_values(&s[i]));
-            out.extend_from_slice(&sym3_values(&r.ds[i]));
+            out.extend_from_slice(&s[i].components());
+            out.extend_from_slice(&r.ds[i].components());
             out.push(r.edot_eff[i]);
         }
         if self.plan.balsara {
@@ -34,8 +34,8 @@ impl Solver {
         let r = &mut self.rates;
         let mut at = 5;
         if let Some(s) = self.particles.s.as_deref_mut() {
-            s[i] = sym3_from(&v[at..at + 6]);
-            r.ds[i] = sym3_from(&v[at + 6..at + 12]);
+            s[i] = Sym3::from_components(&v[at..at + 6]);
+            r.ds[i] = Sym3::from_components(&v[at + 6..at + 12]);
             r.edot_eff[i] = v[at + 12];
             at += 13;
         }
@@ -102,12 +102,4 @@ impl Solver {
             pairs: every.iter().sum::<f64>() as u64,
         }
     }
-}
-
-fn sym3_values(s: &Sym3) -> [Real; 6] {
-    [s.xx, s.yy, s.zz, s.xy, s.xz, s.yz]
-}
-
-fn sym3_from(v: &[Real]) -> Sym3 {
-    Sym3 { xx: v[0], yy: v[1], zz: v[2], xy: v[3], xz: v[4], yz: v[5] }
 }
