@@ -203,32 +203,35 @@ pub fn select_ghosts_at(walls: &[WallState], x: &[Vec3], reach: impl Fn(usize) -
     let frames = ghost_frames(walls);
     let mut out = Vec::new();
     for (f, frame) in frames.iter().enumerate() {
-        if frame.walls.len() == 1 && !walls[f].wall.ghosts {
-            continue;
-        }
         for (i, xi) in x.iter().enumerate() {
-            let r = reach(i);
-            let near = if let [w] = frame.walls[..] {
-                // The ghost sits at 2d from its parent but only d + d' from a real particle at d'
-                // from the wall; every real particle at the wall must see the whole ghost layer.
-                let d = walls[w as usize].distance(xi);
-                d >= 0.0 && d < r
-            } else {
-                let mut d2 = 0.0;
-                let mut inside = true;
-                for &w in &frame.walls {
-                    let d = walls[w as usize].distance(xi);
-                    inside &= d >= 0.0;
-                    d2 += d * d;
-                }
-                inside && d2 < r * r
-            };
-            if near {
+            if makes_ghost(walls, f, frame, xi, reach(i)) {
                 out.push((i as u32, f as u16));
             }
         }
     }
     out
+}
+
+/// True when a real particle at `x` with search radius `reach` gets a ghost in frame `f` (the
+/// rule of [`select_ghosts_at`]).
+pub fn makes_ghost(walls: &[WallState], f: usize, frame: &GhostFrame, x: &Vec3, reach: Real) -> bool {
+    if frame.walls.len() == 1 && !walls[f].wall.ghosts {
+        return false;
+    }
+    if let [w] = frame.walls[..] {
+        // The ghost sits at 2d from its parent but only d + d' from a real particle at d'
+        // from the wall; every real particle at the wall must see the whole ghost layer.
+        let d = walls[w as usize].distance(x);
+        return d >= 0.0 && d < reach;
+    }
+    let mut d2 = 0.0;
+    let mut inside = true;
+    for &w in &frame.walls {
+        let d = walls[w as usize].distance(x);
+        inside &= d >= 0.0;
+        d2 += d * d;
+    }
+    inside && d2 < reach * reach
 }
 
 /// Refresh every ghost row from its parent: the imaged position and velocity (free slip), the

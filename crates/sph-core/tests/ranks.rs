@@ -43,8 +43,9 @@ fn assert_serial_bits(what: &str, got: &[(String, String, u64)], want: &(String,
 }
 
 /// The iron Taylor bar and the coarse normal impact with the halo decomposition on 2 and 3 thread
-/// ranks: each rank holds only its own rows and their halo (fewer rows than the run has), rows
-/// move between ranks at the rebuilds, and the state gathered at the end has the serial bits.
+/// ranks: each rank holds only its own rows and their halo (fewer rows than the run has), lists
+/// them among the rows the ranks near it send (not every row's position), rows move between
+/// ranks at the rebuilds, and the state gathered at the end has the serial bits.
 #[test]
 fn a_halo_decomposition_keeps_the_serial_bits() {
     let [taylor, normal] = bar_and_coarse_impact();
@@ -65,16 +66,20 @@ fn a_halo_decomposition_keeps_the_serial_bits() {
                 let built = s.counters.rebuilds;
                 s.run(|_| true).expect("run on ranks");
                 let (halo_only, held, rebuilt) = (s.holds_halo_only(), s.particles.n_real, s.counters.rebuilds - built);
-                let arrived = s.exchange_stats().expect("ranks").arrived_rows;
+                let st = s.exchange_stats().expect("ranks");
                 s.replicate();
                 let whole = !s.holds_halo_only() && s.n_particles() == n && s.particles.n_real == n;
-                (outputs(&s), (on && halo_only && whole, held, rebuilt, arrived))
+                (outputs(&s), (on && halo_only && whole, held, rebuilt, st.arrived_rows, st.listed_among))
             });
             let facts: Vec<_> = got.iter().map(|g| g.1).collect();
-            eprintln!("{name} on {ranks} ranks: (halos, rows held, rebuilds, rows arrived) {facts:?} of {n} rows");
-            for (on, held, rebuilt, _) in &facts {
+            eprintln!(
+                "{name} on {ranks} ranks: (halos, rows held, rebuilds, rows arrived, listed among) {facts:?} of {n} rows"
+            );
+            for (on, held, rebuilt, _, among) in &facts {
                 assert!(*on, "{name}, {ranks} ranks: no halo decomposition, or not replicated at the end");
                 assert!(*held < n, "{name}, {ranks} ranks: a rank holds {held} of {n} rows");
+                // The last rebuild listed the own rows among the rows near them, not every row.
+                assert!(*among < n, "{name}, {ranks} ranks: a rank listed its rows among {among} of {n}");
                 // The Verlet check over the ranks decides as one process does.
                 assert!(*rebuilt > 0, "{name}, {ranks} ranks: no rebuild with halos");
                 assert_eq!(*rebuilt, serial_rebuilds, "{name}, {ranks} ranks: rebuilds with halos and serial");

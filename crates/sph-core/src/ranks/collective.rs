@@ -1,4 +1,5 @@
-//! Collectives built on [`Exchange::all_gather`]: lists of any length, exact sums merged across
+//! Collectives built on [`Exchange::all_gather`] and [`Exchange::all_to_all`]: lists of any
+//! length, gathered or sent rank to rank, exact sums merged across
 //! the ranks, the extrema that decide the same thing on every rank. Values travel as `f64` bit
 //! patterns (a copy: integers up to 2^64 and the exact sums' limbs arrive unchanged).
 
@@ -20,6 +21,29 @@ pub fn gather_lists(ex: &dyn Exchange, local: &[f64]) -> Vec<Vec<f64>> {
         .map(|&c| {
             at += c;
             all[at - c..at].to_vec()
+        })
+        .collect()
+}
+
+/// Send `lists[q]` to rank `q`, for every rank, and receive what every rank sent to this one, in
+/// rank order (two personal exchanges: the lengths, then the values). Each rank receives only
+/// its own lists, so what it holds grows with what it is sent, not with the run. A collective:
+/// every rank calls it, with one list per rank.
+pub fn exchange_lists(ex: &dyn Exchange, lists: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    let size = ex.size();
+    assert_eq!(lists.len(), size, "one list per rank");
+    let send_counts: Vec<usize> = lists.iter().map(Vec::len).collect();
+    let mut lens = vec![0.0; size];
+    ex.all_to_all(&indices_as_values(send_counts.iter().copied()), &vec![1; size], &mut lens, &vec![1; size]);
+    let recv_counts: Vec<usize> = lens.iter().map(|&l| l as usize).collect();
+    let mut recv = vec![0.0; recv_counts.iter().sum()];
+    ex.all_to_all(&lists.concat(), &send_counts, &mut recv, &recv_counts);
+    let mut at = 0;
+    recv_counts
+        .iter()
+        .map(|&c| {
+            at += c;
+            recv[at - c..at].to_vec()
         })
         .collect()
 }
@@ -76,14 +100,16 @@ mod tests {
     use super::*;
     use crate::ranks::Threads;
 
+    type Lists = Vec<Vec<f64>>;
+
     #[test]
-    fn merged_sums_have_the_bits_of_one_sum_and_lists_arrive_whole() {
+    fn merged_sums_have_the_bits_of_one_sum_and_lists_arrive_whole_where_sent() {
         // Terms that cancel badly in floating point, cut unevenly among three ranks.
         let terms: Vec<f64> =
             (0..300).map(|i| ((i * 7919) % 1000) as f64 * 1e-3 + if i % 3 == 0 { 1e16 } else { -5e15 }).collect();
         let want = crate::exact_sum::exact_sum(terms.iter().copied());
         let cuts = [0, 17, 170, 300];
-        let got: Vec<(f64, f64, Vec<Vec<f64>>)> = std::thread::scope(|scope| {
+        let got: Vec<(f64, f64, Lists, Lists)> = std::thread::scope(|scope| {
             let runs: Vec<_> = Threads::group(3)
                 .into_iter()
                 .map(|ex| {
@@ -97,13 +123,18 @@ mod tests {
                         }
                         merge_sums(&ex, &mut s);
                         let lists = gather_lists(&ex, &indices_as_values(0..r * 2));
-                        (s[0].value(), s[1].value(), lists)
+                        // Rank r sends rank q the list [10 r + q; q + r].
+                        let sent: Vec<Vec<f64>> = (0..3).map(|q| vec![(10 * r + q) as f64; q + r]).collect();
+                        let got = exchange_lists(&ex, &sent);
+                        (s[0].value(), s[1].value(), lists, got)
                     })
                 })
                 .collect();
             runs.into_iter().map(|h| h.join().expect("rank")).collect()
         });
-        for (sum, inf, lists) in got {
+        for (r, (sum, inf, lists, sent_here)) in got.into_iter().enumerate() {
+            let from: Vec<Vec<f64>> = (0..3).map(|q| vec![(10 * q + r) as f64; q + r]).collect();
+            assert_eq!(sent_here, from, "rank {r}");
             assert_eq!(sum.to_bits(), want.to_bits());
             assert_eq!(inf, f64::INFINITY);
             assert_eq!(lists, vec![vec![], vec![0.0, 1.0], vec![0.0, 1.0, 2.0, 3.0]]);

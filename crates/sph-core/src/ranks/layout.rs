@@ -83,38 +83,6 @@ pub(crate) fn exchange_plan(
     (export, exports.iter().map(Vec::len).collect(), import)
 }
 
-/// Where the rows a rank asks for come from: every rank's requests (`requests[q]`, ascending
-/// global ids) are served by their owners under the old cut `old_bounds`, each owner packing, for
-/// `q = 0, 1, ...` in turn, the requested rows of its range in the order asked. Returns the
-/// global ids this rank packs (in packing order) and, for this rank's own requests, the index of
-/// each in the concatenation of every owner's packed rows.
-pub(crate) fn migration_plan(requests: &[Vec<usize>], old_bounds: &[usize], rank: usize) -> (Vec<usize>, Vec<usize>) {
-    let size = old_bounds.len() - 1;
-    let mut packed_by = vec![Vec::new(); size];
-    for (q, req) in requests.iter().enumerate() {
-        for &g in req {
-            packed_by[owner(old_bounds, g)].push((q, g));
-        }
-    }
-    let starts: Vec<usize> = packed_by
-        .iter()
-        .scan(0, |at, p| {
-            *at += p.len();
-            Some(*at - p.len())
-        })
-        .collect();
-    let mut mine = Vec::new();
-    for (o, p) in packed_by.iter().enumerate() {
-        for (k, &(q, g)) in p.iter().enumerate() {
-            if q == rank {
-                mine.push((g, starts[o] + k));
-            }
-        }
-    }
-    mine.sort_unstable();
-    (packed_by[rank].iter().map(|&(_, g)| g).collect(), mine.into_iter().map(|(_, k)| k).collect())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -136,19 +104,5 @@ mod tests {
         assert_eq!(owner(&bounds, 0), 0);
         assert_eq!(owner(&bounds, 3), 1);
         assert_eq!(owner(&bounds, 9), 2);
-    }
-
-    #[test]
-    fn the_migration_plan_finds_every_requested_row_at_its_owner() {
-        let old = [0, 5, 10];
-        // Rank 0 asks for 6 and 8, rank 1 for 1, 4 and 9 (its own: not asked in practice).
-        let requests = [vec![6, 8], vec![1, 4]];
-        let (packs0, at0) = migration_plan(&requests, &old, 0);
-        let (packs1, at1) = migration_plan(&requests, &old, 1);
-        // Rank 0 packs 1, 4 (for rank 1); rank 1 packs 6, 8 (for rank 0); concatenated: 1 4 6 8.
-        assert_eq!((packs0.clone(), packs1.clone()), (vec![1, 4], vec![6, 8]));
-        let all: Vec<usize> = packs0.into_iter().chain(packs1).collect();
-        assert_eq!(at0.iter().map(|&k| all[k]).collect::<Vec<_>>(), vec![6, 8]);
-        assert_eq!(at1.iter().map(|&k| all[k]).collect::<Vec<_>>(), vec![1, 4]);
     }
 }

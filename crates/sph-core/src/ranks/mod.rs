@@ -25,7 +25,7 @@ pub(crate) mod layout;
 pub mod mpi;
 mod threads;
 
-pub use collective::{gather_lists, indices_as_values, max_over_ranks, merge_sums};
+pub use collective::{exchange_lists, gather_lists, indices_as_values, max_over_ranks, merge_sums};
 
 pub use threads::Threads;
 
@@ -42,6 +42,10 @@ pub trait Exchange: Send + Sync {
     /// Every rank's `local` (rank `r` contributes `counts[r]` values), concatenated in rank order
     /// into `all` (`sum counts` values), on every rank. A collective: every rank calls it.
     fn all_gather(&self, local: &[f64], counts: &[usize], all: &mut [f64]);
+    /// Personal exchange: `send` holds, in rank order, `send_counts[q]` values for each rank `q`;
+    /// `recv` receives, in rank order, the `recv_counts[q]` values rank `q` sent to this one. A
+    /// collective: every rank calls it (with counts that agree: see [`exchange_lists`]).
+    fn all_to_all(&self, send: &[f64], send_counts: &[usize], recv: &mut [f64], recv_counts: &[usize]);
 }
 
 /// The rows `0..weights.len()` cut into `parts` contiguous ranges of nearly equal total weight
@@ -129,6 +133,12 @@ pub(crate) struct Ranks {
     pub(crate) layout: Option<layout::Layout>,
     /// Rows that arrived from other ranks at the rebuilds with halos (the migration).
     pub(crate) arrived_rows: u64,
+    /// The points this rank listed its own rows among at the last build (every row, but for the
+    /// halo decomposition's rebuilds from a layout).
+    pub(crate) listed_among: usize,
+    /// Every rank's resident set and its peak (bytes) after its steps, when gathered
+    /// ([`crate::solver::Solver::note_resident_sets`]).
+    pub(crate) resident: Vec<(u64, u64)>,
 }
 
 impl Ranks {
@@ -147,6 +157,8 @@ impl Ranks {
             halo: false,
             layout: None,
             arrived_rows: 0,
+            listed_among: 0,
+            resident: Vec::new(),
         }
     }
 
@@ -181,17 +193,25 @@ impl Ranks {
         if !self.own_lists {
             self.weights.clear();
             self.weights.extend((0..nl.rows()).map(|i| nl.row(i).len() as u64 + 1));
+            self.listed_among = nl.rows();
             self.bounds = partition(&self.weights, self.exchange.size());
             return;
         }
-        let (own, rank) = (self.own(), self.exchange.rank());
+        self.after_build_rows(nl, self.own());
+    }
+
+    /// [`Ranks::after_build`] with own lists, this rank's rows being the rows `own` of `nl`
+    /// (whose real rows may be fewer than the run's: the halo decomposition's candidates).
+    pub(crate) fn after_build_rows(&mut self, nl: &NeighbourList, own: Range<usize>) {
         let t0 = std::time::Instant::now();
         let size = self.exchange.size();
+        let n = *self.bounds.last().expect("a cut before the build");
+        self.listed_among = nl.rows();
         self.local.clear();
         self.local.extend(own.clone().map(|i| nl.row(i).len() as f64));
-        self.local.push(halo_rows(nl, &self.bounds[rank..=rank + 1], nl.rows())[0] as f64);
+        self.local.push(halo_rows(nl, &[own.start, own.end], nl.rows())[0] as f64);
         let counts: Vec<usize> = self.bounds.windows(2).map(|b| b[1] - b[0] + 1).collect();
-        self.all.resize(nl.rows() + size, 0.0);
+        self.all.resize(n + size, 0.0);
         self.exchange.all_gather(&self.local, &counts, &mut self.all);
         self.weights.clear();
         self.halos.clear();
@@ -201,7 +221,7 @@ impl Ranks {
             self.halos.push(self.all[at + c - 1] as usize);
             at += c;
         }
-        self.values += (nl.rows() + size) as u64;
+        self.values += (n + size) as u64;
         self.seconds += t0.elapsed().as_secs_f64();
     }
 
@@ -222,6 +242,8 @@ impl Ranks {
             },
             own_lists: self.own_lists,
             arrived_rows: self.arrived_rows,
+            listed_among: self.listed_among,
+            resident_bytes: self.resident.clone(),
             halo_decomposition: self.halo,
         }
     }
@@ -255,6 +277,18 @@ impl Ranks {
     }
 }
 
+/// This process's resident set now and its peak so far, in bytes (`VmRSS` and `VmHWM` of
+/// `/proc/self/status`; `None` where the system has no such file).
+pub fn resident_bytes() -> Option<(u64, u64)> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let field = |name: &str| -> Option<u64> {
+        let line = status.lines().find(|l| l.starts_with(name))?;
+        let kib: u64 = line[name.len()..].trim().trim_end_matches("kB").trim().parse().ok()?;
+        Some(kib * 1024)
+    };
+    Some((field("VmRSS:")?, field("VmHWM:")?))
+}
+
 /// What a distributed run has cost in communication (for reports).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ExchangeStats {
@@ -276,6 +310,14 @@ pub struct ExchangeStats {
     /// Rows that arrived whole from other ranks at the rebuilds of a halo decomposition: rows
     /// that became this rank's own or its halo (`Solver::set_halo_decomposition`).
     pub arrived_rows: u64,
+    /// The points (real rows) this rank listed its own rows among at the last build: the whole
+    /// run's, or with the halo decomposition those sent by the ranks near it.
+    pub listed_among: usize,
+    /// Every rank's resident set and its peak so far in bytes (Linux's `VmRSS` and `VmHWM`, 0
+    /// where unknown) after its last step, before the outputs of the end gather the whole
+    /// state; empty until noted. The peak includes the setup, which builds the whole scene on
+    /// every rank.
+    pub resident_bytes: Vec<(u64, u64)>,
     /// True when the ranks hold only their own rows and their halos between outputs.
     pub halo_decomposition: bool,
 }

@@ -2,7 +2,7 @@
 //! processes `mpirun` started.
 
 use super::Exchange;
-use mpi::datatype::PartitionMut;
+use mpi::datatype::{Partition, PartitionMut};
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
 use mpi::Count;
@@ -27,6 +27,20 @@ fn world() -> SimpleCommunicator {
 
 fn count(n: usize) -> Count {
     Count::try_from(n).expect("an exchange of more than 2^31 values from one rank")
+}
+
+/// MPI's counts and displacements of consecutive blocks of `counts` values.
+fn counts_displs(counts: &[usize]) -> (Vec<Count>, Vec<Count>) {
+    let counts: Vec<Count> = counts.iter().map(|&c| count(c)).collect();
+    let displs = counts
+        .iter()
+        .scan(0 as Count, |acc, &c| {
+            let d = *acc;
+            *acc += c;
+            Some(d)
+        })
+        .collect();
+    (counts, displs)
 }
 
 impl World {
@@ -59,16 +73,16 @@ impl Exchange for World {
     }
 
     fn all_gather(&self, local: &[f64], counts: &[usize], all: &mut [f64]) {
-        let counts: Vec<Count> = counts.iter().map(|&c| count(c)).collect();
-        let displs: Vec<Count> = counts
-            .iter()
-            .scan(0 as Count, |acc, &c| {
-                let d = *acc;
-                *acc += c;
-                Some(d)
-            })
-            .collect();
+        let (counts, displs) = counts_displs(counts);
         let mut partition = PartitionMut::new(all, &counts[..], &displs[..]);
         world().all_gather_varcount_into(local, &mut partition);
+    }
+
+    fn all_to_all(&self, send: &[f64], send_counts: &[usize], recv: &mut [f64], recv_counts: &[usize]) {
+        let (sc, sd) = counts_displs(send_counts);
+        let (rc, rd) = counts_displs(recv_counts);
+        let out = Partition::new(send, &sc[..], &sd[..]);
+        let mut into = PartitionMut::new(recv, &rc[..], &rd[..]);
+        world().all_to_all_varcount_into(&out, &mut into);
     }
 }

@@ -8,6 +8,8 @@ use std::sync::{Arc, Barrier, Mutex};
 struct Shared {
     barrier: Barrier,
     slots: Mutex<Vec<Vec<f64>>>,
+    /// For [`Exchange::all_to_all`]: every rank's send counts.
+    counts: Mutex<Vec<Vec<usize>>>,
 }
 
 /// One rank of a group whose ranks are threads of this process, each driving its own solver
@@ -22,7 +24,11 @@ pub struct Threads {
 impl Threads {
     /// The `size` ranks of a new group.
     pub fn group(size: usize) -> Vec<Threads> {
-        let shared = Arc::new(Shared { barrier: Barrier::new(size), slots: Mutex::new(vec![Vec::new(); size]) });
+        let shared = Arc::new(Shared {
+            barrier: Barrier::new(size),
+            slots: Mutex::new(vec![Vec::new(); size]),
+            counts: Mutex::new(vec![Vec::new(); size]),
+        });
         (0..size).map(|rank| Threads { rank, size, shared: shared.clone() }).collect()
     }
 }
@@ -54,6 +60,34 @@ impl Exchange for Threads {
             }
         }
         // Nobody writes its slot again before everybody has read them.
+        self.shared.barrier.wait();
+    }
+
+    fn all_to_all(&self, send: &[f64], send_counts: &[usize], recv: &mut [f64], recv_counts: &[usize]) {
+        assert_eq!(send.len(), send_counts.iter().sum::<usize>(), "rank {}: send counts disagree", self.rank);
+        {
+            let mut slots = self.shared.slots.lock().expect("a rank panicked");
+            slots[self.rank].clear();
+            slots[self.rank].extend_from_slice(send);
+            self.shared.counts.lock().expect("a rank panicked")[self.rank] = send_counts.to_vec();
+        }
+        self.shared.barrier.wait();
+        {
+            let slots = self.shared.slots.lock().expect("a rank panicked");
+            let counts = self.shared.counts.lock().expect("a rank panicked");
+            let mut at = 0;
+            for (q, s) in slots.iter().enumerate() {
+                let start: usize = counts[q][..self.rank].iter().sum();
+                let c = counts[q][self.rank];
+                assert_eq!(
+                    c, recv_counts[q],
+                    "rank {q} sent {c} values to rank {}, {} expected",
+                    self.rank, recv_counts[q]
+                );
+                recv[at..at + c].copy_from_slice(&s[start..start + c]);
+                at += c;
+            }
+        }
         self.shared.barrier.wait();
     }
 }

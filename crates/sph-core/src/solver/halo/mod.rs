@@ -20,6 +20,8 @@
 //! Between two calls of [`Solver::replicate`] the public particle fields hold this rank's rows
 //! only; the measures and the writers read the whole state, so call it before them.
 
+mod candidates;
+
 use super::rows::{self, Source};
 use super::Solver;
 use crate::boundary;
@@ -28,8 +30,9 @@ use crate::material::damage::FlawSet;
 use crate::math::{Real, Vec3};
 use crate::neighbors::NeighbourList;
 use crate::par::{exact_accumulators, exact_sums};
-use crate::ranks::layout::{exchange_plan, local_of, migration_plan, Layout};
-use crate::ranks::{gather_lists, indices_as_values, max_over_ranks, merge_sums, Exchange, Ranks};
+use crate::ranks::layout::{exchange_plan, local_of, owner, Layout};
+use crate::ranks::{exchange_lists, gather_lists, indices_as_values, max_over_ranks, merge_sums, Exchange, Ranks};
+use candidates::Candidates;
 
 impl Solver {
     /// Hold only this rank's own rows and their halo from now on (`true`), or every row again
@@ -62,6 +65,30 @@ impl Solver {
     /// The global id of every local real row (`None` when this process holds every row).
     pub fn global_ids(&self) -> Option<&[usize]> {
         self.ranks.as_ref()?.layout.as_ref().map(|l| l.gids.as_slice())
+    }
+
+    /// On several ranks: this rank, the row bounds of every rank's own rows (global ids, as
+    /// [`Solver::rank_rows`]) and the local rows holding this rank's own rows (those global
+    /// rows, in order): what a rank writes as its piece of a snapshot. `None` in one process.
+    pub fn own_piece(&self) -> Option<(usize, &[usize], std::ops::Range<usize>)> {
+        let (rank, bounds) = self.rank_rows()?;
+        let local = match self.ranks.as_ref().and_then(|rk| rk.layout.as_ref()) {
+            Some(l) => l.own.clone(),
+            None => bounds[rank]..bounds[rank + 1],
+        };
+        Some((rank, bounds, local))
+    }
+
+    /// On several ranks, gather every rank's resident set and its peak so far into the exchange
+    /// statistics ([`crate::ranks::ExchangeStats::resident_bytes`]): called after the last step,
+    /// before the outputs gather the whole state. A collective; nothing in one process.
+    pub fn note_resident_sets(&mut self) {
+        let Some(rk) = self.ranks.as_mut() else { return };
+        let size = rk.exchange.size();
+        let (now, peak) = crate::ranks::resident_bytes().unwrap_or((0, 0));
+        let mut all = vec![0.0; 2 * size];
+        rk.exchange.all_gather(&[now as f64, peak as f64], &vec![2; size], &mut all);
+        rk.resident = all.chunks_exact(2).map(|v| (v[0] as u64, v[1] as u64)).collect();
     }
 
     /// The local rows whose sums this rank contributes (all rows when it holds every row).
@@ -135,8 +162,58 @@ impl Solver {
     pub(crate) fn rebuild_halo(&mut self) {
         let mut rk = self.ranks.take().expect("a halo rebuild on ranks");
         let old = rk.layout.take();
-        let (mut x, mut h) = self.every_position(&rk, old.as_ref());
-        let n = x.len();
+        rk.cut_for_build(old.as_ref().map_or(self.particles.n_real, |l| l.n_global));
+        let own = rk.own();
+        let cand = self.candidates(&rk, old.as_ref());
+        let (nc, own_c) = (cand.gids.len(), cand.range_of(&own));
+        let (x, h, ghosts) = self.with_ghost_images(&cand);
+        // The old lists' buffers are reused for the new ones (not both in memory).
+        let mut nl = std::mem::take(&mut self.neighbours.nl);
+        let (support, skin) = (self.list_support(), self.neighbours.skin);
+        nl.rebuild_rows(self.scenario.neighbour_search, &x, &h, (nc, own_c.clone()), support, skin);
+        drop((x, h));
+        rk.after_build_rows(&nl, own_c.clone());
+        let (held, named) = held_rows(&nl, own_c.clone(), nc, &ghosts);
+        let gids: Vec<usize> = cand.gids.iter().zip(&held).filter(|(_, &k)| k).map(|(&g, _)| g).collect();
+        let local = local_numbering(&held, &named);
+        drop(cand);
+        rk.arrived_rows += self.migrate(&*rk.exchange, &gids, old.as_ref());
+        let local_ghosts: Vec<(u32, u16)> = ghosts
+            .iter()
+            .zip(&named)
+            .filter(|(_, &k)| k)
+            .map(|(&(parent, f), _)| (local[parent as usize], f))
+            .collect();
+        self.particles.set_ghosts(local_ghosts);
+        boundary::refresh_ghosts(&self.walls, &mut self.particles);
+        let start = gids.partition_point(|&g| g < own.start);
+        self.neighbours.nl = nl.into_translated(gids.len(), start, own_c, |j| local[j as usize]);
+        let nloc = gids.len();
+        let nb = &mut self.neighbours;
+        nb.x_build.clear();
+        nb.x_build.extend_from_slice(&self.particles.x[..nloc]);
+        nb.h_build.clear();
+        nb.h_build.extend_from_slice(&self.particles.h[..nloc]);
+        rk.layout = Some(new_layout(&rk, gids, start..start + own.len()));
+        self.ranks = Some(rk);
+        self.counters.rebuilds += 1;
+    }
+
+    /// The points this rank lists its new own rows among: every row when it holds the whole
+    /// state, else those the old owners send ([`candidates::exchange_candidates`]).
+    fn candidates(&self, rk: &Ranks, old: Option<&Layout>) -> Candidates {
+        let p = &self.particles;
+        let Some(l) = old else { return Candidates::every_row(&p.x[..p.n_real], &p.h[..p.n_real]) };
+        let (support, skin) = (self.list_support(), self.neighbours.skin);
+        let radius = |h: Real| support * h + skin;
+        candidates::exchange_candidates(&*rk.exchange, l, (&p.x, &p.h), &rk.bounds, radius, &self.walls)
+    }
+
+    /// The candidates' positions and smoothing lengths with the wall images appended (the ghost
+    /// rows of one process's selection whose parents are candidates, in its order), and the
+    /// ghosts as (parent candidate, frame).
+    fn with_ghost_images(&self, c: &Candidates) -> (Vec<Vec3>, Vec<Real>, Vec<(u32, u16)>) {
+        let (mut x, mut h) = (c.x.clone(), c.h.clone());
         let (support, skin) = (self.list_support(), self.neighbours.skin);
         let ghosts = if self.plan.ghosts {
             boundary::select_ghosts_at(&self.walls, &x, |i| support * h[i] + skin)
@@ -149,89 +226,47 @@ impl Solver {
             x.push(image);
             h.push(h[parent as usize]);
         }
-        rk.cut_for_build(n);
-        let own = rk.own();
-        // The old lists' buffers are reused for the new ones (not both in memory).
-        let mut nl = std::mem::take(&mut self.neighbours.nl);
-        nl.rebuild_rows(self.scenario.neighbour_search, &x, &h, (n, own.clone()), support, skin);
-        rk.after_build(&nl);
-        let (held, named) = held_rows(&nl, own.clone(), n, &ghosts);
-        let gids: Vec<usize> = (0..n).filter(|&g| held[g]).collect();
-        rk.arrived_rows += self.migrate(&*rk.exchange, &gids, old.as_ref());
-        let local_ghosts: Vec<(u32, u16)> = ghosts
-            .iter()
-            .zip(&named)
-            .filter(|(_, &k)| k)
-            .map(|(&(parent, f), _)| (local_of(&gids, parent as usize).expect("a ghost's parent is held") as u32, f))
-            .collect();
-        self.particles.set_ghosts(local_ghosts);
-        boundary::refresh_ghosts(&self.walls, &mut self.particles);
-        let start = gids.partition_point(|&g| g < own.start);
-        self.neighbours.nl = renumbered(nl, &gids, &named, start, own.clone());
-        let nloc = gids.len();
-        let nb = &mut self.neighbours;
-        nb.x_build.clear();
-        nb.x_build.extend_from_slice(&self.particles.x[..nloc]);
-        nb.h_build.clear();
-        nb.h_build.extend_from_slice(&self.particles.h[..nloc]);
-        let halo = gids.iter().copied().filter(|g| !own.contains(g));
-        let halos: Vec<Vec<usize>> = gather_lists(&*rk.exchange, &indices_as_values(halo))
-            .into_iter()
-            .map(|l| l.into_iter().map(|g| g as usize).collect())
-            .collect();
-        let (export, export_counts, import) = exchange_plan(&halos, &rk.bounds, rk.exchange.rank(), &gids);
-        let own_local = start..start + own.len();
-        rk.layout = Some(Layout {
-            gids,
-            own: own_local,
-            n_global: n,
-            bounds: rk.bounds.clone(),
-            export,
-            export_counts,
-            import,
-        });
-        self.ranks = Some(rk);
-        self.counters.rebuilds += 1;
-    }
-
-    /// Every real row's position and smoothing length, in global order: this rank's own when it
-    /// holds every row, else gathered from the rows' owners.
-    fn every_position(&self, rk: &Ranks, old: Option<&Layout>) -> (Vec<Vec3>, Vec<Real>) {
-        let p = &self.particles;
-        let Some(l) = old else { return (p.x[..p.n_real].to_vec(), p.h[..p.n_real].to_vec()) };
-        let local: Vec<f64> = l.own.clone().flat_map(|i| [p.x[i].x, p.x[i].y, p.x[i].z, p.h[i]]).collect();
-        let counts: Vec<usize> = l.bounds.windows(2).map(|b| 4 * (b[1] - b[0])).collect();
-        let mut all = vec![0.0; 4 * l.n_global];
-        rk.exchange.all_gather(&local, &counts, &mut all);
-        all.chunks_exact(4).map(|v| (Vec3::new(v[0], v[1], v[2]), v[3])).unzip()
+        (x, h, ghosts)
     }
 
     /// Make the local rows those of `gids`: the rows this rank holds stay, the others arrive
-    /// whole from their owners under the old layout (all rows are held without one).
+    /// whole from their owners under the old layout (all rows are held without one). Each rank
+    /// asks the owners for its missing rows and receives only those ([`exchange_lists`]).
     fn migrate(&mut self, ex: &dyn Exchange, gids: &[usize], old: Option<&Layout>) -> u64 {
         let width = self.row_width();
         let (sources, packed): (Vec<Source>, Vec<f64>) = match old {
             None => (gids.iter().map(|&g| Source::Local(g)).collect(), Vec::new()),
             Some(l) => {
-                let missing = gids.iter().copied().filter(|&g| local_of(&l.gids, g).is_none());
-                let requests: Vec<Vec<usize>> = gather_lists(ex, &indices_as_values(missing))
-                    .into_iter()
-                    .map(|r| r.into_iter().map(|g| g as usize).collect())
+                let mut asked = vec![Vec::new(); ex.size()];
+                for &g in gids.iter().filter(|&&g| local_of(&l.gids, g).is_none()) {
+                    asked[owner(&l.bounds, g)].push(g as f64);
+                }
+                let wanted = exchange_lists(ex, &asked);
+                let sent: Vec<Vec<f64>> = wanted
+                    .iter()
+                    .map(|w| {
+                        let mut rows = Vec::with_capacity(w.len() * width);
+                        let at = w.iter().map(|&g| local_of(&l.gids, g as usize).expect("an owner holds its rows"));
+                        self.pack_row_values(at, &mut rows);
+                        rows
+                    })
                     .collect();
-                let (packs, mine) = migration_plan(&requests, &l.bounds, ex.rank());
-                let mut local = Vec::with_capacity(packs.len() * width);
-                let rows = packs.into_iter().map(|g| local_of(&l.gids, g).expect("an owner holds its rows"));
-                self.pack_row_values(rows, &mut local);
-                let packed = gather_lists(ex, &local).concat();
-                let mut arriving = mine.into_iter();
+                // The rows arrive owner by owner, each owner's in the order asked (ascending).
+                let starts: Vec<usize> =
+                    asked.iter().scan(0, |at, a| Some(std::mem::replace(at, *at + a.len()))).collect();
+                let mut next = starts;
                 let sources = gids
                     .iter()
                     .map(|&g| match local_of(&l.gids, g) {
                         Some(i) => Source::Local(i),
-                        None => Source::Packed(arriving.next().expect("every missing row is sent")),
+                        None => {
+                            let o = owner(&l.bounds, g);
+                            next[o] += 1;
+                            Source::Packed(next[o] - 1)
+                        }
                     })
                     .collect();
-                (sources, packed)
+                (sources, exchange_lists(ex, &sent).concat())
             }
         };
         let arrived = sources.iter().filter(|s| matches!(s, Source::Packed(_))).count();
@@ -326,28 +361,39 @@ fn held_rows(
     (held, named)
 }
 
-/// The lists of the own rows `own`, built among all the points, in the local numbering: real row
-/// `gids[k]` is local `k`, the named ghost rows follow the real rows in their global order.
-fn renumbered(
-    nl: NeighbourList,
-    gids: &[usize],
-    named: &[bool],
-    start: usize,
-    own: std::ops::Range<usize>,
-) -> NeighbourList {
-    let n = nl.rows();
-    let mut local = vec![u32::MAX; n + named.len()];
-    for (k, &g) in gids.iter().enumerate() {
-        local[g] = k as u32;
-    }
-    let mut next = gids.len() as u32;
-    for (k, &is) in named.iter().enumerate() {
+/// The local index of every listed point (`u32::MAX` for those not held): the held real points
+/// in their order, then the named ghost rows in theirs.
+fn local_numbering(held: &[bool], named: &[bool]) -> Vec<u32> {
+    let mut local = vec![u32::MAX; held.len() + named.len()];
+    let mut next = 0;
+    for (l, &is) in local.iter_mut().zip(held.iter().chain(named)) {
         if is {
-            local[n + k] = next;
+            *l = next;
             next += 1;
         }
     }
-    nl.into_translated(gids.len(), start, own, |j| local[j as usize])
+    local
+}
+
+/// The layout of the held rows `gids` (own rows `own`, local) under the cut of this build, with
+/// the plan of the exchange after every pass: every rank's halo gathered. A collective.
+fn new_layout(rk: &Ranks, gids: Vec<usize>, own: std::ops::Range<usize>) -> Layout {
+    let global_own = rk.own();
+    let halo = gids.iter().copied().filter(|g| !global_own.contains(g));
+    let halos: Vec<Vec<usize>> = gather_lists(&*rk.exchange, &indices_as_values(halo))
+        .into_iter()
+        .map(|l| l.into_iter().map(|g| g as usize).collect())
+        .collect();
+    let (export, export_counts, import) = exchange_plan(&halos, &rk.bounds, rk.exchange.rank(), &gids);
+    Layout {
+        gids,
+        own,
+        n_global: *rk.bounds.last().expect("bounds"),
+        bounds: rk.bounds.clone(),
+        export,
+        export_counts,
+        import,
+    }
 }
 
 impl super::damage::DamageState {
