@@ -205,10 +205,11 @@ impl RunRecorder {
         &self.dir
     }
 
-    /// True when an output due after this step reads the whole state (a snapshot or a
-    /// checkpoint): decided by the simulated time, the same on every rank.
+    /// True when an output due after this step reads the whole state (a checkpoint; a snapshot
+    /// piece is written from the rank's own rows): decided by the simulated time, the same on
+    /// every rank.
     pub fn needs_whole(&self, s: &Solver) -> bool {
-        self.snaps.due(s) || self.checkpoints.is_due(s)
+        self.checkpoints.is_due(s)
     }
 
     /// After a step: the snapshot and the checkpoint when due. False when one could not be
@@ -256,6 +257,9 @@ impl RunRecorder {
                     "own_lists": st.own_lists,
                     "halo_decomposition": st.halo_decomposition,
                     "rows_arrived": st.arrived_rows,
+                    "rows_listed_among": st.listed_among,
+                    "resident_bytes_after_steps": st.resident_bytes.iter().map(|r| r.0).collect::<Vec<_>>(),
+                    "peak_resident_bytes_after_steps": st.resident_bytes.iter().map(|r| r.1).collect::<Vec<_>>(),
                 }),
             );
         }
@@ -286,7 +290,8 @@ impl RunRecorder {
 /// Step `solver` until its end or until `progress` returns false, as [`Solver::run`] does; on
 /// ranks holding halos the whole state is gathered first whenever `whole` says that an output
 /// reads it after the step (a decision from the simulated time alone, so every rank makes the
-/// same one), and at the end.
+/// same one), and at the end, after every rank's resident set is noted
+/// ([`Solver::note_resident_sets`]).
 pub(crate) fn run_steps(
     solver: &mut Solver,
     mut whole: impl FnMut(&Solver) -> bool,
@@ -306,6 +311,7 @@ pub(crate) fn run_steps(
             break Ok(());
         }
     };
+    solver.note_resident_sets();
     solver.replicate();
     result
 }

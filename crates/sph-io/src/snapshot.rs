@@ -308,12 +308,12 @@ type Files = Vec<(String, usize)>;
 /// The files of snapshot `index` of `solver`'s state, and the one this rank writes (its name and
 /// rows): one file written by rank 0 in one process, one piece per rank on several.
 fn layout(index: usize, solver: &Solver, rank: usize) -> (Files, Option<(String, Part)>) {
-    match solver.rank_rows() {
-        Some((own, bounds)) => {
+    match solver.own_piece() {
+        Some((own, bounds, rows)) => {
             debug_assert_eq!(own, rank, "the writer's rank is the solver's");
             let ranks = bounds.len() - 1;
             let files = (0..ranks).map(|r| (piece_name(index, r), bounds[r + 1] - bounds[r])).collect();
-            let part = Part { rows: bounds[own]..bounds[own + 1], piece: Some((own, ranks)) };
+            let part = Part { rows, first_id: bounds[own], piece: Some((own, ranks)) };
             (files, Some((piece_name(index, own), part)))
         }
         None => {

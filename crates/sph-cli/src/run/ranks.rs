@@ -171,7 +171,7 @@ impl RankOutputs {
 
     /// As rank 0's [`super::RunRecorder::needs_whole`].
     fn needs_whole(&self, s: &Solver) -> bool {
-        self.writer.as_ref().is_some_and(|w| w.due(s)) || self.checkpoints.is_due(s)
+        self.checkpoints.is_due(s)
     }
 
     /// After a step (`last`: at the end, the final snapshot unless written): this rank's

@@ -56,17 +56,19 @@ fn columns(solver: &Solver, rows: &Range<usize>) -> Vec<(&'static FieldInfo, Col
 }
 
 /// Which rows of the solver a file holds: all of them, or piece `piece` of `pieces` (one rank's
-/// rows of a run on several ranks).
+/// rows of a run on several ranks): the solver's local rows `rows`, whose global ids start at
+/// `first_id` (with the halo decomposition a rank's own rows are not its first local rows).
 #[derive(Clone, Debug)]
 pub(crate) struct Part {
     pub rows: Range<usize>,
+    pub first_id: usize,
     pub piece: Option<(usize, usize)>,
 }
 
 impl Part {
     /// Every real row, one file.
     pub fn whole(solver: &Solver) -> Part {
-        Part { rows: 0..solver.n_particles(), piece: None }
+        Part { rows: 0..solver.n_particles(), first_id: 0, piece: None }
     }
 }
 
@@ -84,7 +86,7 @@ pub(crate) fn write_snapshot(path: &Path, solver: &Solver, part: &Part) -> Resul
         let fields = write_fields(path, &file, solver, &part.rows)?;
         write_connectivity(path, &file, part.rows.len())?;
         if part.piece.is_some() {
-            write_ids(path, &file, &part.rows)?;
+            write_ids(path, &file, &(part.first_id..part.first_id + part.rows.len()))?;
         }
         write_meta(path, &file, solver)?;
         file.close().map_err(Error::hdf5(path))?;
