@@ -87,6 +87,29 @@ impl Particles {
         self.len() - self.n_real
     }
 
+    /// Give back the capacity of every column beyond its length (after the rows held became
+    /// fewer: the halo decomposition's rebuilds).
+    pub fn shrink_to_fit(&mut self) {
+        fn opt<T>(v: &mut Option<Vec<T>>) {
+            if let Some(v) = v {
+                v.shrink_to_fit();
+            }
+        }
+        for v in [&mut self.m, &mut self.rho, &mut self.e, &mut self.h, &mut self.p, &mut self.c] {
+            v.shrink_to_fit();
+        }
+        self.x.shrink_to_fit();
+        self.v.shrink_to_fit();
+        for v in [&mut self.eps_p, &mut self.sigma_eff, &mut self.damage, &mut self.temperature] {
+            opt(v);
+        }
+        opt(&mut self.viscosity_multiplier);
+        opt(&mut self.s);
+        opt(&mut self.smoothing_tensor);
+        self.body.shrink_to_fit();
+        self.ghost_of.shrink_to_fit();
+    }
+
     /// Make `self` a copy of `other`, reusing `self`'s allocations: once the capacities suffice,
     /// no memory is allocated. The columns are copied in parallel.
     pub fn copy_from(&mut self, other: &Particles) {

@@ -18,13 +18,12 @@ pub(crate) struct Layout {
     pub(crate) n_global: usize,
     /// The global row bounds of every rank when this layout was made.
     pub(crate) bounds: Vec<usize>,
-    /// Local indices of the own rows that another rank holds in its halo, ascending: what this
-    /// rank sends after every pass.
-    pub(crate) export: Vec<usize>,
-    /// Every rank's number of exported rows.
-    pub(crate) export_counts: Vec<usize>,
-    /// `(k, i)`: the `k`-th row of the gathered exports is this rank's halo row `i`.
-    pub(crate) import: Vec<(usize, usize)>,
+    /// `export[q]`: the local indices of the own rows that rank `q` holds in its halo, ascending:
+    /// what this rank sends rank `q` after every pass.
+    pub(crate) export: Vec<Vec<usize>>,
+    /// `import[o]`: the local indices of this rank's halo rows that rank `o` owns, ascending: what
+    /// it receives from rank `o` after every pass, in that order.
+    pub(crate) import: Vec<Vec<usize>>,
 }
 
 /// The rank owning global row `g` under `bounds`.
@@ -37,50 +36,31 @@ pub(crate) fn local_of(gids: &[usize], g: usize) -> Option<usize> {
     gids.binary_search(&g).ok()
 }
 
-/// The exchange plan of a new layout: `halos[q]` the halo of every rank `q` (ascending global
-/// ids), `bounds` the new cut, `gids` this rank's rows. Every rank exports the rows of its own
-/// range that are in any other rank's halo, in ascending id; this rank imports, from the
-/// concatenated exports, the rows of its halo.
-pub(crate) fn exchange_plan(
-    halos: &[Vec<usize>],
-    bounds: &[usize],
-    rank: usize,
+/// This rank's halo rows `gids[i]` (those outside the global range `own`) grouped by their owner
+/// under `bounds`: for each owner `o`, the global ids to ask it for and the local indices they
+/// fill (both ascending). The first half of the exchange plan of a layout.
+pub(crate) fn halo_by_owner(
     gids: &[usize],
-) -> (Vec<usize>, Vec<usize>, Vec<(usize, usize)>) {
+    own: &Range<usize>,
+    bounds: &[usize],
+) -> (Vec<Vec<usize>>, Vec<Vec<usize>>) {
     let size = bounds.len() - 1;
-    // Every rank's exported global ids: the union of the other ranks' halo rows in its range.
-    let exports: Vec<Vec<usize>> = (0..size)
-        .map(|r| {
-            let mut e: Vec<usize> = halos
-                .iter()
-                .enumerate()
-                .filter(|(q, _)| *q != r)
-                .flat_map(|(_, h)| {
-                    let lo = h.partition_point(|&g| g < bounds[r]);
-                    let hi = h.partition_point(|&g| g < bounds[r + 1]);
-                    h[lo..hi].iter().copied()
-                })
-                .collect();
-            e.sort_unstable();
-            e.dedup();
-            e
-        })
-        .collect();
-    let export: Vec<usize> =
-        exports[rank].iter().map(|&g| local_of(gids, g).expect("an exported row is an own row")).collect();
-    let mut import = Vec::new();
-    let mut k = 0;
-    for (r, e) in exports.iter().enumerate() {
-        for &g in e {
-            if r != rank {
-                if let Some(i) = local_of(gids, g) {
-                    import.push((k, i));
-                }
-            }
-            k += 1;
-        }
+    let (mut asked, mut import) = (vec![Vec::new(); size], vec![Vec::new(); size]);
+    for (i, &g) in gids.iter().enumerate().filter(|(_, g)| !own.contains(*g)) {
+        let o = owner(bounds, g);
+        asked[o].push(g);
+        import[o].push(i);
     }
-    (export, exports.iter().map(Vec::len).collect(), import)
+    (asked, import)
+}
+
+/// The second half: `wanted[q]`, the global ids rank `q` asked this rank for, as local indices of
+/// this rank's rows `gids` (its own rows).
+pub(crate) fn exports(gids: &[usize], wanted: &[Vec<usize>]) -> Vec<Vec<usize>> {
+    wanted
+        .iter()
+        .map(|w| w.iter().map(|&g| local_of(gids, g).expect("a halo row is its owner's own")).collect())
+        .collect()
 }
 
 #[cfg(test)]
@@ -89,18 +69,15 @@ mod tests {
 
     #[test]
     fn the_exchange_plan_sends_each_halo_row_from_its_owner() {
-        // Ten rows, three ranks: 0..3, 3..7, 7..10.
+        // Ten rows, three ranks: 0..3, 3..7, 7..10. Rank 1 holds 2..8: halo rows 2 (rank 0's)
+        // and 7 (rank 2's).
         let bounds = [0, 3, 7, 10];
-        let halos = [vec![3, 4], vec![2, 7], vec![2, 6]];
-        // Rank 1 holds 2..8.
         let gids: Vec<usize> = (2..8).collect();
-        let (export, counts, import) = exchange_plan(&halos, &bounds, 1, &gids);
-        // Rank 1 exports 3, 4 (rank 0's halo) and 6 (rank 2's).
-        assert_eq!(export, vec![1, 2, 4]);
-        // Exports: rank 0 sends [2], rank 1 [3, 4, 6], rank 2 [7].
-        assert_eq!(counts, vec![1, 3, 1]);
-        // Rank 1 takes row 2 (k 0, local 0) and row 7 (k 4, local 5).
-        assert_eq!(import, vec![(0, 0), (4, 5)]);
+        let (asked, import) = halo_by_owner(&gids, &(3..7), &bounds);
+        assert_eq!(asked, vec![vec![2], vec![], vec![7]]);
+        assert_eq!(import, vec![vec![0], vec![], vec![5]]);
+        // Rank 0 asked rank 1 for 3 and 4, rank 2 for 6: local rows 1, 2 and 4.
+        assert_eq!(exports(&gids, &[vec![3, 4], vec![], vec![6]]), vec![vec![1, 2], vec![], vec![4]]);
         assert_eq!(owner(&bounds, 0), 0);
         assert_eq!(owner(&bounds, 3), 1);
         assert_eq!(owner(&bounds, 9), 2);

@@ -133,8 +133,8 @@ pub(crate) struct Ranks {
     pub(crate) layout: Option<layout::Layout>,
     /// Rows that arrived from other ranks at the rebuilds with halos (the migration).
     pub(crate) arrived_rows: u64,
-    /// The points this rank listed its own rows among at the last build (every row, but for the
-    /// halo decomposition's rebuilds from a layout).
+    /// The points this rank listed its own rows among at the last rebuild of the halo
+    /// decomposition (every row at the first, from the whole state; 0 before any).
     pub(crate) listed_among: usize,
     /// Every rank's resident set and its peak (bytes) after its steps, when gathered
     /// ([`crate::solver::Solver::note_resident_sets`]).
@@ -193,7 +193,6 @@ impl Ranks {
         if !self.own_lists {
             self.weights.clear();
             self.weights.extend((0..nl.rows()).map(|i| nl.row(i).len() as u64 + 1));
-            self.listed_among = nl.rows();
             self.bounds = partition(&self.weights, self.exchange.size());
             return;
         }
@@ -206,7 +205,6 @@ impl Ranks {
         let t0 = std::time::Instant::now();
         let size = self.exchange.size();
         let n = *self.bounds.last().expect("a cut before the build");
-        self.listed_among = nl.rows();
         self.local.clear();
         self.local.extend(own.clone().map(|i| nl.row(i).len() as f64));
         self.local.push(halo_rows(nl, &[own.start, own.end], nl.rows())[0] as f64);
@@ -263,6 +261,14 @@ impl Ranks {
         self.bounds[r]..self.bounds[r + 1]
     }
 
+    /// Give back the capacity of the scratch buffers beyond their length (the rows held became
+    /// fewer: the halo decomposition's rebuilds).
+    pub(crate) fn shrink_scratch(&mut self) {
+        self.local.shrink_to_fit();
+        self.all.shrink_to_fit();
+        self.terms.shrink_to_fit();
+    }
+
     /// Gather rows of `width` values each: this rank's rows are in `self.local`, every rank's
     /// (all rows, in order) end up in `self.all`.
     pub(crate) fn gather_rows(&mut self, width: usize) {
@@ -310,8 +316,9 @@ pub struct ExchangeStats {
     /// Rows that arrived whole from other ranks at the rebuilds of a halo decomposition: rows
     /// that became this rank's own or its halo (`Solver::set_halo_decomposition`).
     pub arrived_rows: u64,
-    /// The points (real rows) this rank listed its own rows among at the last build: the whole
-    /// run's, or with the halo decomposition those sent by the ranks near it.
+    /// The points (real rows) this rank listed its own rows among at the last rebuild of the halo
+    /// decomposition: those the ranks near it sent (every row at the first rebuild, made from
+    /// the whole state; 0 without halos).
     pub listed_among: usize,
     /// Every rank's resident set and its peak so far in bytes (Linux's `VmRSS` and `VmHWM`, 0
     /// where unknown) after its last step, before the outputs of the end gather the whole

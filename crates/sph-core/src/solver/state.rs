@@ -59,6 +59,21 @@ pub(crate) struct HalfStep {
     pub(crate) xsph: Vec<Vec3>,
 }
 
+impl HalfStep {
+    /// Give back the capacity beyond every buffer's length (the rows held became fewer). The new
+    /// rates are dropped: a rebuild comes before the pass that fills them.
+    pub(crate) fn shrink_to_fit(&mut self) {
+        self.new_rates = Vec::new();
+        for v in [&mut self.h_half, &mut self.spacing] {
+            v.shrink_to_fit();
+        }
+        for v in [&mut self.a_half, &mut self.art, &mut self.correction] {
+            v.shrink_to_fit();
+        }
+        self.xsph.shrink_to_fit();
+    }
+}
+
 /// The neighbour lists and the state they were built at (the Verlet skin).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Neighbours {

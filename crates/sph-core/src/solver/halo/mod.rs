@@ -30,8 +30,8 @@ use crate::material::damage::FlawSet;
 use crate::math::{Real, Vec3};
 use crate::neighbors::NeighbourList;
 use crate::par::{exact_accumulators, exact_sums};
-use crate::ranks::layout::{exchange_plan, local_of, owner, Layout};
-use crate::ranks::{exchange_lists, gather_lists, indices_as_values, max_over_ranks, merge_sums, Exchange, Ranks};
+use crate::ranks::layout::{exports, halo_by_owner, local_of, owner, Layout};
+use crate::ranks::{exchange_lists, indices_as_values, max_over_ranks, merge_sums, Exchange, Ranks};
 use candidates::Candidates;
 
 impl Solver {
@@ -173,6 +173,7 @@ impl Solver {
         nl.rebuild_rows(self.scenario.neighbour_search, &x, &h, (nc, own_c.clone()), support, skin);
         drop((x, h));
         rk.after_build_rows(&nl, own_c.clone());
+        rk.listed_among = nc;
         let (held, named) = held_rows(&nl, own_c.clone(), nc, &ghosts);
         let gids: Vec<usize> = cand.gids.iter().zip(&held).filter(|(_, &k)| k).map(|(&g, _)| g).collect();
         let local = local_numbering(&held, &named);
@@ -195,8 +196,24 @@ impl Solver {
         nb.h_build.clear();
         nb.h_build.extend_from_slice(&self.particles.h[..nloc]);
         rk.layout = Some(new_layout(&rk, gids, start..start + own.len()));
+        rk.shrink_scratch();
         self.ranks = Some(rk);
+        self.shrink_row_buffers();
         self.counters.rebuilds += 1;
+    }
+
+    /// After the rows held changed: give back what the buffers sized for more rows hold beyond
+    /// their length (the whole run's, before the first halo rebuild), so that a rank's memory
+    /// follows its rows.
+    fn shrink_row_buffers(&mut self) {
+        self.particles.shrink_to_fit();
+        self.half_step.shrink_to_fit();
+        self.rates.balsara_next.shrink_to_fit();
+        self.neighbours.x_build.shrink_to_fit();
+        self.neighbours.h_build.shrink_to_fit();
+        if let Some(lg) = self.last_good.as_mut() {
+            lg.particles.shrink_to_fit();
+        }
     }
 
     /// The points this rank lists its new own rows among: every row when it holds the whole
@@ -376,24 +393,17 @@ fn local_numbering(held: &[bool], named: &[bool]) -> Vec<u32> {
 }
 
 /// The layout of the held rows `gids` (own rows `own`, local) under the cut of this build, with
-/// the plan of the exchange after every pass: every rank's halo gathered. A collective.
+/// the plan of the exchange after every pass: each rank asks the owners of its halo rows for
+/// them ([`exchange_lists`]), so that each owner knows what to send whom. A collective.
 fn new_layout(rk: &Ranks, gids: Vec<usize>, own: std::ops::Range<usize>) -> Layout {
-    let global_own = rk.own();
-    let halo = gids.iter().copied().filter(|g| !global_own.contains(g));
-    let halos: Vec<Vec<usize>> = gather_lists(&*rk.exchange, &indices_as_values(halo))
+    let (asked, import) = halo_by_owner(&gids, &rk.own(), &rk.bounds);
+    let asked: Vec<Vec<f64>> = asked.into_iter().map(indices_as_values).collect();
+    let wanted: Vec<Vec<usize>> = exchange_lists(&*rk.exchange, &asked)
         .into_iter()
-        .map(|l| l.into_iter().map(|g| g as usize).collect())
+        .map(|w| w.into_iter().map(|g| g as usize).collect())
         .collect();
-    let (export, export_counts, import) = exchange_plan(&halos, &rk.bounds, rk.exchange.rank(), &gids);
-    Layout {
-        gids,
-        own,
-        n_global: *rk.bounds.last().expect("bounds"),
-        bounds: rk.bounds.clone(),
-        export,
-        export_counts,
-        import,
-    }
+    let export = exports(&gids, &wanted);
+    Layout { gids, own, n_global: *rk.bounds.last().expect("bounds"), bounds: rk.bounds.clone(), export, import }
 }
 
 impl super::damage::DamageState {

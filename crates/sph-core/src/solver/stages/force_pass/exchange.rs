@@ -67,21 +67,23 @@ impl Solver {
     }
 
     /// After the pass on ranks holding halos: the outputs of the rows other ranks hold in their
-    /// halos, from their owners, and the totals of the own rows merged across the ranks.
+    /// halos, each owner sending each rank its rows only (a personal exchange), and the totals
+    /// of the own rows merged across the ranks.
     pub(super) fn exchange_halo(&mut self, rk: &mut Ranks) -> PassTotals {
         let t0 = std::time::Instant::now();
         let l = rk.layout.take().expect("a halo layout");
         let width = self.output_width();
         rk.local.clear();
-        for &i in &l.export {
+        for &i in l.export.iter().flatten() {
             self.pack_outputs(i, &mut rk.local);
         }
-        let counts: Vec<usize> = l.export_counts.iter().map(|c| c * width).collect();
-        rk.all.resize(counts.iter().sum(), 0.0);
-        rk.exchange.all_gather(&rk.local, &counts, &mut rk.all);
+        let sent: Vec<usize> = l.export.iter().map(|e| e.len() * width).collect();
+        let received: Vec<usize> = l.import.iter().map(|i| i.len() * width).collect();
+        rk.all.resize(received.iter().sum(), 0.0);
+        rk.exchange.all_to_all(&rk.local, &sent, &mut rk.all, &received);
         let all = std::mem::take(&mut rk.all);
-        for &(k, i) in &l.import {
-            self.unpack_outputs(i, &all[k * width..(k + 1) * width]);
+        for (&i, v) in l.import.iter().flatten().zip(all.chunks_exact(width)) {
+            self.unpack_outputs(i, v);
         }
         rk.values += all.len() as u64;
         rk.all = all;
