@@ -101,9 +101,10 @@ enum Command {
         /// the health check stops then writes the failed state as its final one.
         #[arg(long)]
         no_last_good: bool,
-        /// Under mpirun: each rank holds only its own particles and their halo between outputs
+        /// Under mpirun: each rank holds only its own particles and their halo between checkpoints
         /// instead of every particle (the halo decomposition, docs/parallel.md); the results are
-        /// the same bits. Not yet faster nor smaller than the default (measured there).
+        /// the same bits. What a rank holds while stepping falls with the rank count; the setup
+        /// and the end are still whole, so the peak does not yet (measured there).
         #[arg(long)]
         halo: bool,
     },

@@ -54,7 +54,7 @@ pub struct RunOptions {
     pub resume: Option<PathBuf>,
     /// Do not keep a copy of the last good state.
     pub no_last_good: bool,
-    /// On several ranks: each holds only its own particles and their halo between outputs.
+    /// On several ranks: each holds only its own particles and their halo between checkpoints.
     pub halo: bool,
 }
 

@@ -325,7 +325,7 @@ pub struct ExchangeStats {
     /// state; empty until noted. The peak includes the setup, which builds the whole scene on
     /// every rank.
     pub resident_bytes: Vec<(u64, u64)>,
-    /// True when the ranks hold only their own rows and their halos between outputs.
+    /// True when the ranks hold only their own rows and their halos between checkpoints.
     pub halo_decomposition: bool,
 }
 

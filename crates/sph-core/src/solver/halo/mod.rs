@@ -2,15 +2,15 @@
 //! owns and their halo, the other ranks' rows that its own rows' neighbour lists name, in
 //! ascending global id, and keeps the serial run's bits.
 //!
-//! - **At a rebuild** the ranks gather every row's position and smoothing length (32 bytes a
-//!   row, the one replicated part left), cut the rows by the weights of the last build, list
-//!   their own rows among all the points (the same rows as one process's lists), and take their
-//!   new halo: a row new to a rank arrives whole from its former owner, every per-row column
-//!   ([`super::rows`]). The lists are then renumbered locally; an increasing map, so every row
-//!   keeps its neighbours in the serial order.
-//! - **Every step** each rank evaluates the pair pass for its own rows and sends the pass's
-//!   outputs of those rows that other ranks hold in their halos; every other stage is per row
-//!   and runs on the halo rows too, from the same bits, giving the owner's bits. The halo's state
+//! - **At a rebuild** the rows are cut by the weights of the last build; each rank lists its new
+//!   own rows among the rows the old owners send it, those of its range and those within reach
+//!   of its rows' bounding box ([`candidates`]; no rank holds every position), which gives one
+//!   process's lists, and takes its new halo: a row new to a rank arrives whole from its former
+//!   owner, every per-row column ([`super::rows`]). The lists are then renumbered locally; an
+//!   increasing map, so every row keeps its neighbours in the serial order.
+//! - **Every step** each rank evaluates the pair pass for its own rows and sends each rank the
+//!   pass's outputs of the rows that rank holds in its halo; every other stage is per row and
+//!   runs on the halo rows too, from the same bits, giving the owner's bits. The halo's state
 //!   therefore needs no other exchange.
 //! - **Sums and decisions** are taken over the own rows and merged across the ranks: the exact
 //!   sums limb by limb, the time step as the smallest (with the lowest global id on ties), the
@@ -18,7 +18,8 @@
 //!   names the particle as one process does.
 //!
 //! Between two calls of [`Solver::replicate`] the public particle fields hold this rank's rows
-//! only; the measures and the writers read the whole state, so call it before them.
+//! only; the measures and the checkpoint read the whole state, so call it before them (a
+//! snapshot piece needs only the own rows, [`Solver::own_piece`]).
 
 mod candidates;
 
