@@ -26,13 +26,17 @@ impl Candidates {
     pub(super) fn every_row(x: &[Vec3], h: &[Real]) -> Candidates {
         Candidates { gids: (0..x.len()).collect(), x: x.to_vec(), h: h.to_vec() }
     }
+}
 
-    /// The candidates' indices of the global rows `rows` (all candidates, so consecutive).
-    pub(super) fn range_of(&self, rows: &Range<usize>) -> Range<usize> {
-        let start = self.gids.partition_point(|&g| g < rows.start);
-        debug_assert!(self.gids[start..].iter().take(rows.len()).copied().eq(rows.clone()), "own rows missing");
-        start..start + rows.len()
-    }
+/// The indices in `gids` (ascending) of the global rows `rows`, every one of which is there (so
+/// consecutive).
+pub(super) fn range_of(gids: &[usize], rows: &Range<usize>) -> Range<usize> {
+    let start = gids.partition_point(|&g| g < rows.start);
+    assert!(
+        gids[start..].iter().take(rows.len()).copied().eq(rows.clone()),
+        "a rank's own rows are missing from its candidates"
+    );
+    start..start + rows.len()
 }
 
 /// An axis-aligned box of rows and the largest search radius among them.

@@ -166,41 +166,43 @@ impl Solver {
         rk.cut_for_build(old.as_ref().map_or(self.particles.n_real, |l| l.n_global));
         let own = rk.own();
         let cand = self.candidates(&rk, old.as_ref());
-        let (nc, own_c) = (cand.gids.len(), cand.range_of(&own));
-        let (x, h, ghosts) = self.with_ghost_images(&cand);
-        // The old lists' buffers are reused for the new ones (not both in memory).
-        let mut nl = std::mem::take(&mut self.neighbours.nl);
-        let (support, skin) = (self.list_support(), self.neighbours.skin);
-        nl.rebuild_rows(self.scenario.neighbour_search, &x, &h, (nc, own_c.clone()), support, skin);
-        drop((x, h));
-        rk.after_build_rows(&nl, own_c.clone());
-        rk.listed_among = nc;
-        let (held, named) = held_rows(&nl, own_c.clone(), nc, &ghosts);
-        let gids: Vec<usize> = cand.gids.iter().zip(&held).filter(|(_, &k)| k).map(|(&g, _)| g).collect();
-        let local = local_numbering(&held, &named);
-        drop(cand);
-        rk.arrived_rows += self.migrate(&*rk.exchange, &gids, old.as_ref());
-        let local_ghosts: Vec<(u32, u16)> = ghosts
-            .iter()
-            .zip(&named)
-            .filter(|(_, &k)| k)
-            .map(|(&(parent, f), _)| (local[parent as usize], f))
-            .collect();
-        self.particles.set_ghosts(local_ghosts);
+        let l = self.list_own_rows(&mut rk, cand);
+        rk.arrived_rows += self.migrate(&*rk.exchange, &l.gids, old.as_ref());
+        self.particles.set_ghosts(l.ghosts);
         boundary::refresh_ghosts(&self.walls, &mut self.particles);
-        let start = gids.partition_point(|&g| g < own.start);
-        self.neighbours.nl = nl.into_translated(gids.len(), start, own_c, |j| local[j as usize]);
-        let nloc = gids.len();
+        let (nloc, start) = (l.gids.len(), l.gids.partition_point(|&g| g < own.start));
+        self.neighbours.nl = l.nl.into_translated(nloc, start, l.own, |j| l.local[j as usize]);
         let nb = &mut self.neighbours;
         nb.x_build.clear();
         nb.x_build.extend_from_slice(&self.particles.x[..nloc]);
         nb.h_build.clear();
         nb.h_build.extend_from_slice(&self.particles.h[..nloc]);
-        rk.layout = Some(new_layout(&rk, gids, start..start + own.len()));
+        rk.layout = Some(new_layout(&rk, l.gids, start..start + own.len()));
         rk.shrink_scratch();
         self.ranks = Some(rk);
         self.shrink_row_buffers();
         self.counters.rebuilds += 1;
+    }
+
+    /// List this rank's new own rows among the candidates, with the ghosts selected among them,
+    /// and find the rows it must hold ([`Listed`]).
+    fn list_own_rows(&mut self, rk: &mut Ranks, cand: Candidates) -> Listed {
+        let Candidates { gids: cgids, x, h } = cand;
+        let (nc, own) = (cgids.len(), candidates::range_of(&cgids, &rk.own()));
+        let (x, h, ghosts) = self.with_ghost_images(x, h);
+        // The old lists' buffers are reused for the new ones (not both in memory).
+        let mut nl = std::mem::take(&mut self.neighbours.nl);
+        let (support, skin) = (self.list_support(), self.neighbours.skin);
+        nl.rebuild_rows(self.scenario.neighbour_search, &x, &h, (nc, own.clone()), support, skin);
+        drop((x, h));
+        rk.after_build_rows(&nl, own.clone());
+        rk.listed_among = nc;
+        let (held, named) = held_rows(&nl, own.clone(), nc, &ghosts);
+        let gids = cgids.iter().zip(&held).filter(|(_, &k)| k).map(|(&g, _)| g).collect();
+        let local = local_numbering(&held, &named);
+        let kept = ghosts.iter().zip(&named).filter(|(_, &k)| k);
+        let ghosts = kept.map(|(&(parent, f), _)| (local[parent as usize], f)).collect();
+        Listed { nl, own, gids, local, ghosts }
     }
 
     /// After the rows held changed: give back what the buffers sized for more rows hold beyond
@@ -227,11 +229,10 @@ impl Solver {
         candidates::exchange_candidates(&*rk.exchange, l, (&p.x, &p.h), &rk.bounds, radius, &self.walls)
     }
 
-    /// The candidates' positions and smoothing lengths with the wall images appended (the ghost
-    /// rows of one process's selection whose parents are candidates, in its order), and the
-    /// ghosts as (parent candidate, frame).
-    fn with_ghost_images(&self, c: &Candidates) -> (Vec<Vec3>, Vec<Real>, Vec<(u32, u16)>) {
-        let (mut x, mut h) = (c.x.clone(), c.h.clone());
+    /// The candidates' positions `x` and smoothing lengths `h` with the wall images appended (the
+    /// ghost rows of one process's selection whose parents are candidates, in its order), and
+    /// the ghosts as (parent candidate, frame).
+    fn with_ghost_images(&self, mut x: Vec<Vec3>, mut h: Vec<Real>) -> (Vec<Vec3>, Vec<Real>, Vec<(u32, u16)>) {
         let (support, skin) = (self.list_support(), self.neighbours.skin);
         let ghosts = if self.plan.ghosts {
             boundary::select_ghosts_at(&self.walls, &x, |i| support * h[i] + skin)
@@ -377,6 +378,20 @@ fn held_rows(
         }
     }
     (held, named)
+}
+
+/// What a rank's new own rows' lists ask it to hold ([`Solver::list_own_rows`]).
+struct Listed {
+    /// The own rows' lists in the candidates' numbering (real candidates, then their ghosts).
+    nl: NeighbourList,
+    /// The own rows in the candidates' numbering.
+    own: std::ops::Range<usize>,
+    /// The global ids of the real rows to hold, ascending.
+    gids: Vec<usize>,
+    /// The local index of every listed point (`u32::MAX` for those not held).
+    local: Vec<u32>,
+    /// The ghost rows to hold: (local parent, frame), in the serial order.
+    ghosts: Vec<(u32, u16)>,
 }
 
 /// The local index of every listed point (`u32::MAX` for those not held): the held real points
