@@ -1,7 +1,8 @@
 //! The rows a rank holds in the halo decomposition (docs/parallel.md, "Halo decomposition"): its
 //! own rows and its halo (the other ranks' rows that its own rows' neighbour lists name), in
-//! ascending global id, and who sends what to whom. Pure index bookkeeping, the same on every
-//! rank from the same gathered lists.
+//! ascending global id, and who sends what to whom. Pure index bookkeeping: each rank groups its
+//! halo rows by owner and asks the owners for them (`crate::ranks::exchange_lists`), which tells
+//! each owner what to send whom.
 
 use std::ops::Range;
 
