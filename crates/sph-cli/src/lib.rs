@@ -104,7 +104,7 @@ enum Command {
         /// Under mpirun: each rank holds only its own particles and their halo between checkpoints
         /// instead of every particle (the halo decomposition, docs/parallel.md); the results are
         /// the same bits. What a rank holds while stepping falls with the rank count; the setup
-        /// and the end are still whole, so the peak does not yet (measured there).
+        /// and the end are still whole, so the peak falls only a little (measured there).
         #[arg(long)]
         halo: bool,
     },

@@ -25,7 +25,8 @@ pub(crate) enum Source {
 }
 
 impl Column<'_> {
-    fn width(&self) -> usize {
+    /// Values of one row.
+    pub(crate) fn width(&self) -> usize {
         match self {
             Column::Real(_) | Column::Index(_) => 1,
             Column::Vec3(_) => 3,
@@ -33,7 +34,8 @@ impl Column<'_> {
         }
     }
 
-    fn pack(&self, i: usize, out: &mut Vec<f64>) {
+    /// Append row `i`'s values to `out`.
+    pub(crate) fn pack(&self, i: usize, out: &mut Vec<f64>) {
         match self {
             Column::Real(c) => out.push(c[i]),
             Column::Index(c) => out.push(f64::from(c[i])),
@@ -44,7 +46,7 @@ impl Column<'_> {
 
     /// The column of the new layout: row `k` from `sources[k]`, a packed row's values starting at
     /// `at` within it (rows of `width` values).
-    fn assemble(&mut self, sources: &[Source], packed: &[f64], width: usize, at: usize) {
+    pub(crate) fn assemble(&mut self, sources: &[Source], packed: &[f64], width: usize, at: usize) {
         let v = |k: usize| &packed[k * width + at..];
         match self {
             Column::Real(c) => rebuild(c, sources, |k| v(k)[0]),

@@ -306,24 +306,15 @@ impl Solver {
             self.ranks = Some(rk);
             return;
         };
-        let width = self.row_width();
-        let mut local = Vec::with_capacity(l.own.len() * width);
-        self.pack_row_values(l.own.clone(), &mut local);
-        let all = gather_own_rows(&*rk.exchange, &local, &l, width);
-        let sources: Vec<Source> = (0..l.n_global).map(Source::Packed).collect();
-        self.assemble_rows(&sources, &all);
+        gather_columns(&*rk.exchange, &mut self.row_columns(), &l);
+        rows::finish_rows(&mut self.particles, l.n_global);
         if let Some(d) = self.damage.as_mut() {
             d.set_rows(l.n_global);
         }
         // The last good state, in the layout it was saved in.
         if let Some(lg) = self.last_good.as_mut().filter(|lg| lg.valid) {
             if let Some(ll) = lg.layout.take() {
-                let mut cols = rows::particle_columns(&mut lg.particles);
-                let width = rows::width(&cols);
-                let mut local = Vec::with_capacity(ll.own.len() * width);
-                rows::pack_rows(&cols, ll.own.clone(), &mut local);
-                let all = gather_own_rows(&*rk.exchange, &local, &ll, width);
-                rows::assemble_columns(&mut cols, &sources, &all);
+                gather_columns(&*rk.exchange, &mut rows::particle_columns(&mut lg.particles), &ll);
                 rows::finish_rows(&mut lg.particles, ll.n_global);
             }
         }
@@ -347,12 +338,23 @@ impl Solver {
     }
 }
 
-/// Every rank's own rows of `layout` (packed, `width` values a row) in global order.
-fn gather_own_rows(ex: &dyn Exchange, local: &[f64], layout: &Layout, width: usize) -> Vec<f64> {
-    let counts: Vec<usize> = layout.bounds.windows(2).map(|b| (b[1] - b[0]) * width).collect();
-    let mut all = vec![0.0; layout.n_global * width];
-    ex.all_gather(local, &counts, &mut all);
-    all
+/// Every column of `cols` made the whole run's, in global order, from every rank's own rows of
+/// `layout`: one column at a time, so that the gathered buffer is one column of the run, not a
+/// packed row of every column.
+fn gather_columns(ex: &dyn Exchange, cols: &mut [rows::Column<'_>], layout: &Layout) {
+    let sources: Vec<Source> = (0..layout.n_global).map(Source::Packed).collect();
+    for c in cols.iter_mut() {
+        let width = c.width();
+        let mut local = Vec::with_capacity(layout.own.len() * width);
+        for i in layout.own.clone() {
+            c.pack(i, &mut local);
+        }
+        let counts: Vec<usize> = layout.bounds.windows(2).map(|b| (b[1] - b[0]) * width).collect();
+        let mut all = vec![0.0; layout.n_global * width];
+        ex.all_gather(&local, &counts, &mut all);
+        drop(local);
+        c.assemble(&sources, &all, width, 0);
+    }
 }
 
 /// The rows a rank must hold for its own rows `own` (of `n` real rows): its own, every real row
