@@ -12,14 +12,9 @@ mod scene;
 
 use std::time::Instant;
 
-/// Peak resident set size of this process (bytes), from /proc/self/status.
+/// Peak resident set size of this process (bytes; 0 where the system does not say).
 fn vm_hwm() -> u64 {
-    let s = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
-    s.lines()
-        .find(|l| l.starts_with("VmHWM:"))
-        .and_then(|l| l.split_whitespace().nth(1))
-        .and_then(|k| k.parse::<u64>().ok())
-        .map_or(0, |k| k * 1024)
+    sph_core::ranks::resident_bytes().map_or(0, |(_, peak)| peak)
 }
 
 /// CPU seconds of this process, all threads (user + system, from /proc/self/stat): less sensitive

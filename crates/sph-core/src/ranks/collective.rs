@@ -15,12 +15,17 @@ pub fn gather_lists(ex: &dyn Exchange, local: &[f64]) -> Vec<Vec<f64>> {
     let counts: Vec<usize> = lens.iter().map(|&l| l as usize).collect();
     let mut all = vec![0.0; counts.iter().sum()];
     ex.all_gather(local, &counts, &mut all);
+    split(&all, &counts)
+}
+
+/// `values` cut into consecutive lists of `counts[k]` values.
+fn split(values: &[f64], counts: &[usize]) -> Vec<Vec<f64>> {
     let mut at = 0;
     counts
         .iter()
         .map(|&c| {
             at += c;
-            all[at - c..at].to_vec()
+            values[at - c..at].to_vec()
         })
         .collect()
 }
@@ -38,14 +43,13 @@ pub fn exchange_lists(ex: &dyn Exchange, lists: &[Vec<f64>]) -> Vec<Vec<f64>> {
     let recv_counts: Vec<usize> = lens.iter().map(|&l| l as usize).collect();
     let mut recv = vec![0.0; recv_counts.iter().sum()];
     ex.all_to_all(&lists.concat(), &send_counts, &mut recv, &recv_counts);
-    let mut at = 0;
-    recv_counts
-        .iter()
-        .map(|&c| {
-            at += c;
-            recv[at - c..at].to_vec()
-        })
-        .collect()
+    split(&recv, &recv_counts)
+}
+
+/// [`exchange_lists`] of lists of indices (exact below 2^53).
+pub fn exchange_index_lists(ex: &dyn Exchange, lists: &[Vec<usize>]) -> Vec<Vec<usize>> {
+    let lists: Vec<Vec<f64>> = lists.iter().map(|l| indices_as_values(l.iter().copied())).collect();
+    exchange_lists(ex, &lists).into_iter().map(|l| l.into_iter().map(|g| g as usize).collect()).collect()
 }
 
 /// A list of indices as values (exact below 2^53).

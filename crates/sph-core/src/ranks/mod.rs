@@ -25,7 +25,9 @@ pub(crate) mod layout;
 pub mod mpi;
 mod threads;
 
-pub use collective::{exchange_lists, gather_lists, indices_as_values, max_over_ranks, merge_sums};
+pub use collective::{
+    exchange_index_lists, exchange_lists, gather_lists, indices_as_values, max_over_ranks, merge_sums,
+};
 
 pub use threads::Threads;
 

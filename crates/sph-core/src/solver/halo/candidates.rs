@@ -113,12 +113,13 @@ pub(super) fn exchange_candidates(
     let mut lists = vec![Vec::new(); size];
     for i in old.own.clone() {
         let (g, r) = (old.gids[i], radius(h[i]));
+        let new_owner = owner(bounds, g);
         let images: Vec<Vec3> = (frames.iter().enumerate())
             .filter(|(f, frame)| boundary::makes_ghost(walls, *f, frame, &x[i], r))
             .map(|(_, frame)| frame.image(walls, &x[i]))
             .collect();
         for (q, b) in boxes.iter().enumerate() {
-            if q == owner(bounds, g) || b.near(&x[i], r) || images.iter().any(|y| b.near(y, r)) {
+            if q == new_owner || b.near(&x[i], r) || images.iter().any(|y| b.near(y, r)) {
                 lists[q].extend([g as f64, x[i].x, x[i].y, x[i].z, h[i]]);
             }
         }

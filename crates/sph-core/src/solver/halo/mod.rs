@@ -32,7 +32,7 @@ use crate::math::{Real, Vec3};
 use crate::neighbors::NeighbourList;
 use crate::par::{exact_accumulators, exact_sums};
 use crate::ranks::layout::{exports, halo_by_owner, local_of, owner, Layout};
-use crate::ranks::{exchange_lists, indices_as_values, max_over_ranks, merge_sums, Exchange, Ranks};
+use crate::ranks::{exchange_index_lists, exchange_lists, max_over_ranks, merge_sums, Exchange, Ranks};
 use candidates::Candidates;
 
 impl Solver {
@@ -258,22 +258,20 @@ impl Solver {
             Some(l) => {
                 let mut asked = vec![Vec::new(); ex.size()];
                 for &g in gids.iter().filter(|&&g| local_of(&l.gids, g).is_none()) {
-                    asked[owner(&l.bounds, g)].push(g as f64);
+                    asked[owner(&l.bounds, g)].push(g);
                 }
-                let wanted = exchange_lists(ex, &asked);
-                let sent: Vec<Vec<f64>> = wanted
+                let sent: Vec<Vec<f64>> = exchange_index_lists(ex, &asked)
                     .iter()
                     .map(|w| {
                         let mut rows = Vec::with_capacity(w.len() * width);
-                        let at = w.iter().map(|&g| local_of(&l.gids, g as usize).expect("an owner holds its rows"));
+                        let at = w.iter().map(|&g| local_of(&l.gids, g).expect("an owner holds its rows"));
                         self.pack_row_values(at, &mut rows);
                         rows
                     })
                     .collect();
                 // The rows arrive owner by owner, each owner's in the order asked (ascending).
-                let starts: Vec<usize> =
+                let mut next: Vec<usize> =
                     asked.iter().scan(0, |at, a| Some(std::mem::replace(at, *at + a.len()))).collect();
-                let mut next = starts;
                 let sources = gids
                     .iter()
                     .map(|&g| match local_of(&l.gids, g) {
@@ -415,12 +413,7 @@ fn local_numbering(held: &[bool], named: &[bool]) -> Vec<u32> {
 /// them ([`exchange_lists`]), so that each owner knows what to send whom. A collective.
 fn new_layout(rk: &Ranks, gids: Vec<usize>, own: std::ops::Range<usize>) -> Layout {
     let (asked, import) = halo_by_owner(&gids, &rk.own(), &rk.bounds);
-    let asked: Vec<Vec<f64>> = asked.into_iter().map(indices_as_values).collect();
-    let wanted: Vec<Vec<usize>> = exchange_lists(&*rk.exchange, &asked)
-        .into_iter()
-        .map(|w| w.into_iter().map(|g| g as usize).collect())
-        .collect();
-    let export = exports(&gids, &wanted);
+    let export = exports(&gids, &exchange_index_lists(&*rk.exchange, &asked));
     Layout { gids, own, n_global: *rk.bounds.last().expect("bounds"), bounds: rk.bounds.clone(), export, import }
 }
 
