@@ -101,10 +101,10 @@ enum Command {
         /// the health check stops then writes the failed state as its final one.
         #[arg(long)]
         no_last_good: bool,
-        /// Under mpirun: each rank holds only its own particles and their halo between checkpoints
-        /// instead of every particle (the halo decomposition, docs/parallel.md); the results are
-        /// the same bits. What a rank holds while stepping falls with the rank count; the setup
-        /// and the end are still whole, so the peak falls only a little (measured there).
+        /// Under mpirun: each rank holds only its own particles and their halo, from the setup to
+        /// the end, instead of every particle (the halo decomposition, docs/parallel.md); the
+        /// results are the same bits. A rank's peak memory falls with the rank count; every
+        /// checkpoint still gathers the whole state on every rank (measured there).
         #[arg(long)]
         halo: bool,
     },

@@ -291,12 +291,16 @@ impl RunRecorder {
 /// ranks holding halos the whole state is gathered first whenever `whole` says that an output
 /// reads it after the step (a decision from the simulated time alone, so every rank makes the
 /// same one), and at the end, after every rank's resident set is noted
-/// ([`Solver::note_resident_sets`]).
+/// ([`Solver::note_resident_sets`]): on rank 0 alone when the run reached its end (the outputs
+/// that read every row are rank 0's; [`Solver::gather_on_first_rank`]), on every rank when it
+/// stopped early (a failed or interrupted run, whose last good state and checkpoint parts are
+/// every rank's). Every rank stops for the same reason at the same step, so all gather alike.
 pub(crate) fn run_steps(
     solver: &mut Solver,
     mut whole: impl FnMut(&Solver) -> bool,
     mut progress: impl FnMut(&Solver) -> bool,
 ) -> Result<(), sph_core::error::SimError> {
+    let mut stopped = false;
     let result = loop {
         if solver.finished() {
             break Ok(());
@@ -308,11 +312,16 @@ pub(crate) fn run_steps(
             solver.replicate();
         }
         if !progress(solver) {
+            stopped = true;
             break Ok(());
         }
     };
     solver.note_resident_sets();
-    solver.replicate();
+    if result.is_ok() && !stopped {
+        solver.gather_on_first_rank();
+    } else {
+        solver.replicate();
+    }
     result
 }
 

@@ -43,9 +43,10 @@ fn assert_serial_bits(what: &str, got: &[(String, String, u64)], want: &(String,
 }
 
 /// The iron Taylor bar and the coarse normal impact with the halo decomposition on 2 and 3 thread
-/// ranks: each rank holds only its own rows and their halo (fewer rows than the run has), lists
-/// them among the rows the ranks near it send (not every row's position), rows move between
-/// ranks at the rebuilds, and the state gathered at the end has the serial bits.
+/// ranks, switched on after a replicated setup and taken at the setup: each rank holds only its
+/// own rows and their halo (fewer rows than the run has), lists them among the rows the ranks
+/// near it send (not every row's position), rows move between ranks at the rebuilds, and the
+/// state gathered at the end, on every rank or on rank 0 alone, has the serial bits.
 #[test]
 fn a_halo_decomposition_keeps_the_serial_bits() {
     let [taylor, normal] = bar_and_coarse_impact();
@@ -57,36 +58,58 @@ fn a_halo_decomposition_keeps_the_serial_bits() {
         serial.run(|_| true).expect("serial run");
         let want = outputs(&serial);
         let (n, serial_rebuilds) = (serial.n_particles(), serial.counters.rebuilds - first);
-        for ranks in [2, 3] {
+        // Halos switched on after a replicated setup, and from the start (the first lists and
+        // the initial evaluation on the local rows only).
+        for (ranks, from_start) in [(2, false), (3, false), (2, true), (3, true)] {
             let got = on_thread_ranks(ranks, |ex| {
-                let mut s = Solver::new_on_ranks(sc.clone(), Box::new(ex));
                 // No assertion before the last collective: a rank that stops leaves the others
                 // waiting.
-                let on = s.set_halo_decomposition(true);
+                let (mut s, on) = if from_start {
+                    let s = Solver::new_on_ranks_with_halos(sc.clone(), Box::new(ex));
+                    let on = s.holds_halo_only() && s.particles.n_real < n;
+                    (s, on)
+                } else {
+                    let mut s = Solver::new_on_ranks(sc.clone(), Box::new(ex));
+                    let on = s.set_halo_decomposition(true);
+                    (s, on)
+                };
                 let built = s.counters.rebuilds;
                 s.run(|_| true).expect("run on ranks");
                 let (halo_only, held, rebuilt) = (s.holds_halo_only(), s.particles.n_real, s.counters.rebuilds - built);
                 let st = s.exchange_stats().expect("ranks");
-                s.replicate();
+                // The end: every row on every rank, or (the CLI's end of a completed run) on
+                // rank 0 alone, the others keeping their halos.
+                if from_start {
+                    s.gather_on_first_rank();
+                } else {
+                    s.replicate();
+                }
                 let whole = !s.holds_halo_only() && s.n_particles() == n && s.particles.n_real == n;
-                (outputs(&s), (on && halo_only && whole, held, rebuilt, st.arrived_rows, st.listed_among))
+                let ended = if from_start && st.rank > 0 { halo_only && s.holds_halo_only() } else { whole };
+                let out = whole.then(|| outputs(&s));
+                (out, (on && halo_only && ended, held, rebuilt, st.arrived_rows, st.listed_among))
             });
             let facts: Vec<_> = got.iter().map(|g| g.1).collect();
-            eprintln!(
-                "{name} on {ranks} ranks: (halos, rows held, rebuilds, rows arrived, listed among) {facts:?} of {n} rows"
-            );
+            let what = if from_start {
+                format!("{name} on {ranks} ranks, halos from the setup")
+            } else {
+                format!("{name} on {ranks} ranks")
+            };
+            eprintln!("{what}: (halos, rows held, rebuilds, rows arrived, listed among) {facts:?} of {n} rows");
             for (on, held, rebuilt, _, among) in &facts {
-                assert!(*on, "{name}, {ranks} ranks: no halo decomposition, or not replicated at the end");
-                assert!(*held < n, "{name}, {ranks} ranks: a rank holds {held} of {n} rows");
+                assert!(*on, "{what}: no halo decomposition, or not gathered as asked at the end");
+                assert!(*held < n, "{what}: a rank holds {held} of {n} rows");
                 // The last rebuild listed the own rows among the rows near them, not every row.
-                assert!(*among < n, "{name}, {ranks} ranks: a rank listed its rows among {among} of {n}");
+                assert!(*among < n, "{what}: a rank listed its rows among {among} of {n}");
                 // The Verlet check over the ranks decides as one process does.
-                assert!(*rebuilt > 0, "{name}, {ranks} ranks: no rebuild with halos");
-                assert_eq!(*rebuilt, serial_rebuilds, "{name}, {ranks} ranks: rebuilds with halos and serial");
+                assert!(*rebuilt > 0, "{what}: no rebuild with halos");
+                assert_eq!(*rebuilt, serial_rebuilds, "{what}: rebuilds with halos and serial");
             }
-            assert!(facts.iter().map(|f| f.3).sum::<u64>() > 0, "{name}, {ranks} ranks: no row moved between ranks");
-            let got: Vec<_> = got.into_iter().map(|g| g.0).collect();
-            assert_serial_bits(&format!("{name} with halos on {ranks} ranks"), &got, &want);
+            assert!(facts.iter().map(|f| f.3).sum::<u64>() > 0, "{what}: no row moved between ranks");
+            // Every rank's outputs, or rank 0's alone when gathered there.
+            let got: Vec<_> = got.into_iter().map_while(|g| g.0).collect();
+            assert_eq!(got.len(), if from_start { 1 } else { ranks }, "{what}: ranks holding every row at the end");
+            assert_serial_bits(&format!("{what}, with halos"), &got, &want);
         }
     }
 }

@@ -2,12 +2,13 @@
 //!
 //! Every rank reads the scenario and builds the same solver ([`Solver::new_on_ranks`]); each step
 //! the ranks share the rows of the pair pass that each evaluated, so that every rank holds the
-//! state of the serial run, bit for bit (with `--halo`, only its own rows and their halo between
-//! outputs, [`Solver::set_halo_decomposition`]). Rank 0 alone prints and writes the outputs (the same files
-//! as one process). The ranks agree before they start (a bad scenario or option fails on every
-//! rank, with one message, that of rank 0, or of the rank that alone failed, named) and after every
-//! step (a rank that stops, on Ctrl-C or a failed write, stops them all at the same step). A rank
-//! that panics names itself and aborts every rank (the panic hook of
+//! state of the serial run, bit for bit (with `--halo`, only its own rows and their halo from the
+//! setup on, [`Solver::new_on_ranks_with_halos`]; a resumed run takes them after restoring,
+//! [`Solver::set_halo_decomposition`]). Rank 0 alone prints and writes the outputs (the same
+//! files as one process). The ranks agree before they start (a bad scenario or option fails on
+//! every rank, with one message, that of rank 0, or of the rank that alone failed, named) and
+//! after every step (a rank that stops, on Ctrl-C or a failed write, stops them all at the same
+//! step). A rank that panics names itself and aborts every rank (the panic hook of
 //! [`crate::main_with_mpi`]); a rank that dies is MPI's to report, and mpirun stops the others.
 
 use super::checkpoints::{write_checkpoint, Schedule};
@@ -84,7 +85,13 @@ fn run_checked(o: RunOptions) -> Result<u8, u8> {
             let sc = agree(parse_scenario_file(&file).map_err(|e| (EXIT_BAD_INPUT, e.to_string())))?;
             let dir = o.out.clone().unwrap_or_else(|| Path::new("out").join(&sc.name));
             agree(if rank == 0 { super::may_write(&dir, o.force).map_err(|e| (EXIT_BAD_INPUT, e)) } else { Ok(()) })?;
-            (Solver::new_on_ranks(sc, Box::new(World)), dir, false)
+            // With `--halo` no rank holds the whole state past laying out the particles.
+            let s = if o.halo {
+                Solver::new_on_ranks_with_halos(sc, Box::new(World))
+            } else {
+                Solver::new_on_ranks(sc, Box::new(World))
+            };
+            (s, dir, false)
         }
     };
     solver.set_keep_last_good(!o.no_last_good);

@@ -141,6 +141,9 @@ pub(crate) struct Ranks {
     /// Every rank's resident set and its peak (bytes) after its steps, when gathered
     /// ([`crate::solver::Solver::note_resident_sets`]).
     pub(crate) resident: Vec<(u64, u64)>,
+    /// True once the rows were gathered on rank 0 at the end of the run
+    /// ([`crate::solver::Solver::gather_on_first_rank`]): no step may follow.
+    pub(crate) ended: bool,
 }
 
 impl Ranks {
@@ -161,6 +164,7 @@ impl Ranks {
             arrived_rows: 0,
             listed_among: 0,
             resident: Vec::new(),
+            ended: false,
         }
     }
 

@@ -208,7 +208,7 @@ fn build_particles(scenario: &Scenario, plan: &Plan) -> (Particles, Vec<Real>) {
 impl Solver {
     /// Build the particles, walls and neighbour lists, and evaluate the initial rates.
     pub fn new(scenario: Scenario) -> Solver {
-        Solver::new_with(scenario, None)
+        Solver::new_with(scenario, None, false)
     }
 
     /// [`Solver::new`] for a run on several ranks: `exchange` connects this process to the
@@ -217,13 +217,22 @@ impl Solver {
     /// [`Solver::new`].
     pub fn new_on_ranks(scenario: Scenario, exchange: Box<dyn crate::ranks::Exchange>) -> Solver {
         let exchange = (exchange.size() > 1).then_some(exchange);
-        Solver::new_with(scenario, exchange)
+        Solver::new_with(scenario, exchange, false)
     }
 
-    fn new_with(scenario: Scenario, exchange: Option<Box<dyn crate::ranks::Exchange>>) -> Solver {
+    /// [`Solver::new_on_ranks`] with the halo decomposition from the start where the scene allows
+    /// it ([`Solver::set_halo_decomposition`]): the first neighbour lists, the initial evaluation
+    /// and everything after hold only this rank's own rows and their halo, so that no rank keeps
+    /// the whole run's state beyond laying out the particles (docs/parallel.md). The same bits as
+    /// [`Solver::new_on_ranks`] followed by `set_halo_decomposition(true)`, and as one process.
+    pub fn new_on_ranks_with_halos(scenario: Scenario, exchange: Box<dyn crate::ranks::Exchange>) -> Solver {
+        let exchange = (exchange.size() > 1).then_some(exchange);
+        Solver::new_with(scenario, exchange, true)
+    }
+
+    fn new_with(scenario: Scenario, exchange: Option<Box<dyn crate::ranks::Exchange>>, halo: bool) -> Solver {
         let plan = Plan::new(&scenario);
         let (p, h0) = build_particles(&scenario, &plan);
-        let n = p.n_real;
         let damage = damage::DamageState::new(&scenario, &p);
         let walls: Vec<WallState> = scenario.walls.iter().map(|w| WallState::new(w.clone(), &p.x)).collect();
         let initial_taylor = scenario.measures.taylor_body.map(|b| {
@@ -239,25 +248,20 @@ impl Solver {
             let v0 = r.fold(Vec3::zeros(), |a, i| a + p.v[i] * p.m[i]) / mass;
             Some(ImpactFrame::new(min, max, scenario.bodies[plate].spacing, x0, v0))
         });
-        let rates = Rates {
-            a: vec![Vec3::zeros(); n],
-            de: vec![0.0; n],
-            dlnrho: vec![0.0; n],
-            ds: if plan.strength { vec![Sym3::ZERO; n] } else { Vec::new() },
-            edot_eff: vec![0.0; n],
-            divv: if plan.heat { vec![0.0; n] } else { Vec::new() },
-            balsara: if plan.balsara { vec![1.0; n] } else { Vec::new() },
-            balsara_next: Vec::new(),
-            tensor_rate: Vec::new(),
-        };
         let probes = crate::probe::start(&scenario.probes, &p);
         let neighbours = Neighbours { skin: stages::verlet_skin::skin_length(&scenario, &h0), ..Default::default() };
         let records = Records { initial_taylor, impact_frame, next_record: 0.0 };
         let consts = constants(&scenario, h0);
+        let rates = Rates::default();
         let mut s = Solver::assemble(scenario, plan, p, walls, neighbours, consts, rates, records, damage);
         s.probes = probes;
         s.attach_ranks(exchange);
+        if halo && s.halo_eligible() {
+            s.ranks.as_mut().expect("eligible runs have ranks").halo = true;
+        }
         s.rebuild_neighbours();
+        // The rates of the rows held (with halos, this rank's rows only: never the whole run's).
+        s.rates = Rates::at_rest(s.particles.n_real, &s.plan);
         s.initial_evaluation();
         s.record_energy();
         s
@@ -348,6 +352,8 @@ impl Solver {
     /// Advance one step: run the plan's stages in order. On error the state is that of the failed
     /// step; the state before it can be restored with [`Solver::restore_last_good`].
     pub fn step(&mut self) -> Result<(), SimError> {
+        let ended = self.ranks.as_ref().is_some_and(|rk| rk.ended);
+        assert!(!ended, "no step after the rows were gathered on rank 0 (Solver::gather_on_first_rank)");
         self.save_last_good();
         self.trace.clear();
         let mut ctx = StepCtx::initial();

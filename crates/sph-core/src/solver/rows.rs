@@ -133,16 +133,18 @@ impl Solver {
         let n = self.particles.n_real;
         let (p, r, c, hs) = (&mut self.particles, &mut self.rates, &mut self.consts, &mut self.half_step);
         let mut cols = particle_columns(p);
-        cols.extend([
-            Column::Vec3(&mut r.a),
-            Column::Real(&mut r.de),
-            Column::Real(&mut r.dlnrho),
-            Column::Real(&mut r.edot_eff),
-            Column::Real(&mut c.h0),
-        ]);
-        // Rates kept only where the plan has them (empty otherwise).
+        cols.push(Column::Real(&mut c.h0));
+        // The rates where they are held: the plan's, after the first rebuild (the setup's first
+        // rebuild comes before them, so that a rank holding halos never holds the whole run's).
+        if r.a.len() >= n && n > 0 {
+            cols.push(Column::Vec3(&mut r.a));
+        }
         // The Benz `h^(n+1/2)` lives across the rebuild of a step.
-        for col in [&mut r.divv, &mut r.balsara, &mut c.volume0_number0, &mut hs.h_half] {
+        let (rates, optional) = (
+            [&mut r.de, &mut r.dlnrho, &mut r.edot_eff, &mut r.divv, &mut r.balsara],
+            [&mut c.volume0_number0, &mut hs.h_half],
+        );
+        for col in rates.into_iter().chain(optional) {
             if col.len() >= n && n > 0 {
                 cols.push(Column::Real(col));
             }

@@ -37,6 +37,24 @@ pub(crate) struct Rates {
     pub(crate) tensor_rate: Vec<Mat3>,
 }
 
+impl Rates {
+    /// The rates of `n` rows at rest before the first evaluation: zeros, the Balsara factors 1;
+    /// the columns the plan has no use for empty.
+    pub(crate) fn at_rest(n: usize, plan: &crate::plan::Plan) -> Rates {
+        Rates {
+            a: vec![Vec3::zeros(); n],
+            de: vec![0.0; n],
+            dlnrho: vec![0.0; n],
+            ds: if plan.strength { vec![Sym3::ZERO; n] } else { Vec::new() },
+            edot_eff: vec![0.0; n],
+            divv: if plan.heat { vec![0.0; n] } else { Vec::new() },
+            balsara: if plan.balsara { vec![1.0; n] } else { Vec::new() },
+            balsara_next: Vec::new(),
+            tensor_rate: Vec::new(),
+        }
+    }
+}
+
 /// What lives only inside a step: the new rates until the final kick has used the old ones, the
 /// Benz `h^(n+1/2)`, the artificial stress of the evaluation.
 #[derive(Clone, Debug, Default)]

@@ -22,8 +22,9 @@
 //! snapshot piece needs only the own rows, [`Solver::own_piece`]).
 
 mod candidates;
+mod gather;
 
-use super::rows::{self, Source};
+use super::rows::Source;
 use super::Solver;
 use crate::boundary;
 use crate::exact_sum::ExactSum;
@@ -44,18 +45,26 @@ impl Solver {
     /// ([`Solver::global_ids`]) between the calls of [`Solver::replicate`], which the measures
     /// and the writers need first.
     pub fn set_halo_decomposition(&mut self, on: bool) -> bool {
-        let damage_ok = self.damage.as_ref().is_none_or(|d| d.rows_migrate());
-        let eligible = self.ranks.as_ref().is_some_and(|rk| rk.own_lists()) && self.probes.is_empty() && damage_ok;
-        if !(on && eligible) {
+        if !(on && self.halo_eligible()) {
             self.replicate();
             if let Some(rk) = self.ranks.as_mut() {
                 rk.halo = false;
             }
             return false;
         }
-        self.ranks.as_mut().expect("ranks").halo = true;
-        self.rebuild_neighbours();
+        let rk = self.ranks.as_mut().expect("ranks");
+        rk.halo = true;
+        if rk.layout.is_none() {
+            self.rebuild_neighbours();
+        }
         true
+    }
+
+    /// True when the run can hold halos: several ranks, only the pair pass reading the neighbour
+    /// lists, no probes, no Grady-Kipp flaws and no users' damage laws (which read rows by index).
+    pub(crate) fn halo_eligible(&self) -> bool {
+        let damage_ok = self.damage.as_ref().is_none_or(|d| d.rows_migrate());
+        self.ranks.as_ref().is_some_and(|rk| rk.own_lists()) && self.probes.is_empty() && damage_ok
     }
 
     /// True when this rank holds only its own rows and their halo.
@@ -294,34 +303,6 @@ impl Solver {
         arrived as u64
     }
 
-    /// Hold every row again, bit for bit the serial state, with the lists of every row rebuilt
-    /// (the pairs inside the support are the same whenever a list is built). A collective when
-    /// the ranks hold halos; nothing to do otherwise. The measures and the writers read the whole
-    /// state: call this before them.
-    pub fn replicate(&mut self) {
-        let Some(mut rk) = self.ranks.take() else { return };
-        let Some(l) = rk.layout.take() else {
-            self.ranks = Some(rk);
-            return;
-        };
-        gather_columns(&*rk.exchange, &mut self.row_columns(), &l);
-        rows::finish_rows(&mut self.particles, l.n_global);
-        if let Some(d) = self.damage.as_mut() {
-            d.set_rows(l.n_global);
-        }
-        // The last good state, in the layout it was saved in.
-        if let Some(lg) = self.last_good.as_mut().filter(|lg| lg.valid) {
-            if let Some(ll) = lg.layout.take() {
-                gather_columns(&*rk.exchange, &mut rows::particle_columns(&mut lg.particles), &ll);
-                rows::finish_rows(&mut lg.particles, ll.n_global);
-            }
-        }
-        let halo = std::mem::replace(&mut rk.halo, false);
-        self.ranks = Some(rk);
-        self.rebuild_neighbours();
-        self.ranks.as_mut().expect("ranks").halo = halo;
-    }
-
     /// The health check on several ranks holding halos: each rank checks its rows; if any fails,
     /// the state is replicated and checked as in one process, which names the same particle
     /// with the same values on every rank.
@@ -333,25 +314,6 @@ impl Solver {
         }
         self.replicate();
         self.health_check()
-    }
-}
-
-/// Every column of `cols` made the whole run's, in global order, from every rank's own rows of
-/// `layout`: one column at a time, so that the gathered buffer is one column of the run, not a
-/// packed row of every column.
-fn gather_columns(ex: &dyn Exchange, cols: &mut [rows::Column<'_>], layout: &Layout) {
-    let sources: Vec<Source> = (0..layout.n_global).map(Source::Packed).collect();
-    for c in cols.iter_mut() {
-        let width = c.width();
-        let mut local = Vec::with_capacity(layout.own.len() * width);
-        for i in layout.own.clone() {
-            c.pack(i, &mut local);
-        }
-        let counts: Vec<usize> = layout.bounds.windows(2).map(|b| (b[1] - b[0]) * width).collect();
-        let mut all = vec![0.0; layout.n_global * width];
-        ex.all_gather(&local, &counts, &mut all);
-        drop(local);
-        c.assemble(&sources, &all, width, 0);
     }
 }
 
