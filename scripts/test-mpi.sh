@@ -138,6 +138,20 @@ done
     || fail "the run on 2 ranks did not write its checkpoint in parts"
 echo "interrupted on 2 ranks with --halo ($stopped s, checkpoint in parts), resumed on 3: particles.csv and energy.csv identical to serial"
 
+echo "== checkpoint parts written by ranks holding halos (their own rows only) resume with the serial bits"
+# Every 5 us of the 20 us bar: the newest parts of the completed run are those of 15 us, each
+# written from its rank's own rows; the serial binary resumes from them (ghost rows selected again).
+timeout "$limit" mpirun -n 2 "$SPH" run "$work/resume.toml" --out "$work/halo-ck" --quiet --threads 1 --halo \
+    --checkpoint-every 5e-6 || fail "run on 2 ranks with --halo and checkpoints: exit code $?"
+[ -e "$work/halo-ck/checkpoint_r0000.bin" ] && [ -e "$work/halo-ck/checkpoint_r0001.bin" ] \
+    || fail "the run on 2 ranks with --halo wrote no checkpoint parts"
+rm "$work/halo-ck/particles.csv" "$work/halo-ck/energy.csv"
+timeout "$limit" "$SERIAL" run --resume "$work/halo-ck" --quiet --threads 1 || fail "serial resume from halo parts: exit code $?"
+for f in particles.csv energy.csv; do
+    cmp "$work/resume-serial/$f" "$work/halo-ck/$f" || fail "resumed from halo parts: $f differs from the serial run"
+done
+echo "checkpoint parts of 2 ranks with --halo, resumed in one process: particles.csv and energy.csv identical to serial"
+
 echo "== an unstable run stops on every rank at the serial step, naming the same particle (global id)"
 cat > "$work/unstable.toml" <<'TOML'
 name = "unstable"

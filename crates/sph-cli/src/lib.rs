@@ -103,8 +103,8 @@ enum Command {
         no_last_good: bool,
         /// Under mpirun: each rank holds only its own particles and their halo, from the setup to
         /// the end, instead of every particle (the halo decomposition, docs/parallel.md); the
-        /// results are the same bits. A rank's peak memory falls with the rank count; every
-        /// checkpoint still gathers the whole state on every rank (measured there).
+        /// results are the same bits, and a rank's peak memory falls with the rank count
+        /// (measured there). Each rank writes its checkpoint part from its own rows.
         #[arg(long)]
         halo: bool,
     },

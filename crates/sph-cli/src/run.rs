@@ -205,13 +205,6 @@ impl RunRecorder {
         &self.dir
     }
 
-    /// True when an output due after this step reads the whole state (a checkpoint; a snapshot
-    /// piece is written from the rank's own rows): decided by the simulated time, the same on
-    /// every rank.
-    pub fn needs_whole(&self, s: &Solver) -> bool {
-        self.checkpoints.is_due(s)
-    }
-
     /// After a step: the snapshot and the checkpoint when due. False when one could not be
     /// written (the run should stop; [`RunRecorder::finish`] reports the error).
     pub fn after_step(&mut self, s: &Solver) -> bool {
@@ -287,17 +280,16 @@ impl RunRecorder {
     }
 }
 
-/// Step `solver` until its end or until `progress` returns false, as [`Solver::run`] does; on
-/// ranks holding halos the whole state is gathered first whenever `whole` says that an output
-/// reads it after the step (a decision from the simulated time alone, so every rank makes the
-/// same one), and at the end, after every rank's resident set is noted
-/// ([`Solver::note_resident_sets`]): on rank 0 alone when the run reached its end (the outputs
-/// that read every row are rank 0's; [`Solver::gather_on_first_rank`]), on every rank when it
+/// Step `solver` until its end or until `progress` returns false, as [`Solver::run`] does (the
+/// outputs after each step, snapshot pieces and checkpoint parts, are written from each rank's
+/// own rows when the ranks hold halos); on ranks holding halos the rows are gathered at the end,
+/// after every rank's resident set is noted ([`Solver::note_resident_sets`]): on rank 0 alone
+/// when the run reached its end (the outputs that read every row are rank 0's;
+/// [`Solver::gather_on_first_rank`]), on every rank when it
 /// stopped early (a failed or interrupted run, whose last good state and checkpoint parts are
 /// every rank's). Every rank stops for the same reason at the same step, so all gather alike.
 pub(crate) fn run_steps(
     solver: &mut Solver,
-    mut whole: impl FnMut(&Solver) -> bool,
     mut progress: impl FnMut(&Solver) -> bool,
 ) -> Result<(), sph_core::error::SimError> {
     let mut stopped = false;
@@ -307,9 +299,6 @@ pub(crate) fn run_steps(
         }
         if let Err(e) = solver.step() {
             break Err(e);
-        }
-        if solver.holds_halo_only() && whole(solver) {
-            solver.replicate();
         }
         if !progress(solver) {
             stopped = true;
@@ -340,7 +329,7 @@ fn execute(
     // On several ranks a collective: the other ranks write their snapshot pieces only after it,
     // once this rank's writer has cleared (or, resumed, pruned) the directory's snapshots.
     let _ = stop_any(recorder.is_err());
-    let recorder = recorder?;
+    let mut recorder = recorder?;
     let threads = rayon::current_num_threads();
     let stop = stop_flag();
     if !o.quiet {
@@ -351,27 +340,20 @@ fn execute(
     // With `--halo` on several ranks, each holds its own particles and their halo (a no-op in
     // one process).
     solver.set_halo_decomposition(o.halo);
-    // Both closures read the recorder, one between the steps' outputs.
-    let cell = std::cell::RefCell::new(recorder);
-    let result = run_steps(
-        &mut solver,
-        |s| cell.borrow().needs_whole(s),
-        |s| {
-            let recorded = cell.borrow_mut().after_step(s);
-            if recorded {
-                progress.show(s, started);
-            }
-            #[cfg(feature = "mpi")]
-            ranks::injected_failure(s);
-            if !stop_any(!recorded || stop.load(Ordering::SeqCst)) {
-                return true;
-            }
-            interrupted = recorded;
-            false
-        },
-    );
+    let result = run_steps(&mut solver, |s| {
+        let recorded = recorder.after_step(s);
+        if recorded {
+            progress.show(s, started);
+        }
+        #[cfg(feature = "mpi")]
+        ranks::injected_failure(s);
+        if !stop_any(!recorded || stop.load(Ordering::SeqCst)) {
+            return true;
+        }
+        interrupted = recorded;
+        false
+    });
     progress.finish();
-    let recorder = cell.into_inner();
     let wall = started.elapsed().as_secs_f64();
     let end = match &result {
         Ok(()) if interrupted => RunEnd::Interrupted,

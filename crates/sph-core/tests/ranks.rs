@@ -204,6 +204,50 @@ fn a_checkpoint_resumes_on_any_number_of_ranks_with_the_serial_bits() {
     }
 }
 
+/// A checkpoint written in parts by ranks holding halos, each part from its rank's own rows
+/// alone ([`Solver::checkpoint_part`]: nothing gathered, no ghost rows), joins into a checkpoint
+/// from which the iron Taylor bar (a wall, so ghost rows, which the resumed run selects again)
+/// ends with the serial bits, resumed in one process and on 3 ranks with halos.
+#[test]
+fn a_checkpoint_in_parts_of_ranks_holding_halos_resumes_with_the_serial_bits() {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/taylor/case07_iron.toml"))
+        .expect("scenario file")
+        .replace("end_time = 60e-6", "end_time = 1.5e-06");
+    assert!(text.contains("end_time = 1.5e-06"), "the bar's end time was not shortened");
+    let sc = parse_scenario(&text, "taylor.toml").expect("scenario");
+    let mut serial = Solver::new(sc.clone());
+    serial.run(|_| true).expect("serial run");
+    let want = outputs(&serial);
+    let parts = on_thread_ranks(2, |ex| {
+        let mut s = Solver::new_on_ranks_with_halos(sc.clone(), Box::new(ex));
+        s.run(|s| s.clock.step < 20).expect("first part on ranks");
+        let local = s.holds_halo_only() && s.particles.n_real < s.n_particles() && !s.finished();
+        let part = s.checkpoint_part().expect("a run on ranks").to_bytes();
+        (part, local, s.holds_halo_only())
+    });
+    for (rank, p) in parts.iter().enumerate() {
+        assert!(p.1 && p.2, "rank {rank}: the checkpoint part was not written from the rank's own rows");
+    }
+    let read = |b: &[u8]| CheckpointPart::from_bytes(b, "checkpoint_r.bin").expect("part");
+    let all: Vec<CheckpointPart> = parts.iter().map(|p| read(&p.0)).collect();
+    let joined = Checkpoint::join(all.clone(), "checkpoint parts").expect("the parts join");
+    let mut resumed = Solver::from_checkpoint(joined).expect("restore");
+    assert_eq!(resumed.clock.step, 20);
+    resumed.run(|_| true).expect("resumed run");
+    assert_serial_bits("resumed in one process from halo parts", &[outputs(&resumed)], &want);
+    let got = on_thread_ranks(3, |ex| {
+        let ck = Checkpoint::join(all.clone(), "checkpoint parts").expect("the parts join");
+        let mut s = Solver::from_checkpoint_on_ranks(ck, Box::new(ex)).expect("restore");
+        let on = s.set_halo_decomposition(true);
+        s.run(|_| true).expect("resumed run on ranks");
+        s.replicate();
+        (outputs(&s), on)
+    });
+    assert!(got.iter().all(|g| g.1), "no halos on the resumed ranks");
+    let got: Vec<_> = got.into_iter().map(|g| g.0).collect();
+    assert_serial_bits("resumed from halo parts on 3 ranks with halos", &got, &want);
+}
+
 /// A checkpoint written in parts, one per rank, by a run on 3 ranks (each rank its own rows,
 /// [`Checkpoint::part`]) joins back into rank 0's whole checkpoint byte for byte (the serial
 /// run's too, but for the stage timers' wall-clock seconds), and resumed from the joined parts on

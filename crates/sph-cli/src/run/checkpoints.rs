@@ -50,15 +50,16 @@ fn part_files(dir: &Path) -> std::io::Result<Vec<String>> {
 /// rank's part (its previous part kept aside until the new one is complete).
 pub fn write_checkpoint(dir: &Path, s: &Solver) -> anyhow::Result<()> {
     let context = || format!("writing the checkpoint into {}", dir.display());
-    match s.rank_rows() {
-        Some((rank, bounds)) => {
+    match s.checkpoint_part() {
+        Some(part) => {
+            let rank = part.piece;
             let (path, previous) = (dir.join(part_name(rank, false)), dir.join(part_name(rank, true)));
             if path.exists() {
                 std::fs::rename(&path, &previous).with_context(context)?;
             }
-            output::write_atomic(&path, &s.checkpoint().part(bounds, rank).to_bytes()).with_context(context)
+            output::write_atomic(&path, &part.to_bytes()).with_context(context)
         }
-        _ => output::write_atomic(&dir.join(CHECKPOINT), &s.checkpoint().to_bytes()).with_context(context),
+        None => output::write_atomic(&dir.join(CHECKPOINT), &s.checkpoint().to_bytes()).with_context(context),
     }
 }
 

@@ -118,21 +118,15 @@ fn run_checked(o: RunOptions) -> Result<u8, u8> {
     let mut interrupted = false;
     outputs.write(&solver, false);
     solver.set_halo_decomposition(o.halo);
-    let cell = std::cell::RefCell::new(outputs);
-    let result = super::run_steps(
-        &mut solver,
-        |s| cell.borrow().needs_whole(s),
-        |s| {
-            let recorded = cell.borrow_mut().write(s, false);
-            injected_failure(s);
-            if stop_any(!recorded || stop.load(Ordering::SeqCst)) {
-                interrupted = recorded;
-                return false;
-            }
-            true
-        },
-    );
-    let mut outputs = cell.into_inner();
+    let result = super::run_steps(&mut solver, |s| {
+        let recorded = outputs.write(s, false);
+        injected_failure(s);
+        if stop_any(!recorded || stop.load(Ordering::SeqCst)) {
+            interrupted = recorded;
+            return false;
+        }
+        true
+    });
     // The final state of the outputs, as on rank 0: the last good one after a failure.
     if result.is_err() && !o.no_last_good {
         solver.restore_last_good();
@@ -174,11 +168,6 @@ impl RankOutputs {
 
     fn snapshot_error(&self, e: sph_io::Error) -> anyhow::Error {
         anyhow::Error::from(e).context(format!("writing its snapshot pieces into {}", self.dir.display()))
-    }
-
-    /// As rank 0's [`super::RunRecorder::needs_whole`].
-    fn needs_whole(&self, s: &Solver) -> bool {
-        self.checkpoints.is_due(s)
     }
 
     /// After a step (`last`: at the end, the final snapshot unless written): this rank's

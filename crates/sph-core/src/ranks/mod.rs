@@ -144,6 +144,9 @@ pub(crate) struct Ranks {
     /// True once the rows were gathered on rank 0 at the end of the run
     /// ([`crate::solver::Solver::gather_on_first_rank`]): no step may follow.
     pub(crate) ended: bool,
+    /// The whole run's row range of every body (global ids), as the setup or the restored
+    /// checkpoint laid them out: what a checkpoint part of the halo decomposition records.
+    pub(crate) body_ranges: Vec<Range<usize>>,
 }
 
 impl Ranks {
@@ -165,6 +168,7 @@ impl Ranks {
             listed_among: 0,
             resident: Vec::new(),
             ended: false,
+            body_ranges: Vec::new(),
         }
     }
 

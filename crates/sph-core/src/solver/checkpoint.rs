@@ -179,7 +179,37 @@ impl Solver {
         (s.accounts, s.history, s.probes) = (ck.accounts, ck.history, ck.probes);
         (s.counters.pair_interactions, s.counters.rebuilds, s.counters.timers) =
             (ck.pair_interactions, ck.rebuilds, ck.timers);
+        s.select_ghosts_from_build_state();
         s.lists_from_build_state();
         s
+    }
+
+    /// This rank's part of the checkpoint on several ranks (`None` in one process and before
+    /// the first cut): cut from the whole state ([`Checkpoint::part`]), or, while the ranks hold
+    /// halos, from this rank's own rows alone ([`Checkpoint::local_part`]), nothing gathered.
+    pub fn checkpoint_part(&self) -> Option<CheckpointPart> {
+        let (rank, bounds) = self.rank_rows()?;
+        let rk = self.ranks.as_ref()?;
+        Some(match rk.layout.as_ref() {
+            None => self.checkpoint().part(bounds, rank),
+            Some(l) => self.checkpoint().local_part(&l.own, bounds, rank, rk.body_ranges.clone()),
+        })
+    }
+
+    /// A checkpoint joined from the parts of ranks holding halos has no ghost rows: select them
+    /// again from the build state, as the last rebuild did (the same rule,
+    /// `boundary::select_ghosts_at`, on the same positions and smoothing lengths), and refresh
+    /// them from their parents. No stage reads a ghost row before the next step's ghost stage
+    /// refreshes it again, so the resumed run keeps the bits. A checkpoint with ghost rows, or of
+    /// a scene without ghosts, is left as it is.
+    fn select_ghosts_from_build_state(&mut self) {
+        if !self.plan.ghosts || !self.particles.ghost_of.is_empty() {
+            return;
+        }
+        let (support, skin) = (self.list_support(), self.neighbours.skin);
+        let nb = &self.neighbours;
+        let ghosts = crate::boundary::select_ghosts_at(&self.walls, &nb.x_build, |i| support * nb.h_build[i] + skin);
+        self.particles.set_ghosts(ghosts);
+        crate::boundary::refresh_ghosts(&self.walls, &mut self.particles);
     }
 }

@@ -310,6 +310,7 @@ impl Solver {
     pub(crate) fn attach_ranks(&mut self, exchange: Option<Box<dyn crate::ranks::Exchange>>) {
         self.ranks = exchange.map(crate::ranks::Ranks::new);
         let Some(rk) = self.ranks.as_mut() else { return };
+        rk.body_ranges.clone_from(&self.particles.body_ranges);
         if !self.plan.stages.iter().any(|s| s.reads_every_rows_neighbours()) {
             rk.use_own_lists();
         }

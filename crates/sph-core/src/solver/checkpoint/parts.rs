@@ -2,7 +2,8 @@
 //! global state (clock, accounts, history, probes, walls) and, of every per-particle column, only
 //! the real rows its rank owns; part 0 also holds the ghost rows. Joined in rank order the parts
 //! give back the checkpoint one process would have written, bit for bit, so that a run resumes
-//! from them on any number of ranks.
+//! from them on any number of ranks. Ranks holding halos write their parts from their own rows
+//! without the ghost rows ([`Checkpoint::local_part`]), which the resumed run selects again.
 
 use super::{Checkpoint, CHECKPOINT_FORMAT};
 use crate::error::ConfigError;
@@ -102,20 +103,50 @@ impl Checkpoint {
         let n_real = self.particles.n_real;
         assert_eq!(bounds.last(), Some(&n_real), "the bounds cover the real particles");
         let rows = bounds[rank]..bounds[rank + 1];
-        let tail = rank == 0;
+        let ck = self.keep_rows(&rows, rank == 0);
+        CheckpointPart { format: CHECKPOINT_FORMAT, piece: rank, pieces: bounds.len() - 1, rows, n_real, ck }
+    }
+
+    /// Rank `rank`'s part of the checkpoint of a run whose ranks hold only their own rows and
+    /// their halo: `self` is that rank's checkpoint of its local rows, `local` the local rows
+    /// holding its own rows `rows` (global ids) of the cut at `bounds`, `body_ranges` the whole
+    /// run's. No part holds ghost rows: a run resumed from the joined parts selects them again
+    /// from the build state, as the rebuild did, and refreshes them from their parents
+    /// (`Solver::restore`); their values are not read before the next step refreshes them.
+    pub(crate) fn local_part(
+        self,
+        local: &Range<usize>,
+        bounds: &[usize],
+        rank: usize,
+        body_ranges: Vec<Range<usize>>,
+    ) -> CheckpointPart {
+        let n_real = *bounds.last().expect("bounds");
+        let rows = bounds[rank]..bounds[rank + 1];
+        assert_eq!(local.len(), rows.len(), "a rank's own rows are its rows of the cut");
+        let mut ck = self.keep_rows(local, false);
+        ck.particles.ghost_of = Vec::new();
+        ck.particles.body_ranges = body_ranges;
+        ck.particles.n_real = n_real;
+        CheckpointPart { format: CHECKPOINT_FORMAT, piece: rank, pieces: bounds.len() - 1, rows, n_real, ck }
+    }
+
+    /// The checkpoint with only the real rows `rows` of every per-particle column (and the ghost
+    /// rows after them when `tail`).
+    fn keep_rows(self, rows: &Range<usize>, tail: bool) -> Checkpoint {
+        let n_real = self.particles.n_real;
         let mut ck = self;
         macro_rules! plain {
             ($($f:ident).+) => {
-                ck.$($f).+ = cut(&ck.$($f).+, &rows, n_real, tail)
+                ck.$($f).+ = cut(&ck.$($f).+, rows, n_real, tail)
             };
         }
         macro_rules! optional {
             ($($f:ident).+) => {
-                ck.$($f).+ = ck.$($f).+.as_ref().map(|v| cut(v, &rows, n_real, tail))
+                ck.$($f).+ = ck.$($f).+.as_ref().map(|v| cut(v, rows, n_real, tail))
             };
         }
         row_columns!(plain, optional);
-        CheckpointPart { format: CHECKPOINT_FORMAT, piece: rank, pieces: bounds.len() - 1, rows, n_real, ck }
+        ck
     }
 
     /// The checkpoint the parts were cut from: they must be every part of one checkpoint (the

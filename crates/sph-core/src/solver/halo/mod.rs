@@ -18,8 +18,9 @@
 //!   names the particle as one process does.
 //!
 //! Between two calls of [`Solver::replicate`] the public particle fields hold this rank's rows
-//! only; the measures and the checkpoint read the whole state, so call it before them (a
-//! snapshot piece needs only the own rows, [`Solver::own_piece`]).
+//! only; the measures and [`Solver::checkpoint`] read the whole state, so call it (or, at the
+//! end, [`Solver::gather_on_first_rank`]) before them. A snapshot piece and a checkpoint part
+//! need only the own rows ([`Solver::own_piece`], [`Solver::checkpoint_part`]).
 
 mod candidates;
 mod gather;
