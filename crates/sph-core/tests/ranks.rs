@@ -231,6 +231,14 @@ fn a_checkpoint_in_parts_of_ranks_holding_halos_resumes_with_the_serial_bits() {
     let read = |b: &[u8]| CheckpointPart::from_bytes(b, "checkpoint_r.bin").expect("part");
     let all: Vec<CheckpointPart> = parts.iter().map(|p| read(&p.0)).collect();
     let joined = Checkpoint::join(all.clone(), "checkpoint parts").expect("the parts join");
+    // Streamed to a writer (as `sph run` writes its checkpoint files), the same bytes.
+    let streamed = |write: &dyn Fn(&mut Vec<u8>) -> std::io::Result<()>| {
+        let mut out = Vec::new();
+        write(&mut out).expect("written into memory");
+        out
+    };
+    assert!(streamed(&|w| all[1].write_to(w)) == parts[1].0, "a streamed part differs from its bytes");
+    assert!(streamed(&|w| joined.write_to(w)) == joined.to_bytes(), "a streamed checkpoint differs");
     let mut resumed = Solver::from_checkpoint(joined).expect("restore");
     assert_eq!(resumed.clock.step, 20);
     resumed.run(|_| true).expect("resumed run");

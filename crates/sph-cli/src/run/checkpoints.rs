@@ -57,9 +57,9 @@ pub fn write_checkpoint(dir: &Path, s: &Solver) -> anyhow::Result<()> {
             if path.exists() {
                 std::fs::rename(&path, &previous).with_context(context)?;
             }
-            output::write_atomic(&path, &part.to_bytes()).with_context(context)
+            output::write_atomic_with(&path, |w| part.write_to(w)).with_context(context)
         }
-        None => output::write_atomic(&dir.join(CHECKPOINT), &s.checkpoint().to_bytes()).with_context(context),
+        None => output::write_atomic_with(&dir.join(CHECKPOINT), |w| s.checkpoint().write_to(w)).with_context(context),
     }
 }
 

@@ -76,6 +76,12 @@ impl Checkpoint {
         bincode::serialize(self).expect("a checkpoint always serialises")
     }
 
+    /// Encode into `w` as it goes, the bytes of [`Checkpoint::to_bytes`] without holding them
+    /// all in memory (a whole checkpoint of the 1e6 cube is 294 MB).
+    pub fn write_to(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+        serialize_into(w, self)
+    }
+
     /// Decode, refusing other formats. `origin` names the file in the error.
     pub fn from_bytes(bytes: &[u8], origin: &str) -> Result<Checkpoint, ConfigError> {
         let err = |message: String| ConfigError { file: origin.to_string(), line: None, key: None, message };
@@ -212,4 +218,13 @@ impl Solver {
         self.particles.set_ghosts(ghosts);
         crate::boundary::refresh_ghosts(&self.walls, &mut self.particles);
     }
+}
+
+/// bincode's encoding of `value` into `w`, its errors as I/O errors (a checkpoint itself always
+/// serialises; what can fail is the writer).
+fn serialize_into(w: &mut dyn std::io::Write, value: &impl serde::Serialize) -> std::io::Result<()> {
+    bincode::serialize_into(w, value).map_err(|e| match *e {
+        bincode::ErrorKind::Io(e) => e,
+        other => std::io::Error::other(other.to_string()),
+    })
 }

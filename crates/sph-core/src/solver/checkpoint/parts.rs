@@ -209,6 +209,12 @@ impl CheckpointPart {
         bincode::serialize(self).expect("a checkpoint part always serialises")
     }
 
+    /// Encode into `w` as it goes, the bytes of [`CheckpointPart::to_bytes`] without holding
+    /// them all in memory.
+    pub fn write_to(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+        super::serialize_into(w, self)
+    }
+
     /// Decode, refusing other formats. `origin` names the file in the error.
     pub fn from_bytes(bytes: &[u8], origin: &str) -> Result<CheckpointPart, ConfigError> {
         let err = |message: String| ConfigError { file: origin.to_string(), line: None, key: None, message };
