@@ -252,8 +252,16 @@ mod tests {
     /// A packed binary operation and its scalar counterpart.
     type Op<S> = (fn(F64s<S>, F64s<S>) -> F64s<S>, fn(f64, f64) -> f64);
 
+    /// The same result: the same bits, or both NaN. IEEE 754-2019 (section 6.3) leaves the sign of
+    /// a NaN result unspecified and Rust does not fix a NaN's bits either: `-0.0 / 0.0` is x86's
+    /// default NaN (sign bit set) from one instruction and `f64::NAN` (sign bit clear) from
+    /// another, or from the compiler's constant folding.
+    fn same(r: f64, want: f64) -> bool {
+        r.to_bits() == want.to_bits() || (r.is_nan() && want.is_nan())
+    }
+
     /// Each lane's arithmetic is the scalar arithmetic, bit for bit, for awkward inputs too
-    /// (signed zeros, subnormals, infinities, NaN).
+    /// (signed zeros, subnormals, infinities; a NaN result is a NaN, [`same`]).
     fn check<S: Simd>(s: S) {
         let a = [1.0, -0.0, 3e-310, f64::INFINITY, f64::NAN, 0.1, -7.5, 1e300];
         let b = [3.0, 0.0, -2.0, 2.0, 1.0, 0.2, 0.0, 1e-300];
@@ -270,7 +278,13 @@ mod tests {
             for (packed, scalar) in ops {
                 let r = packed(fa, fb).to_array();
                 for (k, (r, (a, b))) in r.iter().zip(a.iter().zip(b)).take(n).enumerate() {
-                    assert_eq!(r.to_bits(), scalar(*a, *b).to_bits(), "lane {k}");
+                    let want = scalar(*a, *b);
+                    assert!(
+                        same(*r, want),
+                        "lane {k}: {r:e} ({:#x}) for {want:e} ({:#x})",
+                        r.to_bits(),
+                        want.to_bits()
+                    );
                 }
             }
             let m = fa.lt(fb);
