@@ -65,13 +65,12 @@ for sc in taylor normal; do
         if [ "$r" -gt 1 ]; then
             grep -q "\"ranks\": $r" "$work/$sc-$r/summary.json" \
                 || fail "$sc on $r ranks: summary.json does not report $r ranks (is $SPH the MPI build?)"
-            # Every rank's rows and halo under the last cut (docs/parallel.md, "Halo fraction").
+            # The default on several ranks: each rank held its own rows and their halo.
             python3 -c 'import json, sys
 m = json.load(open(sys.argv[1]))["mpi"]
-rows, halo = m["rows_per_rank"], m["halo_rows_per_rank"]
-assert len(rows) == len(halo) == int(sys.argv[2]) and min(rows) > 0 and min(halo) > 0, m
-assert m["own_lists"] is True, m' \
-                "$work/$sc-$r/summary.json" "$r" || fail "$sc on $r ranks: summary.json lacks the ranks' rows and halos, or its lists are not the ranks' own"
+assert m["halo_decomposition"] is True and m["own_lists"] is True, m
+assert len(m["rows_per_rank"]) == int(sys.argv[2]) and min(m["rows_per_rank"]) > 0, m' \
+                "$work/$sc-$r/summary.json" "$r" || fail "$sc on $r ranks: summary.json does not report the halo decomposition"
         fi
         for f in particles.csv energy.csv; do
             cmp "$work/$sc-serial/$f" "$work/$sc-$r/$f" || fail "$sc on $r ranks: $f differs from the serial run"
@@ -83,22 +82,25 @@ assert m["own_lists"] is True, m' \
     done
 done
 
-echo "== the halo decomposition (--halo): each rank holds its own rows and their halo, same bits"
+echo "== the replicated state (--replicated): every rank holds every particle, same bits"
 for sc in taylor normal; do
     for r in $ranks_list; do
         [ "$r" -gt 1 ] || continue
-        timeout "$limit" mpirun -n "$r" "$SPH" run "$work/$sc.toml" --out "$work/$sc-halo-$r" --quiet --threads 1 --halo \
-            || fail "$sc on $r ranks with --halo: exit code $?"
+        timeout "$limit" mpirun -n "$r" "$SPH" run "$work/$sc.toml" --out "$work/$sc-repl-$r" --quiet --threads 1 --replicated \
+            || fail "$sc on $r ranks with --replicated: exit code $?"
+        # Every rank's rows and halo under the last cut (docs/parallel.md, "Halo fraction").
         python3 -c 'import json, sys
 m = json.load(open(sys.argv[1]))["mpi"]
-assert m["halo_decomposition"] is True, m' "$work/$sc-halo-$r/summary.json" \
-            || fail "$sc on $r ranks with --halo: summary.json does not report the halo decomposition"
+rows, halo = m["rows_per_rank"], m["halo_rows_per_rank"]
+assert m["halo_decomposition"] is False and m["own_lists"] is True, m
+assert len(rows) == len(halo) == int(sys.argv[2]) and min(rows) > 0 and min(halo) > 0, m' \
+            "$work/$sc-repl-$r/summary.json" "$r" || fail "$sc on $r ranks with --replicated: summary.json lacks the ranks' rows and halos, or reports halos held"
         for f in particles.csv energy.csv; do
-            cmp "$work/$sc-serial/$f" "$work/$sc-halo-$r/$f" || fail "$sc on $r ranks with --halo: $f differs from the serial run"
+            cmp "$work/$sc-serial/$f" "$work/$sc-repl-$r/$f" || fail "$sc on $r ranks with --replicated: $f differs from the serial run"
         done
-        echo "$sc on $r ranks with --halo: particles.csv and energy.csv identical to serial"
+        echo "$sc on $r ranks with --replicated: particles.csv and energy.csv identical to serial"
         if [ "$sc" = taylor ]; then
-            snapshot_pieces "$work/taylor-serial" "$work/taylor-halo-$r" "$r"
+            snapshot_pieces "$work/taylor-serial" "$work/taylor-repl-$r" "$r"
         fi
     done
 done
@@ -108,8 +110,8 @@ sed -e 's/end_time = .*/end_time = 20.0e-6/' scenarios/taylor/case07_iron.toml >
 "$SERIAL" run "$work/resume.toml" --out "$work/resume-serial" --quiet --threads 1
 # mpirun in the background without timeout (which would pass a Ctrl-C on to its whole process
 # group as well, and a second Ctrl-C makes mpirun abort the ranks); a watchdog bounds it instead.
-# The interrupted run holds halos (--halo), the resumed one every row: the checkpoint is the same.
-mpirun -n 2 "$SPH" run "$work/resume.toml" --out "$work/resume" --quiet --threads 1 --halo \
+# The interrupted run holds halos (the default), the resumed one every row (--replicated).
+mpirun -n 2 "$SPH" run "$work/resume.toml" --out "$work/resume" --quiet --threads 1 \
     --checkpoint-every 1e-6 > /dev/null 2> "$work/resume.err" &
 pid=$!
 ( trap 'kill "$nap"; exit' TERM; sleep "$limit" & nap=$!; wait "$nap"; kill -TERM "$pid" ) > /dev/null 2>&1 &
@@ -130,27 +132,28 @@ case "$code" in 0 | 130) ;; *) cat "$work/resume.err"; fail "interrupted run on 
 grep -q '"status": "interrupted"' "$work/resume/summary.json" \
     || fail "interrupted run on 2 ranks: the summary does not say interrupted (make the run longer if it ended first)"
 stopped=$(grep -o '"end_time": [^,]*' "$work/resume/summary.json" | head -1)
-timeout "$limit" mpirun -n 3 "$SPH" run --resume "$work/resume" --quiet --threads 1 || fail "resume on 3 ranks: exit code $?"
+timeout "$limit" mpirun -n 3 "$SPH" run --resume "$work/resume" --quiet --threads 1 --replicated \
+    || fail "resume on 3 ranks: exit code $?"
 for f in particles.csv energy.csv; do
     cmp "$work/resume-serial/$f" "$work/resume/$f" || fail "resumed on 3 ranks: $f differs from the serial run"
 done
 [ ! -e "$work/resume/checkpoint.bin" ] && [ -e "$work/resume/checkpoint_r0000.bin" ] \
     || fail "the run on 2 ranks did not write its checkpoint in parts"
-echo "interrupted on 2 ranks with --halo ($stopped s, checkpoint in parts), resumed on 3: particles.csv and energy.csv identical to serial"
+echo "interrupted on 2 ranks with halos ($stopped s, checkpoint in parts), resumed on 3 with --replicated: particles.csv and energy.csv identical to serial"
 
 echo "== checkpoint parts written by ranks holding halos (their own rows only) resume with the serial bits"
 # Every 5 us of the 20 us bar: the newest parts of the completed run are those of 15 us, each
 # written from its rank's own rows; the serial binary resumes from them (ghost rows selected again).
-timeout "$limit" mpirun -n 2 "$SPH" run "$work/resume.toml" --out "$work/halo-ck" --quiet --threads 1 --halo \
-    --checkpoint-every 5e-6 || fail "run on 2 ranks with --halo and checkpoints: exit code $?"
+timeout "$limit" mpirun -n 2 "$SPH" run "$work/resume.toml" --out "$work/halo-ck" --quiet --threads 1 \
+    --checkpoint-every 5e-6 || fail "run on 2 ranks with halos and checkpoints: exit code $?"
 [ -e "$work/halo-ck/checkpoint_r0000.bin" ] && [ -e "$work/halo-ck/checkpoint_r0001.bin" ] \
-    || fail "the run on 2 ranks with --halo wrote no checkpoint parts"
+    || fail "the run on 2 ranks with halos wrote no checkpoint parts"
 rm "$work/halo-ck/particles.csv" "$work/halo-ck/energy.csv"
 timeout "$limit" "$SERIAL" run --resume "$work/halo-ck" --quiet --threads 1 || fail "serial resume from halo parts: exit code $?"
 for f in particles.csv energy.csv; do
     cmp "$work/resume-serial/$f" "$work/halo-ck/$f" || fail "resumed from halo parts: $f differs from the serial run"
 done
-echo "checkpoint parts of 2 ranks with --halo, resumed in one process: particles.csv and energy.csv identical to serial"
+echo "checkpoint parts of 2 ranks with halos, resumed in one process: particles.csv and energy.csv identical to serial"
 
 echo "== an unstable run stops on every rank at the serial step, naming the same particle (global id)"
 cat > "$work/unstable.toml" <<'TOML'
@@ -188,17 +191,18 @@ cmp "$work/unstable-serial.msg" "$work/unstable-3.msg" || fail "unstable run: th
 for f in particles.csv particles_failed.csv energy.csv; do
     cmp "$work/unstable-serial/$f" "$work/unstable-3/$f" || fail "unstable run: $f differs from the serial run"
 done
-# With halos the failed state and the last good one are gathered from the ranks' rows.
+# With halos (the 3 ranks above) the failed state and the last good one are gathered from the
+# ranks' rows; replicated, every rank holds them.
 set +e
-timeout "$limit" mpirun -n 2 "$SPH" run "$work/unstable.toml" --out "$work/unstable-halo" --quiet --threads 1 --halo \
-    2> "$work/unstable-halo.err"
+timeout "$limit" mpirun -n 2 "$SPH" run "$work/unstable.toml" --out "$work/unstable-repl" --quiet --threads 1 --replicated \
+    2> "$work/unstable-repl.err"
 code=$?
 set -e
-[ "$code" -eq 1 ] || fail "unstable run with --halo: exit code $code"
-grep 'unstable at step' "$work/unstable-halo.err" > "$work/unstable-halo.msg" || fail "unstable run with --halo: no report"
-cmp "$work/unstable-serial.msg" "$work/unstable-halo.msg" || fail "unstable run with --halo: the reports differ"
+[ "$code" -eq 1 ] || fail "unstable run with --replicated: exit code $code"
+grep 'unstable at step' "$work/unstable-repl.err" > "$work/unstable-repl.msg" || fail "unstable run with --replicated: no report"
+cmp "$work/unstable-serial.msg" "$work/unstable-repl.msg" || fail "unstable run with --replicated: the reports differ"
 for f in particles.csv particles_failed.csv energy.csv; do
-    cmp "$work/unstable-serial/$f" "$work/unstable-halo/$f" || fail "unstable run with --halo: $f differs from the serial run"
+    cmp "$work/unstable-serial/$f" "$work/unstable-repl/$f" || fail "unstable run with --replicated: $f differs from the serial run"
 done
 echo "unstable run on 3 ranks: exit code 1, $(cat "$work/unstable-3.msg")"
 

@@ -101,11 +101,15 @@ enum Command {
         /// the health check stops then writes the failed state as its final one.
         #[arg(long)]
         no_last_good: bool,
-        /// Under mpirun: each rank holds only its own particles and their halo, from the setup to
-        /// the end, instead of every particle (the halo decomposition, docs/parallel.md); the
-        /// results are the same bits, and a rank's peak memory falls with the rank count
-        /// (measured there). Each rank writes its checkpoint part from its own rows.
+        /// Under mpirun: every rank holds every particle (the replicated state) instead of only
+        /// its own particles and their halo (the halo decomposition, the default on several
+        /// ranks; docs/parallel.md). The results are the same bits either way; with halos a
+        /// rank's peak memory falls with the rank count (measured there).
         #[arg(long)]
+        replicated: bool,
+        /// Under mpirun: the halo decomposition, which is the default (kept for the scripts that
+        /// name it).
+        #[arg(long, conflicts_with = "replicated")]
         halo: bool,
     },
     /// Validate a scenario without running it.
@@ -162,7 +166,10 @@ where
 
 fn dispatch(command: Command) -> u8 {
     match command {
-        Command::Run { file, out, force, quiet, threads, checkpoint_every, resume, no_last_good, halo } => {
+        Command::Run {
+            file, out, force, quiet, threads, checkpoint_every, resume, no_last_good, replicated, ..
+        } => {
+            let halo = !replicated;
             run::run(run::RunOptions { file, out, force, quiet, threads, checkpoint_every, resume, no_last_good, halo })
         }
         Command::Render(args) => render::render(args),

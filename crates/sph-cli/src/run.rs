@@ -54,7 +54,8 @@ pub struct RunOptions {
     pub resume: Option<PathBuf>,
     /// Do not keep a copy of the last good state.
     pub no_last_good: bool,
-    /// On several ranks: each holds only its own particles and their halo between checkpoints.
+    /// On several ranks: each holds only its own particles and their halo (false: every
+    /// particle, `--replicated`).
     pub halo: bool,
 }
 
@@ -332,14 +333,14 @@ fn execute(
     let mut recorder = recorder?;
     let threads = rayon::current_num_threads();
     let stop = stop_flag();
+    // On several ranks each holds its own particles and their halo unless `--replicated` or the
+    // scene needs every row (a no-op in one process); the same call on every rank.
+    let halo = solver.set_halo_decomposition(o.halo);
     if !o.quiet {
-        announce(&solver, resumed, threads, o.halo);
+        announce(&solver, resumed, threads, halo, o.halo);
     }
     let mut progress = Progress::new(&solver, o.quiet);
     let mut interrupted = false;
-    // With `--halo` on several ranks, each holds its own particles and their halo (a no-op in
-    // one process).
-    solver.set_halo_decomposition(o.halo);
     let result = run_steps(&mut solver, |s| {
         let recorded = recorder.after_step(s);
         if recorded {

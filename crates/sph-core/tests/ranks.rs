@@ -141,7 +141,9 @@ fn runs_on_ranks_have_the_serial_bits() {
 /// Scenes with a stage that reads every row's neighbours besides the pass (the summation
 /// density, the kernel-gradient correction with XSPH, anisotropic smoothing) keep every row's
 /// lists on every rank and give the serial bits on 2 ranks; the scenes without list only their
-/// own rows there (`every_rank_lists_its_own_rows_and_reports_the_halo_of_its_cut`).
+/// own rows there (`every_rank_lists_its_own_rows_and_reports_the_halo_of_its_cut`). Asked for
+/// halos, as `sph run` asks on several ranks unless `--replicated`, these scenes and one with a
+/// probe keep the replicated state, with the serial bits.
 #[test]
 fn stages_that_read_every_rows_neighbours_keep_the_whole_lists_on_ranks() {
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/taylor/case07_iron.toml"))
@@ -162,16 +164,41 @@ fn stages_that_read_every_rows_neighbours_keep_the_whole_lists_on_ranks() {
         let mut serial = Solver::new(sc.clone());
         serial.run(|_| true).expect("serial run");
         let want = outputs(&serial);
-        let got = on_thread_ranks(2, |ex| {
-            let mut s = Solver::new_on_ranks(sc.clone(), Box::new(ex));
-            s.run(|_| true).expect("run on ranks");
-            let nl = s.neighbour_list();
-            assert!((0..nl.rows()).all(|i| !nl.row(i).is_empty()), "{what}: a rank's lists miss rows");
-            assert!(!s.exchange_stats().expect("two ranks").own_lists, "{what}: reported as own lists");
-            outputs(&s)
-        });
-        assert_serial_bits(what, &got, &want);
+        for halos in [false, true] {
+            let got = on_thread_ranks(2, |ex| {
+                let mut s = if halos {
+                    Solver::new_on_ranks_with_halos(sc.clone(), Box::new(ex))
+                } else {
+                    Solver::new_on_ranks(sc.clone(), Box::new(ex))
+                };
+                let on = s.set_halo_decomposition(halos);
+                s.run(|_| true).expect("run on ranks");
+                let nl = s.neighbour_list();
+                let whole = (0..nl.rows()).all(|i| !nl.row(i).is_empty()) && nl.rows() >= s.particles.n_real;
+                (outputs(&s), whole, s.exchange_stats().expect("two ranks").own_lists, on || s.holds_halo_only())
+            });
+            for (rank, g) in got.iter().enumerate() {
+                assert!(g.1 && !g.2, "{what}, rank {rank}: a rank's lists miss rows, or are reported as its own");
+                assert!(!g.3, "{what}, rank {rank}: halos taken by a scene that reads every row's lists");
+            }
+            let got: Vec<_> = got.into_iter().map(|g| g.0).collect();
+            assert_serial_bits(&format!("{what}, asked for halos: {halos}"), &got, &want);
+        }
     }
+    let probe = "[[probe]]\nname = \"foot\"\nbody = \"bar\"\nregion = { type = \"box\", min = [-1e-3, -1e-3, 0.0], max = [1e-3, 1e-3, 1e-3] }\n";
+    let mut sc = parse_scenario(&format!("{text}\n{probe}"), "taylor.toml").expect("scenario with a probe");
+    sc.max_steps = Some(10);
+    let mut serial = Solver::new(sc.clone());
+    serial.run(|_| true).expect("serial run");
+    let got = on_thread_ranks(2, |ex| {
+        let mut s = Solver::new_on_ranks_with_halos(sc.clone(), Box::new(ex));
+        let on = s.set_halo_decomposition(true);
+        s.run(|_| true).expect("run on ranks");
+        (outputs(&s), on || s.holds_halo_only(), s.probes.len())
+    });
+    assert!(got.iter().all(|g| !g.1 && g.2 == 1), "a scene with a probe took halos, or lost its probe");
+    let got: Vec<_> = got.into_iter().map(|g| g.0).collect();
+    assert_serial_bits("a scene with a probe, asked for halos", &got, &outputs(&serial));
 }
 
 /// A checkpoint of a serial run, resumed on 2 and 3 ranks ([`Solver::from_checkpoint_on_ranks`],

@@ -21,8 +21,10 @@ fn progress_bar(quiet: bool) -> Option<ProgressBar> {
     Some(bar)
 }
 
-/// The first line of a run: scene, particles, threads, end time.
-pub(super) fn announce(solver: &Solver, resumed: bool, threads: usize, halo: bool) {
+/// The first line of a run: scene, particles, threads, end time; on several ranks a second, the
+/// mode: `halo` whether the ranks hold halos, `asked` whether they
+/// were asked to (the default; `--replicated` not given).
+pub(super) fn announce(solver: &Solver, resumed: bool, threads: usize, halo: bool, asked: bool) {
     eprintln!(
         "sph: {}{} with {} particles ({} repulsive wall particles) on {} threads, to t = {:e} s",
         if resumed { "resuming " } else { "" },
@@ -36,7 +38,14 @@ pub(super) fn announce(solver: &Solver, resumed: bool, threads: usize, halo: boo
         eprintln!(
             "sph: on {} MPI ranks ({}; each rank evaluates the pair pass of its own rows)",
             st.ranks,
-            if halo { "halo decomposition: each rank holds its own rows and their halo" } else { "replicated state" }
+            match (halo, asked) {
+                (true, _) => "halo decomposition: each rank holds its own rows and their halo",
+                (false, true) => {
+                    "replicated state, which this scene needs: probes, Grady-Kipp flaws, a user's \
+                     damage law or a stage reading every row's neighbours"
+                }
+                (false, false) => "replicated state (--replicated)",
+            }
         );
     }
 }

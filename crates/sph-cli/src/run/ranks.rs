@@ -85,7 +85,8 @@ fn run_checked(o: RunOptions) -> Result<u8, u8> {
             let sc = agree(parse_scenario_file(&file).map_err(|e| (EXIT_BAD_INPUT, e.to_string())))?;
             let dir = o.out.clone().unwrap_or_else(|| Path::new("out").join(&sc.name));
             agree(if rank == 0 { super::may_write(&dir, o.force).map_err(|e| (EXIT_BAD_INPUT, e)) } else { Ok(()) })?;
-            // With `--halo` no rank holds the whole state past laying out the particles.
+            // With halos (unless `--replicated`) no rank holds the whole state past laying out
+            // the particles.
             let s = if o.halo {
                 Solver::new_on_ranks_with_halos(sc, Box::new(World))
             } else {
