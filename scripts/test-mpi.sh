@@ -65,12 +65,14 @@ for sc in taylor normal; do
         if [ "$r" -gt 1 ]; then
             grep -q "\"ranks\": $r" "$work/$sc-$r/summary.json" \
                 || fail "$sc on $r ranks: summary.json does not report $r ranks (is $SPH the MPI build?)"
-            # The default on several ranks: each rank held its own rows and their halo.
+            # The default on several ranks: each rank held its own rows and their halo, whose
+            # size under the last cut is reported (docs/parallel.md, "Halo fraction").
             python3 -c 'import json, sys
 m = json.load(open(sys.argv[1]))["mpi"]
+rows, halo = m["rows_per_rank"], m["halo_rows_per_rank"]
 assert m["halo_decomposition"] is True and m["own_lists"] is True, m
-assert len(m["rows_per_rank"]) == int(sys.argv[2]) and min(m["rows_per_rank"]) > 0, m' \
-                "$work/$sc-$r/summary.json" "$r" || fail "$sc on $r ranks: summary.json does not report the halo decomposition"
+assert len(rows) == len(halo) == int(sys.argv[2]) and min(rows) > 0 and min(halo) > 0, m' \
+                "$work/$sc-$r/summary.json" "$r" || fail "$sc on $r ranks: summary.json does not report the halo decomposition and its halos"
         fi
         for f in particles.csv energy.csv; do
             cmp "$work/$sc-serial/$f" "$work/$sc-$r/$f" || fail "$sc on $r ranks: $f differs from the serial run"
@@ -88,13 +90,19 @@ for sc in taylor normal; do
         [ "$r" -gt 1 ] || continue
         timeout "$limit" mpirun -n "$r" "$SPH" run "$work/$sc.toml" --out "$work/$sc-repl-$r" --quiet --threads 1 --replicated \
             || fail "$sc on $r ranks with --replicated: exit code $?"
-        # Every rank's rows and halo under the last cut (docs/parallel.md, "Halo fraction").
+        # Every rank's rows and halo under the last cut (docs/parallel.md, "Halo fraction"); where
+        # the last cut is the default mode's (the bar's; the impact's differs by a row), the
+        # same halos.
         python3 -c 'import json, sys
 m = json.load(open(sys.argv[1]))["mpi"]
+h = json.load(open(sys.argv[3]))["mpi"]
 rows, halo = m["rows_per_rank"], m["halo_rows_per_rank"]
 assert m["halo_decomposition"] is False and m["own_lists"] is True, m
-assert len(rows) == len(halo) == int(sys.argv[2]) and min(rows) > 0 and min(halo) > 0, m' \
-            "$work/$sc-repl-$r/summary.json" "$r" || fail "$sc on $r ranks with --replicated: summary.json lacks the ranks' rows and halos, or reports halos held"
+assert len(rows) == len(halo) == int(sys.argv[2]) and min(rows) > 0 and min(halo) > 0, m
+assert rows != h["rows_per_rank"] or halo == h["halo_rows_per_rank"], (m, h)
+assert sys.argv[4] != "taylor" or rows == h["rows_per_rank"], (m, h)' \
+            "$work/$sc-repl-$r/summary.json" "$r" "$work/$sc-$r/summary.json" "$sc" \
+            || fail "$sc on $r ranks with --replicated: summary.json lacks the ranks' rows and halos, reports halos held, or its cut or halos are not those of the default mode"
         for f in particles.csv energy.csv; do
             cmp "$work/$sc-serial/$f" "$work/$sc-repl-$r/$f" || fail "$sc on $r ranks with --replicated: $f differs from the serial run"
         done

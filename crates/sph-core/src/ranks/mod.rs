@@ -233,8 +233,10 @@ impl Ranks {
         self.seconds += t0.elapsed().as_secs_f64();
     }
 
-    /// Statistics of the exchange so far, with the halos of the last cut on the lists `nl` it
-    /// was made on (none if the lists have other rows).
+    /// Statistics of the exchange so far, with the halos of the last cut: with own lists those
+    /// gathered at the last rebuild (which stay the last cut's when the lists are dropped or the
+    /// rows gathered at the end), else counted on the lists `nl` if it was made on them (none if
+    /// the lists have other rows).
     pub(crate) fn stats(&self, nl: &NeighbourList) -> ExchangeStats {
         let cut = self.layout.is_some() || self.bounds.last() == Some(&nl.rows());
         ExchangeStats {
@@ -243,10 +245,10 @@ impl Ranks {
             seconds: self.seconds,
             values: self.values,
             rows: self.bounds.windows(2).map(|b| b[1] - b[0]).collect(),
-            halo: match (cut, self.own_lists) {
-                (true, true) => self.halos.clone(),
-                (true, false) => halo_rows(nl, &self.bounds, nl.rows()),
-                (false, _) => Vec::new(),
+            halo: match (self.own_lists, cut) {
+                (true, _) => self.halos.clone(),
+                (false, true) => halo_rows(nl, &self.bounds, nl.rows()),
+                (false, false) => Vec::new(),
             },
             own_lists: self.own_lists,
             arrived_rows: self.arrived_rows,
