@@ -1,7 +1,8 @@
 //! The Verlet check of [`super::verlet_skin`] on ranks that hold halos: the same cells as one
 //! process's (one grid from every rank's bounds), each rank binning its own rows, the occupied
 //! cells merged across the ranks (bounds and maxima, exact in any order), so every rank finds the
-//! serial run's value and rebuilds at the serial run's steps.
+//! serial run's value and rebuilds at the serial run's steps. (Not yet so under `mpirun` on the
+//! coarse impact: docs/parallel.md, "Halo fraction".)
 
 use super::verlet_skin::{Cell, Grid};
 use crate::math::{Real, Vec3};
