@@ -286,9 +286,9 @@ impl RunRecorder {
 /// own rows when the ranks hold halos); on ranks holding halos the rows are gathered at the end,
 /// after every rank's resident set is noted ([`Solver::note_resident_sets`]): on rank 0 alone
 /// when the run reached its end (the outputs that read every row are rank 0's;
-/// [`Solver::gather_on_first_rank`]), on every rank when it
-/// stopped early (a failed or interrupted run, whose last good state and checkpoint parts are
-/// every rank's). Every rank stops for the same reason at the same step, so all gather alike.
+/// [`Solver::gather_on_first_rank`]), on every rank when it stopped early (a failed or
+/// interrupted run, whose last good state and checkpoint parts are every rank's). Every rank
+/// stops for the same reason at the same step, so all gather alike.
 pub(crate) fn run_steps(
     solver: &mut Solver,
     mut progress: impl FnMut(&Solver) -> bool,

@@ -4,7 +4,7 @@
 
 use sph_core::output::{energy_csv, particles_csv};
 use sph_core::ranks::Threads;
-use sph_core::scenario::parse_scenario;
+use sph_core::scenario::{parse_scenario, Scenario};
 use sph_core::solver::checkpoint::{Checkpoint, CheckpointPart};
 use sph_core::solver::Solver;
 
@@ -20,6 +20,13 @@ fn on_thread_ranks<T: Send>(ranks: usize, rank: impl Fn(Threads) -> T + Sync) ->
 /// What a run on ranks must share with the serial run: particles.csv, energy.csv and the pair count.
 fn outputs(s: &Solver) -> (String, String, u64) {
     (particles_csv(s), energy_csv(&s.history), s.counters.pair_interactions)
+}
+
+/// The [`outputs`] of `sc` run to its end in one process.
+fn serial_outputs(sc: &Scenario) -> (String, String, u64) {
+    let mut serial = Solver::new(sc.clone());
+    serial.run(|_| true).expect("serial run");
+    outputs(&serial)
 }
 
 /// The iron Taylor bar (case 7) and the normal impact at twice the paper's spacing, as text.
@@ -123,9 +130,7 @@ fn runs_on_ranks_have_the_serial_bits() {
     for (name, text, steps) in [("taylor", taylor, 40), ("normal", normal, 25)] {
         let mut sc = parse_scenario(&text, &format!("{name}.toml")).expect("scenario");
         sc.max_steps = Some(steps);
-        let mut serial = Solver::new(sc.clone());
-        serial.run(|_| true).expect("serial run");
-        let want = outputs(&serial);
+        let want = serial_outputs(&sc);
         for ranks in [2, 3] {
             let got = on_thread_ranks(ranks, |ex| {
                 let mut s = Solver::new_on_ranks(sc.clone(), Box::new(ex));
@@ -161,9 +166,7 @@ fn stages_that_read_every_rows_neighbours_keep_the_whole_lists_on_ranks() {
     for (what, text) in variants {
         let mut sc = parse_scenario(&text, "taylor.toml").unwrap_or_else(|e| panic!("{what}: {e}"));
         sc.max_steps = Some(10);
-        let mut serial = Solver::new(sc.clone());
-        serial.run(|_| true).expect("serial run");
-        let want = outputs(&serial);
+        let want = serial_outputs(&sc);
         for halos in [false, true] {
             let got = on_thread_ranks(2, |ex| {
                 let mut s = if halos {
@@ -211,9 +214,7 @@ fn a_checkpoint_resumes_on_any_number_of_ranks_with_the_serial_bits() {
     let text = text.replace("end_time = 60e-6", "end_time = 1.5e-06");
     assert!(text.contains("end_time = 1.5e-06"), "the bar's end time was not shortened");
     let sc = parse_scenario(&text, "taylor.toml").expect("scenario");
-    let mut serial = Solver::new(sc.clone());
-    serial.run(|_| true).expect("serial run");
-    let want = outputs(&serial);
+    let want = serial_outputs(&sc);
     let mut part = Solver::new(sc);
     part.run(|s| s.clock.step < 20).expect("first part");
     assert!(!part.finished(), "the first part must stop before the end");
@@ -242,9 +243,7 @@ fn a_checkpoint_in_parts_of_ranks_holding_halos_resumes_with_the_serial_bits() {
         .replace("end_time = 60e-6", "end_time = 1.5e-06");
     assert!(text.contains("end_time = 1.5e-06"), "the bar's end time was not shortened");
     let sc = parse_scenario(&text, "taylor.toml").expect("scenario");
-    let mut serial = Solver::new(sc.clone());
-    serial.run(|_| true).expect("serial run");
-    let want = outputs(&serial);
+    let want = serial_outputs(&sc);
     let parts = on_thread_ranks(2, |ex| {
         let mut s = Solver::new_on_ranks_with_halos(sc.clone(), Box::new(ex));
         s.run(|s| s.clock.step < 20).expect("first part on ranks");
@@ -300,9 +299,7 @@ fn a_checkpoint_in_parts_joins_into_the_serial_checkpoint() {
     assert!(normal.contains("end_time = 1.0e-6"), "the impact's end time was not shortened");
     // The end in the scenario's text: a resumed run re-reads it from the checkpoint.
     let sc = parse_scenario(&normal, "normal.toml").expect("scenario");
-    let mut serial = Solver::new(sc.clone());
-    serial.run(|_| true).expect("serial run");
-    let want = outputs(&serial);
+    let want = serial_outputs(&sc);
     let parts = on_thread_ranks(3, |ex| {
         let mut s = Solver::new_on_ranks(sc.clone(), Box::new(ex));
         s.run(|s| s.clock.step < 15).expect("first part on ranks");

@@ -1,5 +1,5 @@
-//! The whole state from the ranks' own rows: on every rank ([`Solver::replicate`], for the
-//! checkpoints and a failed step) or on rank 0 alone at the end of a run
+//! The whole state from the ranks' own rows: on every rank ([`Solver::replicate`], for a run
+//! that stops early: a failed step, an interrupt) or on rank 0 alone at the end of a run
 //! ([`Solver::gather_on_first_rank`], for the outputs that read every row).
 
 use super::super::rows::{self, Source};
