@@ -66,13 +66,17 @@ for sc in taylor normal; do
             grep -q "\"ranks\": $r" "$work/$sc-$r/summary.json" \
                 || fail "$sc on $r ranks: summary.json does not report $r ranks (is $SPH the MPI build?)"
             # The default on several ranks: each rank held its own rows and their halo, whose
-            # size under the last cut is reported (docs/parallel.md, "Halo fraction").
+            # size under the last cut is reported (docs/parallel.md, "Halo fraction"), and the
+            # ranks' Verlet check rebuilt the lists as often as one process.
             python3 -c 'import json, sys
-m = json.load(open(sys.argv[1]))["mpi"]
+s, serial = json.load(open(sys.argv[1])), json.load(open(sys.argv[3]))
+m = s["mpi"]
 rows, halo = m["rows_per_rank"], m["halo_rows_per_rank"]
 assert m["halo_decomposition"] is True and m["own_lists"] is True, m
-assert len(rows) == len(halo) == int(sys.argv[2]) and min(rows) > 0 and min(halo) > 0, m' \
-                "$work/$sc-$r/summary.json" "$r" || fail "$sc on $r ranks: summary.json does not report the halo decomposition and its halos"
+assert len(rows) == len(halo) == int(sys.argv[2]) and min(rows) > 0 and min(halo) > 0, m
+assert s["neighbour_rebuilds"] == serial["neighbour_rebuilds"], (s["neighbour_rebuilds"], serial["neighbour_rebuilds"])' \
+                "$work/$sc-$r/summary.json" "$r" "$work/$sc-serial/summary.json" \
+                || fail "$sc on $r ranks: summary.json does not report the halo decomposition and its halos, or the serial rebuild count"
         fi
         for f in particles.csv energy.csv; do
             cmp "$work/$sc-serial/$f" "$work/$sc-$r/$f" || fail "$sc on $r ranks: $f differs from the serial run"
@@ -90,18 +94,16 @@ for sc in taylor normal; do
         [ "$r" -gt 1 ] || continue
         timeout "$limit" mpirun -n "$r" "$SPH" run "$work/$sc.toml" --out "$work/$sc-repl-$r" --quiet --threads 1 --replicated \
             || fail "$sc on $r ranks with --replicated: exit code $?"
-        # Every rank's rows and halo under the last cut (docs/parallel.md, "Halo fraction"); where
-        # the last cut is the default mode's (the bar's; the impact's differs by a row), the
-        # same halos.
+        # Every rank's rows and halo under the last cut (docs/parallel.md, "Halo fraction"): the
+        # default mode's, both modes rebuilding at one process's steps.
         python3 -c 'import json, sys
 m = json.load(open(sys.argv[1]))["mpi"]
 h = json.load(open(sys.argv[3]))["mpi"]
 rows, halo = m["rows_per_rank"], m["halo_rows_per_rank"]
 assert m["halo_decomposition"] is False and m["own_lists"] is True, m
 assert len(rows) == len(halo) == int(sys.argv[2]) and min(rows) > 0 and min(halo) > 0, m
-assert rows != h["rows_per_rank"] or halo == h["halo_rows_per_rank"], (m, h)
-assert sys.argv[4] != "taylor" or rows == h["rows_per_rank"], (m, h)' \
-            "$work/$sc-repl-$r/summary.json" "$r" "$work/$sc-$r/summary.json" "$sc" \
+assert rows == h["rows_per_rank"] and halo == h["halo_rows_per_rank"], (m, h)' \
+            "$work/$sc-repl-$r/summary.json" "$r" "$work/$sc-$r/summary.json" \
             || fail "$sc on $r ranks with --replicated: summary.json lacks the ranks' rows and halos, reports halos held, or its cut or halos are not those of the default mode"
         for f in particles.csv energy.csv; do
             cmp "$work/$sc-serial/$f" "$work/$sc-repl-$r/$f" || fail "$sc on $r ranks with --replicated: $f differs from the serial run"

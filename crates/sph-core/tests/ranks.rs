@@ -49,11 +49,19 @@ fn assert_serial_bits(what: &str, got: &[(String, String, u64)], want: &(String,
     }
 }
 
+/// The [`Solver::run`] progress callback that pushes onto `log` the rebuilds since `first` after
+/// each step of `s`, and goes on.
+fn rebuilds_after_steps(s: &Solver, first: u64, log: &mut Vec<u64>) -> bool {
+    log.push(s.counters.rebuilds - first);
+    true
+}
+
 /// The iron Taylor bar and the coarse normal impact with the halo decomposition on 2 and 3 thread
 /// ranks, switched on after a replicated setup and taken at the setup: each rank holds only its
 /// own rows and their halo (fewer rows than the run has), lists them among the rows the ranks
-/// near it send (not every row's position), rows move between ranks at the rebuilds, and the
-/// state gathered at the end, on every rank or on rank 0 alone, has the serial bits.
+/// near it send (not every row's position), rows move between ranks at the rebuilds, which come at
+/// the serial run's steps, and the state gathered at the end, on every rank or on rank 0
+/// alone, has the serial bits.
 #[test]
 fn a_halo_decomposition_keeps_the_serial_bits() {
     let [taylor, normal] = bar_and_coarse_impact();
@@ -62,9 +70,10 @@ fn a_halo_decomposition_keeps_the_serial_bits() {
         sc.max_steps = Some(steps);
         let mut serial = Solver::new(sc.clone());
         let first = serial.counters.rebuilds;
-        serial.run(|_| true).expect("serial run");
+        let mut serial_rebuilds = Vec::new();
+        serial.run(|s| rebuilds_after_steps(s, first, &mut serial_rebuilds)).expect("serial run");
         let want = outputs(&serial);
-        let (n, serial_rebuilds) = (serial.n_particles(), serial.counters.rebuilds - first);
+        let n = serial.n_particles();
         // Halos switched on after a replicated setup, and from the start (the first lists and
         // the initial evaluation on the local rows only).
         for (ranks, from_start) in [(2, false), (3, false), (2, true), (3, true)] {
@@ -80,9 +89,9 @@ fn a_halo_decomposition_keeps_the_serial_bits() {
                     let on = s.set_halo_decomposition(true);
                     (s, on)
                 };
-                let built = s.counters.rebuilds;
-                s.run(|_| true).expect("run on ranks");
-                let (halo_only, held, rebuilt) = (s.holds_halo_only(), s.particles.n_real, s.counters.rebuilds - built);
+                let (built, mut rebuilt) = (s.counters.rebuilds, Vec::new());
+                s.run(|s| rebuilds_after_steps(s, built, &mut rebuilt)).expect("run on ranks");
+                let (halo_only, held) = (s.holds_halo_only(), s.particles.n_real);
                 let st = s.exchange_stats().expect("ranks");
                 // The end: every row on every rank, or (the CLI's end of a completed run) on
                 // rank 0 alone, the others keeping their halos.
@@ -96,21 +105,22 @@ fn a_halo_decomposition_keeps_the_serial_bits() {
                 let out = whole.then(|| outputs(&s));
                 (out, (on && halo_only && ended, held, rebuilt, st.arrived_rows, st.listed_among))
             });
-            let facts: Vec<_> = got.iter().map(|g| g.1).collect();
+            let facts: Vec<_> = got.iter().map(|g| g.1.clone()).collect();
             let what = if from_start {
                 format!("{name} on {ranks} ranks, halos from the setup")
             } else {
                 format!("{name} on {ranks} ranks")
             };
-            eprintln!("{what}: (halos, rows held, rebuilds, rows arrived, listed among) {facts:?} of {n} rows");
+            let brief: Vec<_> = facts.iter().map(|f| (f.0, f.1, f.2.last(), f.3, f.4)).collect();
+            eprintln!("{what}: (halos, rows held, rebuilds, rows arrived, listed among) {brief:?} of {n} rows");
             for (on, held, rebuilt, _, among) in &facts {
                 assert!(*on, "{what}: no halo decomposition, or not gathered as asked at the end");
                 assert!(*held < n, "{what}: a rank holds {held} of {n} rows");
                 // The last rebuild listed the own rows among the rows near them, not every row.
                 assert!(*among < n, "{what}: a rank listed its rows among {among} of {n}");
-                // The Verlet check over the ranks decides as one process does.
-                assert!(*rebuilt > 0, "{what}: no rebuild with halos");
-                assert_eq!(*rebuilt, serial_rebuilds, "{what}: rebuilds with halos and serial");
+                // The Verlet check over the ranks decides as one process does, at every step.
+                assert!(rebuilt.last() > Some(&0), "{what}: no rebuild with halos");
+                assert_eq!(*rebuilt, serial_rebuilds, "{what}: rebuilds after each step, with halos and serial");
             }
             assert!(facts.iter().map(|f| f.3).sum::<u64>() > 0, "{what}: no row moved between ranks");
             // Every rank's outputs, or rank 0's alone when gathered there.

@@ -1,8 +1,8 @@
 //! The Verlet check of [`super::verlet_skin`] on ranks that hold halos: the same cells as one
 //! process's (one grid from every rank's bounds), each rank binning its own rows, the occupied
 //! cells merged across the ranks (bounds and maxima, exact in any order), so every rank finds the
-//! serial run's value and rebuilds at the serial run's steps. (Not yet so under `mpirun` on the
-//! coarse impact: docs/parallel.md, "Halo fraction".)
+//! serial run's value and rebuilds at the serial run's steps (each particle's cell made by
+//! [`Cell::of`], as in one process: docs/parallel.md, "Halo fraction", for the bug it fixed).
 
 use super::verlet_skin::{Cell, Grid};
 use crate::math::{Real, Vec3};
@@ -38,7 +38,7 @@ impl Solver {
             let d = p.x[i] - nb.x_build[i];
             let dh = p.h[i] - widen * nb.h_build[i];
             nan |= d.iter().any(|v| v.is_nan()) || dh.is_nan();
-            (grid.index(&p.x[i]), Cell { lo: d, hi: d, dh, used: true })
+            (grid.index(&p.x[i]), Cell::of(d, dh))
         }));
         let mut local = vec![f64::from(u8::from(nan))];
         for (k, c) in &mine {

@@ -27,6 +27,15 @@ impl Cell {
         used: false,
     };
 
+    /// The cell of one particle displaced by `d` whose `h` grew by `dh` beyond the headroom: a
+    /// growth below 0 counts as 0 (the cut-off never shrinks into the skin), so a cell's `dh` is
+    /// `max(0, dh_i)` over its particles, in whatever order they are merged.
+    pub(crate) fn of(d: Vec3, dh: Real) -> Cell {
+        let mut c = Cell::EMPTY;
+        c.merge(&Cell { lo: d, hi: d, dh, used: true });
+        c
+    }
+
     pub(crate) fn merge(&mut self, o: &Cell) {
         self.lo = self.lo.inf(&o.lo);
         self.hi = self.hi.sup(&o.hi);
@@ -196,7 +205,7 @@ impl Solver {
                 if d.iter().any(|v| v.is_nan()) || dh.is_nan() {
                     return false;
                 }
-                cells[k].merge(&Cell { lo: d, hi: d, dh, used: true });
+                cells[k].merge(&Cell::of(d, dh));
             }
             true
         };
