@@ -27,6 +27,21 @@ sed -e 's/end_time = .*/end_time = 6.0e-6/' -e 's/^\[output\]/[output]\nevery = 
 sed -e 's/spacing = 0.65e-3/spacing = 1.3e-3/' -e 's/spacing = 0.625e-3/spacing = 1.25e-3/' \
     -e 's/center = \[0.0, 0.0, 5.0e-3\]/center = [0.0, 0.0, 5.6e-3]/' \
     -e 's/end_time = .*/end_time = 2.0e-6/' scenarios/impact/normal.toml > "$work/normal.toml"
+# A velocity probe in each (probes.csv, compared too): the bar's foot, the plate's rear face
+# below the impact.
+foot='
+[[probe]]
+name = "foot"
+body = "bar"
+region = { type = "box", min = [-2e-3, -2e-3, 0.0], max = [2e-3, 2e-3, 2e-3] }'
+echo "$foot" >> "$work/taylor.toml"
+cat >> "$work/normal.toml" <<'TOML'
+
+[[probe]]
+name = "rear"
+body = "plate"
+region = { type = "box", min = [-5e-3, -5e-3, -4e-3], max = [5e-3, 5e-3, -3e-3] }
+TOML
 
 fail() { echo "test-mpi: FAIL: $*" >&2; exit 1; }
 
@@ -78,10 +93,10 @@ assert s["neighbour_rebuilds"] == serial["neighbour_rebuilds"], (s["neighbour_re
                 "$work/$sc-$r/summary.json" "$r" "$work/$sc-serial/summary.json" \
                 || fail "$sc on $r ranks: summary.json does not report the halo decomposition and its halos, or the serial rebuild count"
         fi
-        for f in particles.csv energy.csv; do
+        for f in particles.csv energy.csv probes.csv; do
             cmp "$work/$sc-serial/$f" "$work/$sc-$r/$f" || fail "$sc on $r ranks: $f differs from the serial run"
         done
-        printf '%s on %s ranks: particles.csv and energy.csv identical to serial (%.1f s)\n' "$sc" "$r" "$(awk -v a="$t0" -v b="$t1" 'BEGIN { print b - a }')"
+        printf '%s on %s ranks: particles.csv, energy.csv and probes.csv identical to serial (%.1f s)\n' "$sc" "$r" "$(awk -v a="$t0" -v b="$t1" 'BEGIN { print b - a }')"
         if [ "$sc" = taylor ] && [ "$r" -gt 1 ]; then
             snapshot_pieces "$work/taylor-serial" "$work/taylor-$r" "$r"
         fi
@@ -105,10 +120,10 @@ assert len(rows) == len(halo) == int(sys.argv[2]) and min(rows) > 0 and min(halo
 assert rows == h["rows_per_rank"] and halo == h["halo_rows_per_rank"], (m, h)' \
             "$work/$sc-repl-$r/summary.json" "$r" "$work/$sc-$r/summary.json" \
             || fail "$sc on $r ranks with --replicated: summary.json lacks the ranks' rows and halos, reports halos held, or its cut or halos are not those of the default mode"
-        for f in particles.csv energy.csv; do
+        for f in particles.csv energy.csv probes.csv; do
             cmp "$work/$sc-serial/$f" "$work/$sc-repl-$r/$f" || fail "$sc on $r ranks with --replicated: $f differs from the serial run"
         done
-        echo "$sc on $r ranks with --replicated: particles.csv and energy.csv identical to serial"
+        echo "$sc on $r ranks with --replicated: particles.csv, energy.csv and probes.csv identical to serial"
         if [ "$sc" = taylor ]; then
             snapshot_pieces "$work/taylor-serial" "$work/taylor-repl-$r" "$r"
         fi
@@ -117,6 +132,7 @@ done
 
 echo "== a run interrupted on 2 ranks resumes on 3 with the serial bits"
 sed -e 's/end_time = .*/end_time = 20.0e-6/' scenarios/taylor/case07_iron.toml > "$work/resume.toml"
+echo "$foot" >> "$work/resume.toml"
 "$SERIAL" run "$work/resume.toml" --out "$work/resume-serial" --quiet --threads 1
 # mpirun in the background without timeout (which would pass a Ctrl-C on to its whole process
 # group as well, and a second Ctrl-C makes mpirun abort the ranks); a watchdog bounds it instead.
@@ -144,12 +160,12 @@ grep -q '"status": "interrupted"' "$work/resume/summary.json" \
 stopped=$(grep -o '"end_time": [^,]*' "$work/resume/summary.json" | head -1)
 timeout "$limit" mpirun -n 3 "$SPH" run --resume "$work/resume" --quiet --threads 1 --replicated \
     || fail "resume on 3 ranks: exit code $?"
-for f in particles.csv energy.csv; do
+for f in particles.csv energy.csv probes.csv; do
     cmp "$work/resume-serial/$f" "$work/resume/$f" || fail "resumed on 3 ranks: $f differs from the serial run"
 done
 [ ! -e "$work/resume/checkpoint.bin" ] && [ -e "$work/resume/checkpoint_r0000.bin" ] \
     || fail "the run on 2 ranks did not write its checkpoint in parts"
-echo "interrupted on 2 ranks with halos ($stopped s, checkpoint in parts), resumed on 3 with --replicated: particles.csv and energy.csv identical to serial"
+echo "interrupted on 2 ranks with halos ($stopped s, checkpoint in parts), resumed on 3 with --replicated: particles.csv, energy.csv and probes.csv identical to serial"
 
 echo "== checkpoint parts written by ranks holding halos (their own rows only) resume with the serial bits"
 # Every 5 us of the 20 us bar: the newest parts of the completed run are those of 15 us, each
@@ -158,12 +174,12 @@ timeout "$limit" mpirun -n 2 "$SPH" run "$work/resume.toml" --out "$work/halo-ck
     --checkpoint-every 5e-6 || fail "run on 2 ranks with halos and checkpoints: exit code $?"
 [ -e "$work/halo-ck/checkpoint_r0000.bin" ] && [ -e "$work/halo-ck/checkpoint_r0001.bin" ] \
     || fail "the run on 2 ranks with halos wrote no checkpoint parts"
-rm "$work/halo-ck/particles.csv" "$work/halo-ck/energy.csv"
+rm "$work/halo-ck/particles.csv" "$work/halo-ck/energy.csv" "$work/halo-ck/probes.csv"
 timeout "$limit" "$SERIAL" run --resume "$work/halo-ck" --quiet --threads 1 || fail "serial resume from halo parts: exit code $?"
-for f in particles.csv energy.csv; do
+for f in particles.csv energy.csv probes.csv; do
     cmp "$work/resume-serial/$f" "$work/halo-ck/$f" || fail "resumed from halo parts: $f differs from the serial run"
 done
-echo "checkpoint parts of 2 ranks with halos, resumed in one process: particles.csv and energy.csv identical to serial"
+echo "checkpoint parts of 2 ranks with halos, resumed in one process: particles.csv, energy.csv and probes.csv identical to serial"
 
 echo "== an unstable run stops on every rank at the serial step, naming the same particle (global id)"
 cat > "$work/unstable.toml" <<'TOML'

@@ -76,7 +76,8 @@ pub struct ProbeRecord {
 pub struct ProbeState {
     /// The probe's name.
     pub name: String,
-    /// Row indices of the member particles (real rows, increasing).
+    /// Row indices of the member particles (real rows, increasing; global ids, the serial
+    /// rows, on ranks that hold halos).
     pub members: Vec<usize>,
     /// One record per energy-history record, in time order.
     pub records: Vec<ProbeRecord>,
@@ -97,20 +98,7 @@ impl ProbeState {
     /// is the same mean with less cancellation and makes a set moving in one piece give its
     /// velocity exactly. An empty set gives NaN (the scenario reader refuses one).
     pub fn measure(&self, time: Real, p: &Particles) -> ProbeRecord {
-        let Some(&first) = self.members.first() else {
-            let nan = Vec3::repeat(Real::NAN);
-            return ProbeRecord { time, velocity: nan, position: nan };
-        };
-        let (v_ref, x_ref) = (p.v[first], p.x[first]);
-        let mut mass = 0.0;
-        let mut dv = Vec3::zeros();
-        let mut dx = Vec3::zeros();
-        for &i in &self.members {
-            mass += p.m[i];
-            dv += (p.v[i] - v_ref) * p.m[i];
-            dx += (p.x[i] - x_ref) * p.m[i];
-        }
-        ProbeRecord { time, velocity: v_ref + dv / mass, position: x_ref + dx / mass }
+        mean_of(time, self.members.iter().map(|&i| (p.m[i], p.v[i], p.x[i])))
     }
 
     /// Append the record of `p` at `time` ([`ProbeState::measure`]).
@@ -118,6 +106,26 @@ impl ProbeState {
         let r = self.measure(time, p);
         self.records.push(r);
     }
+}
+
+/// The record at `time` of the members `(m, v, x)`, in member order: the mass-weighted means
+/// about the first member's values of [`ProbeState::measure`] (NaN when there is none). A run on
+/// ranks that hold halos gathers the members' values and gives the same bits.
+pub fn mean_of(time: Real, members: impl Iterator<Item = (Real, Vec3, Vec3)>) -> ProbeRecord {
+    let mut members = members.peekable();
+    let Some(&(_, v_ref, x_ref)) = members.peek() else {
+        let nan = Vec3::repeat(Real::NAN);
+        return ProbeRecord { time, velocity: nan, position: nan };
+    };
+    let mut mass = 0.0;
+    let mut dv = Vec3::zeros();
+    let mut dx = Vec3::zeros();
+    for (m, v, x) in members {
+        mass += m;
+        dv += (v - v_ref) * m;
+        dx += (x - x_ref) * m;
+    }
+    ProbeRecord { time, velocity: v_ref + dv / mass, position: x_ref + dx / mass }
 }
 
 /// The probes of a scenario at t = 0 ([`ProbeState::new`] for each, in scenario order).

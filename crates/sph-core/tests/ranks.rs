@@ -3,6 +3,7 @@
 //! MPI; scripts/test-mpi.sh checks the same with `mpirun`.
 
 use sph_core::output::{energy_csv, particles_csv};
+use sph_core::probe::probes_csv;
 use sph_core::ranks::Threads;
 use sph_core::scenario::{parse_scenario, Scenario};
 use sph_core::solver::checkpoint::{Checkpoint, CheckpointPart};
@@ -157,8 +158,8 @@ fn runs_on_ranks_have_the_serial_bits() {
 /// density, the kernel-gradient correction with XSPH, anisotropic smoothing) keep every row's
 /// lists on every rank and give the serial bits on 2 ranks; the scenes without list only their
 /// own rows there (`every_rank_lists_its_own_rows_and_reports_the_halo_of_its_cut`). Asked for
-/// halos, as `sph run` asks on several ranks unless `--replicated`, these scenes and one with a
-/// probe keep the replicated state, with the serial bits.
+/// halos, as `sph run` asks on several ranks unless `--replicated`, these scenes keep the
+/// replicated state, with the serial bits.
 #[test]
 fn stages_that_read_every_rows_neighbours_keep_the_whole_lists_on_ranks() {
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/taylor/case07_iron.toml"))
@@ -198,20 +199,6 @@ fn stages_that_read_every_rows_neighbours_keep_the_whole_lists_on_ranks() {
             assert_serial_bits(&format!("{what}, asked for halos: {halos}"), &got, &want);
         }
     }
-    let probe = "[[probe]]\nname = \"foot\"\nbody = \"bar\"\nregion = { type = \"box\", min = [-1e-3, -1e-3, 0.0], max = [1e-3, 1e-3, 1e-3] }\n";
-    let mut sc = parse_scenario(&format!("{text}\n{probe}"), "taylor.toml").expect("scenario with a probe");
-    sc.max_steps = Some(10);
-    let mut serial = Solver::new(sc.clone());
-    serial.run(|_| true).expect("serial run");
-    let got = on_thread_ranks(2, |ex| {
-        let mut s = Solver::new_on_ranks_with_halos(sc.clone(), Box::new(ex));
-        let on = s.set_halo_decomposition(true);
-        s.run(|_| true).expect("run on ranks");
-        (outputs(&s), on || s.holds_halo_only(), s.probes.len())
-    });
-    assert!(got.iter().all(|g| !g.1 && g.2 == 1), "a scene with a probe took halos, or lost its probe");
-    let got: Vec<_> = got.into_iter().map(|g| g.0).collect();
-    assert_serial_bits("a scene with a probe, asked for halos", &got, &outputs(&serial));
 }
 
 /// A checkpoint of a serial run, resumed on 2 and 3 ranks ([`Solver::from_checkpoint_on_ranks`],
@@ -380,4 +367,48 @@ fn every_rank_lists_its_own_rows_and_reports_the_halo_of_its_cut() {
     assert_eq!(reports[0], reports[1], "the ranks disagree on the cut or its halo");
     let (bounds, halo) = &reports[0];
     assert_eq!(halo, &halo_rows(serial.neighbour_list(), bounds, serial.particles.n_real));
+}
+
+/// Velocity probes on 2 and 3 ranks holding halos from the setup: one at the bar's foot (the
+/// rows of one rank) and one along its whole axis (members on every rank); every rank records
+/// the serial run's `probes.csv` byte for byte, a record after every step, and the state gathered
+/// on rank 0 has the serial bits.
+#[test]
+fn probes_on_ranks_holding_halos_record_the_serial_means() {
+    let [taylor, _] = bar_and_coarse_impact();
+    let probes =
+        [("foot", "[-1e-3, -1e-3, 0.0]", "[1e-3, 1e-3, 1e-3]"), ("axis", "[-1e-3, -1e-3, 0.0]", "[1e-3, 1e-3, 1.0]")]
+            .map(|(name, min, max)| {
+                format!(
+            "[[probe]]\nname = \"{name}\"\nbody = \"bar\"\nregion = {{ type = \"box\", min = {min}, max = {max} }}\n"
+        )
+            })
+            .concat();
+    let mut sc = parse_scenario(&format!("{taylor}\n{probes}"), "taylor.toml").expect("scenario with probes");
+    (sc.max_steps, sc.energy_every) = (Some(20), 0.0);
+    let mut serial = Solver::new(sc.clone());
+    serial.run(|_| true).expect("serial run");
+    let want_probes = probes_csv(&serial.probes);
+    let (records, n) = (serial.probes[1].records.len(), serial.n_particles());
+    assert!(records > 20, "{records} records of 20 steps");
+    for ranks in [2, 3] {
+        let got = on_thread_ranks(ranks, |ex| {
+            let mut s = Solver::new_on_ranks_with_halos(sc.clone(), Box::new(ex));
+            let on = s.holds_halo_only() && s.particles.n_real < n;
+            s.run(|_| true).expect("run on ranks");
+            let csv = probes_csv(&s.probes);
+            let (r, bounds, _) = s.own_piece().expect("ranks");
+            let axis_owned = s.probes[1].members.iter().filter(|&&g| (bounds[r]..bounds[r + 1]).contains(&g)).count();
+            s.gather_on_first_rank();
+            let whole = !s.holds_halo_only() && s.particles.n_real == n;
+            (on && axis_owned > 0, csv, whole.then(|| outputs(&s)))
+        });
+        for (rank, (on, csv, _)) in got.iter().enumerate() {
+            assert!(*on, "{ranks} ranks, rank {rank}: no halos in a scene with probes, or no axis member owned");
+            assert!(*csv == want_probes, "{ranks} ranks, rank {rank}: probes.csv differs from the serial run's");
+        }
+        let got: Vec<_> = got.into_iter().filter_map(|g| g.2).collect();
+        assert_eq!(got.len(), 1, "{ranks} ranks: ranks holding every row at the end");
+        assert_serial_bits(&format!("probes on {ranks} ranks"), &got, &outputs(&serial));
+    }
 }

@@ -73,7 +73,11 @@ impl Solver {
     pub(crate) fn record_energy(&mut self) {
         let rec = self.energy();
         self.history.push(rec);
-        crate::probe::record_all(&mut self.probes, self.clock.time, &self.particles);
+        if self.holds_halo_only() {
+            self.record_probes_over_ranks();
+        } else {
+            crate::probe::record_all(&mut self.probes, self.clock.time, &self.particles);
+        }
         self.records.next_record = self.clock.time + self.scenario.energy_every;
     }
 }

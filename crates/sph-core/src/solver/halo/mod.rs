@@ -24,6 +24,7 @@
 
 mod candidates;
 mod gather;
+mod probes;
 
 use super::rows::Source;
 use super::Solver;
@@ -40,7 +41,7 @@ use candidates::Candidates;
 impl Solver {
     /// Hold only this rank's own rows and their halo from now on (`true`), or every row again
     /// (`false`, [`Solver::replicate`]). Returns whether the decomposition is on: it needs a run
-    /// on several ranks in which only the pair pass reads the neighbour lists, without probes,
+    /// on several ranks in which only the pair pass reads the neighbour lists, without
     /// Grady-Kipp flaws or users' damage laws (which read rows by index). The bits are those of
     /// the serial run either way. While on, the public `particles` hold this rank's rows only
     /// ([`Solver::global_ids`]) between the calls of [`Solver::replicate`], which the measures
@@ -62,10 +63,10 @@ impl Solver {
     }
 
     /// True when the run can hold halos: several ranks, only the pair pass reading the neighbour
-    /// lists, no probes, no Grady-Kipp flaws and no users' damage laws (which read rows by index).
+    /// lists, no Grady-Kipp flaws and no users' damage laws (which read rows by index).
     pub(crate) fn halo_eligible(&self) -> bool {
         let damage_ok = self.damage.as_ref().is_none_or(|d| d.rows_migrate());
-        self.ranks.as_ref().is_some_and(|rk| rk.own_lists()) && self.probes.is_empty() && damage_ok
+        self.ranks.as_ref().is_some_and(|rk| rk.own_lists()) && damage_ok
     }
 
     /// True when this rank holds only its own rows and their halo.
