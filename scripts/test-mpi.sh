@@ -35,6 +35,8 @@ name = "foot"
 body = "bar"
 region = { type = "box", min = [-2e-3, -2e-3, 0.0], max = [2e-3, 2e-3, 2e-3] }'
 echo "$foot" >> "$work/taylor.toml"
+# Grady-Kipp spall (flaws read by global id, a probe at the rear face), to 2 us.
+sed -e 's/^end_time = .*/end_time = 2.0e-6/' scenarios/verification/spall_grady_kipp_coarse.toml > "$work/spall.toml"
 cat >> "$work/normal.toml" <<'TOML'
 
 [[probe]]
@@ -70,9 +72,12 @@ snapshot_pieces() {
     echo "taylor on $r ranks: $n snapshots in $r pieces each, read back as the serial snapshots"
 }
 
-for sc in taylor normal; do
+for sc in taylor normal spall; do
     "$SERIAL" run "$work/$sc.toml" --out "$work/$sc-serial" --quiet --threads 1
     for r in $ranks_list; do
+        # The spall's 1,500 steps on 3 ranks of this 2-core machine take two minutes (each
+        # collective waits for a rank the scheduler has set aside); the thread-rank test covers 3.
+        [ "$sc" != spall ] || [ "$r" -le 2 ] || continue
         t0=$(date +%s.%N)
         timeout "$limit" mpirun -n "$r" "$SPH" run "$work/$sc.toml" --out "$work/$sc-$r" --quiet --threads 1 \
             || fail "$sc on $r ranks: exit code $?"
@@ -104,9 +109,10 @@ assert s["neighbour_rebuilds"] == serial["neighbour_rebuilds"], (s["neighbour_re
 done
 
 echo "== the replicated state (--replicated): every rank holds every particle, same bits"
-for sc in taylor normal; do
+for sc in taylor normal spall; do
     for r in $ranks_list; do
         [ "$r" -gt 1 ] || continue
+        [ "$sc" != spall ] || [ "$r" -le 2 ] || continue
         timeout "$limit" mpirun -n "$r" "$SPH" run "$work/$sc.toml" --out "$work/$sc-repl-$r" --quiet --threads 1 --replicated \
             || fail "$sc on $r ranks with --replicated: exit code $?"
         # Every rank's rows and halo under the last cut (docs/parallel.md, "Halo fraction"): the

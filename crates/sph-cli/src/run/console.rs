@@ -41,8 +41,8 @@ pub(super) fn announce(solver: &Solver, resumed: bool, threads: usize, halo: boo
             match (halo, asked) {
                 (true, _) => "halo decomposition: each rank holds its own rows and their halo",
                 (false, true) => {
-                    "replicated state, which this scene needs: Grady-Kipp flaws, a user's damage law \
-                     or a stage reading every row's neighbours"
+                    "replicated state, which this scene needs: a user's damage law or a stage reading \
+                     every row's neighbours"
                 }
                 (false, false) => "replicated state (--replicated)",
             }

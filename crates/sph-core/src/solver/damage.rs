@@ -34,9 +34,11 @@ pub(crate) struct BodyDamage {
 }
 
 impl BodyDamage {
-    /// True when the body's damage does not depend on a row's index (no flaws, no users' laws).
+    /// True when the body's damage is a function of the row's state alone (no users' laws, which
+    /// may keep state of their own by row), so that a halo row's damage, computed from the
+    /// owner's bits on another rank, is the owner's.
     pub(crate) fn index_free(&self) -> bool {
-        self.gk.is_none() && self.custom.is_empty()
+        self.custom.is_empty()
     }
 
     fn new(mat: &Material) -> BodyDamage {
@@ -74,22 +76,15 @@ impl BodyDamage {
 #[derive(Clone, Debug)]
 pub(crate) struct DamageState {
     pub(crate) bodies: Vec<BodyDamage>,
+    /// The flaws of every row of the run by global id (the serial row), on every rank, also on
+    /// ranks that hold halos (their rows' damage reads them by global id); none without a
+    /// Grady-Kipp body.
     flaws: FlawSet,
     /// Undamaged pressure of each real particle at the last evaluation (Pa).
     pub(crate) p_raw: Vec<Real>,
 }
 
 impl DamageState {
-    /// True when no row has flaws.
-    pub(crate) fn flaws_are_empty(&self) -> bool {
-        self.flaws.thresholds.is_empty()
-    }
-
-    /// Replace the flaws.
-    pub(crate) fn set_flaws(&mut self, flaws: FlawSet) {
-        self.flaws = flaws;
-    }
-
     /// `None` when no material has a damage model. The flaws of body `b` are drawn with the seed
     /// of its material's model plus `b`, so two bodies of one material get different flaws.
     pub(crate) fn new(sc: &Scenario, p: &Particles) -> Option<DamageState> {
@@ -98,7 +93,8 @@ impl DamageState {
         }
         let bodies: Vec<BodyDamage> = sc.bodies.iter().map(|b| BodyDamage::new(&sc.materials[b.material])).collect();
         let mut flaws = FlawSet::empty_rows(0);
-        for (b, range) in p.body_ranges.iter().enumerate() {
+        let with_flaws = if bodies.iter().any(|b| b.gk.is_some()) { &p.body_ranges[..] } else { &[] };
+        for (b, range) in with_flaws.iter().enumerate() {
             match bodies[b].gk {
                 Some(g) => {
                     let rho0 = sc.materials[sc.bodies[b].material].rho0();
@@ -117,9 +113,10 @@ impl Solver {
     /// The damage stage, after the EOS and the predicted radial return: with `dt > 0` each
     /// particle's damage is updated from its undamaged pressure and stress (cut-off and
     /// Grady-Kipp), then its pressure becomes the damaged one. Per particle, so the result does
-    /// not depend on the number of threads.
+    /// not depend on the number of threads (nor on the ranks: a row's flaws are its global id's).
     pub(crate) fn damage_stage(&mut self, dt: Real) {
         let p = &mut self.particles;
+        let gids = self.ranks.as_ref().and_then(|rk| rk.layout.as_ref()).map(|l| l.gids.as_slice());
         let (Some(ds), Some(d)) = (self.damage.as_mut(), p.damage.as_mut()) else { return };
         let n = p.n_real;
         let support = self.scenario.kernel.support();
@@ -137,7 +134,9 @@ impl Solver {
                     if let (Some(g), true) = (bd.gk, bd.young > 0.0) {
                         let sigma = s.map_or(Sym3::isotropic(-pr[k]), |s| s[i] - Sym3::isotropic(pr[k]));
                         let eps = max_principal(&sigma) / bd.young;
-                        d[k] = g.update(d[k], eps, flaws.row(i), dt, bd.crack_speed, support * h[i]);
+                        // The flaws of the row's global id (the row itself in one process).
+                        let row_flaws = flaws.row(gids.map_or(i, |g| g[i]));
+                        d[k] = g.update(d[k], eps, row_flaws, dt, bd.crack_speed, support * h[i]);
                     }
                     for law in &bd.custom {
                         let stress = s.map_or(Sym3::isotropic(-pr[k]), |s| s[i] - Sym3::isotropic(pr[k]));

@@ -67,12 +67,10 @@ impl Solver {
         self.ranks = Some(rk);
     }
 
-    /// After the columns were gathered: `n` real rows, no ghost rows, no flaws.
+    /// After the columns were gathered: `n` real rows, no ghost rows (the flaws are every row's
+    /// already).
     fn hold_every_row(&mut self, n: usize) {
         rows::finish_rows(&mut self.particles, n);
-        if let Some(d) = self.damage.as_mut() {
-            d.set_rows(n);
-        }
     }
 }
 

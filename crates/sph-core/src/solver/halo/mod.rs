@@ -30,7 +30,6 @@ use super::rows::Source;
 use super::Solver;
 use crate::boundary;
 use crate::exact_sum::ExactSum;
-use crate::material::damage::FlawSet;
 use crate::math::{Real, Vec3};
 use crate::neighbors::NeighbourList;
 use crate::par::{exact_accumulators, exact_sums};
@@ -41,8 +40,8 @@ use candidates::Candidates;
 impl Solver {
     /// Hold only this rank's own rows and their halo from now on (`true`), or every row again
     /// (`false`, [`Solver::replicate`]). Returns whether the decomposition is on: it needs a run
-    /// on several ranks in which only the pair pass reads the neighbour lists, without
-    /// Grady-Kipp flaws or users' damage laws (which read rows by index). The bits are those of
+    /// on several ranks in which only the pair pass reads the neighbour lists, without users'
+    /// damage laws (which may keep state by row index). The bits are those of
     /// the serial run either way. While on, the public `particles` hold this rank's rows only
     /// ([`Solver::global_ids`]) between the calls of [`Solver::replicate`], which the measures
     /// and the writers need first.
@@ -63,7 +62,7 @@ impl Solver {
     }
 
     /// True when the run can hold halos: several ranks, only the pair pass reading the neighbour
-    /// lists, no Grady-Kipp flaws and no users' damage laws (which read rows by index).
+    /// lists, no users' damage laws (which may keep state by row index).
     pub(crate) fn halo_eligible(&self) -> bool {
         let damage_ok = self.damage.as_ref().is_none_or(|d| d.rows_migrate());
         self.ranks.as_ref().is_some_and(|rk| rk.own_lists()) && damage_ok
@@ -299,9 +298,6 @@ impl Solver {
         };
         let arrived = sources.iter().filter(|s| matches!(s, Source::Packed(_))).count();
         self.assemble_rows(&sources, &packed);
-        if let Some(d) = self.damage.as_mut() {
-            d.set_rows(gids.len());
-        }
         arrived as u64
     }
 
@@ -382,15 +378,10 @@ fn new_layout(rk: &Ranks, gids: Vec<usize>, own: std::ops::Range<usize>) -> Layo
 }
 
 impl super::damage::DamageState {
-    /// True when nothing of the damage state is tied to a row's index (no Grady-Kipp flaws, no
-    /// users' laws), so that rows can move between ranks with their damage columns alone.
+    /// True when no body's damage is a user's law (which may keep state by row index): rows
+    /// can then move between ranks with their damage columns alone (the Grady-Kipp flaws are
+    /// read by global id).
     pub(crate) fn rows_migrate(&self) -> bool {
-        self.bodies.iter().all(|b| b.index_free()) && self.flaws_are_empty()
-    }
-
-    /// After the rows changed: `n` rows without flaws.
-    pub(crate) fn set_rows(&mut self, n: usize) {
-        debug_assert!(self.flaws_are_empty());
-        self.set_flaws(FlawSet::empty_rows(n));
+        self.bodies.iter().all(|b| b.index_free())
     }
 }

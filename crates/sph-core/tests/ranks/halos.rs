@@ -1,0 +1,162 @@
+//! The halo decomposition on thread ranks: each rank holds its own rows and their halo, with
+//! the serial bits, its Verlet check rebuilding at the serial steps, its probes and damage too.
+
+use super::*;
+
+/// The [`Solver::run`] progress callback that pushes onto `log` the rebuilds since `first` after
+/// each step of `s`, and goes on.
+fn rebuilds_after_steps(s: &Solver, first: u64, log: &mut Vec<u64>) -> bool {
+    log.push(s.counters.rebuilds - first);
+    true
+}
+
+/// The iron Taylor bar and the coarse normal impact with the halo decomposition on 2 and 3 thread
+/// ranks, switched on after a replicated setup and taken at the setup: each rank holds only its
+/// own rows and their halo (fewer rows than the run has), lists them among the rows the ranks
+/// near it send (not every row's position), rows move between ranks at the rebuilds, which come at
+/// the serial run's steps, and the state gathered at the end, on every rank or on rank 0
+/// alone, has the serial bits.
+#[test]
+fn a_halo_decomposition_keeps_the_serial_bits() {
+    let [taylor, normal] = bar_and_coarse_impact();
+    for (name, text, steps) in [("taylor", taylor, 60), ("normal", normal, 40)] {
+        let mut sc = parse_scenario(&text, &format!("{name}.toml")).expect("scenario");
+        sc.max_steps = Some(steps);
+        let mut serial = Solver::new(sc.clone());
+        let first = serial.counters.rebuilds;
+        let mut serial_rebuilds = Vec::new();
+        serial.run(|s| rebuilds_after_steps(s, first, &mut serial_rebuilds)).expect("serial run");
+        let want = outputs(&serial);
+        let n = serial.n_particles();
+        // Halos switched on after a replicated setup, and from the start (the first lists and
+        // the initial evaluation on the local rows only).
+        for (ranks, from_start) in [(2, false), (3, false), (2, true), (3, true)] {
+            let got = on_thread_ranks(ranks, |ex| {
+                // No assertion before the last collective: a rank that stops leaves the others
+                // waiting.
+                let (mut s, on) = if from_start {
+                    let s = Solver::new_on_ranks_with_halos(sc.clone(), Box::new(ex));
+                    let on = s.holds_halo_only() && s.particles.n_real < n;
+                    (s, on)
+                } else {
+                    let mut s = Solver::new_on_ranks(sc.clone(), Box::new(ex));
+                    let on = s.set_halo_decomposition(true);
+                    (s, on)
+                };
+                let (built, mut rebuilt) = (s.counters.rebuilds, Vec::new());
+                s.run(|s| rebuilds_after_steps(s, built, &mut rebuilt)).expect("run on ranks");
+                let (halo_only, held) = (s.holds_halo_only(), s.particles.n_real);
+                let st = s.exchange_stats().expect("ranks");
+                // The end: every row on every rank, or (the CLI's end of a completed run) on
+                // rank 0 alone, the others keeping their halos.
+                if from_start {
+                    s.gather_on_first_rank();
+                } else {
+                    s.replicate();
+                }
+                let whole = !s.holds_halo_only() && s.n_particles() == n && s.particles.n_real == n;
+                let ended = if from_start && st.rank > 0 { halo_only && s.holds_halo_only() } else { whole };
+                let out = whole.then(|| outputs(&s));
+                (out, (on && halo_only && ended, held, rebuilt, st.arrived_rows, st.listed_among))
+            });
+            let facts: Vec<_> = got.iter().map(|g| g.1.clone()).collect();
+            let what = if from_start {
+                format!("{name} on {ranks} ranks, halos from the setup")
+            } else {
+                format!("{name} on {ranks} ranks")
+            };
+            let brief: Vec<_> = facts.iter().map(|f| (f.0, f.1, f.2.last(), f.3, f.4)).collect();
+            eprintln!("{what}: (halos, rows held, rebuilds, rows arrived, listed among) {brief:?} of {n} rows");
+            for (on, held, rebuilt, _, among) in &facts {
+                assert!(*on, "{what}: no halo decomposition, or not gathered as asked at the end");
+                assert!(*held < n, "{what}: a rank holds {held} of {n} rows");
+                // The last rebuild listed the own rows among the rows near them, not every row.
+                assert!(*among < n, "{what}: a rank listed its rows among {among} of {n}");
+                // The Verlet check over the ranks decides as one process does, at every step.
+                assert!(rebuilt.last() > Some(&0), "{what}: no rebuild with halos");
+                assert_eq!(*rebuilt, serial_rebuilds, "{what}: rebuilds after each step, with halos and serial");
+            }
+            assert!(facts.iter().map(|f| f.3).sum::<u64>() > 0, "{what}: no row moved between ranks");
+            // Every rank's outputs, or rank 0's alone when gathered there.
+            let got: Vec<_> = got.into_iter().map_while(|g| g.0).collect();
+            assert_eq!(got.len(), if from_start { 1 } else { ranks }, "{what}: ranks holding every row at the end");
+            assert_serial_bits(&format!("{what}, with halos"), &got, &want);
+        }
+    }
+}
+
+/// Velocity probes on 2 and 3 ranks holding halos from the setup: one at the bar's foot (the
+/// rows of one rank) and one along its whole axis (members on every rank); every rank records
+/// the serial run's `probes.csv` byte for byte, a record after every step, and the state gathered
+/// on rank 0 has the serial bits.
+#[test]
+fn probes_on_ranks_holding_halos_record_the_serial_means() {
+    let [taylor, _] = bar_and_coarse_impact();
+    let probes =
+        [("foot", "[-1e-3, -1e-3, 0.0]", "[1e-3, 1e-3, 1e-3]"), ("axis", "[-1e-3, -1e-3, 0.0]", "[1e-3, 1e-3, 1.0]")]
+            .map(|(name, min, max)| {
+                format!(
+            "[[probe]]\nname = \"{name}\"\nbody = \"bar\"\nregion = {{ type = \"box\", min = {min}, max = {max} }}\n"
+        )
+            })
+            .concat();
+    let mut sc = parse_scenario(&format!("{taylor}\n{probes}"), "taylor.toml").expect("scenario with probes");
+    (sc.max_steps, sc.energy_every) = (Some(20), 0.0);
+    let mut serial = Solver::new(sc.clone());
+    serial.run(|_| true).expect("serial run");
+    let want_probes = probes_csv(&serial.probes);
+    let (records, n) = (serial.probes[1].records.len(), serial.n_particles());
+    assert!(records > 20, "{records} records of 20 steps");
+    for ranks in [2, 3] {
+        let got = on_thread_ranks(ranks, |ex| {
+            let mut s = Solver::new_on_ranks_with_halos(sc.clone(), Box::new(ex));
+            let on = s.holds_halo_only() && s.particles.n_real < n;
+            s.run(|_| true).expect("run on ranks");
+            let csv = probes_csv(&s.probes);
+            let (r, bounds, _) = s.own_piece().expect("ranks");
+            let axis_owned = s.probes[1].members.iter().filter(|&&g| (bounds[r]..bounds[r + 1]).contains(&g)).count();
+            s.gather_on_first_rank();
+            let whole = !s.holds_halo_only() && s.particles.n_real == n;
+            (on && axis_owned > 0, csv, whole.then(|| outputs(&s)))
+        });
+        for (rank, (on, csv, _)) in got.iter().enumerate() {
+            assert!(*on, "{ranks} ranks, rank {rank}: no halos in a scene with probes, or no axis member owned");
+            assert!(*csv == want_probes, "{ranks} ranks, rank {rank}: probes.csv differs from the serial run's");
+        }
+        let got: Vec<_> = got.into_iter().filter_map(|g| g.2).collect();
+        assert_eq!(got.len(), 1, "{ranks} ranks: ranks holding every row at the end");
+        assert_serial_bits(&format!("probes on {ranks} ranks"), &got, &outputs(&serial));
+    }
+}
+
+/// Grady-Kipp fragmentation (the coarse spall scene to 2 us, 1200 rows in a duct of ghost
+/// walls) on 2 and 3 ranks holding halos from the setup: the flaws are read by the rows' global
+/// ids, so the spall damage, its probe and the state gathered on rank 0 are the serial bits.
+#[test]
+fn grady_kipp_flaws_on_ranks_holding_halos_keep_the_serial_bits() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/verification/spall_grady_kipp_coarse.toml");
+    let text = std::fs::read_to_string(path).expect("scenario");
+    let mut sc = parse_scenario(&text, path).expect("scenario");
+    sc.end_time = 2.0e-6;
+    let mut serial = Solver::new(sc.clone());
+    serial.run(|_| true).expect("serial run");
+    let n = serial.n_particles();
+    let damaged = serial.particles.damage.as_ref().expect("damage").iter().filter(|&&d| d > 0.0).count();
+    assert!(damaged > n / 20, "{damaged} of {n} rows damaged: the spall did not open");
+    let want_probes = probes_csv(&serial.probes);
+    for ranks in [2, 3] {
+        let got = on_thread_ranks(ranks, |ex| {
+            let mut s = Solver::new_on_ranks_with_halos(sc.clone(), Box::new(ex));
+            let on = s.holds_halo_only() && s.particles.n_real < n;
+            s.run(|_| true).expect("run on ranks");
+            let csv = probes_csv(&s.probes);
+            s.gather_on_first_rank();
+            let whole = !s.holds_halo_only() && s.particles.n_real == n;
+            (on && csv == want_probes, whole.then(|| outputs(&s)))
+        });
+        assert!(got.iter().all(|g| g.0), "{ranks} ranks: no halos, or probes.csv differs from the serial run's");
+        let got: Vec<_> = got.into_iter().filter_map(|g| g.1).collect();
+        assert_eq!(got.len(), 1, "{ranks} ranks: ranks holding every row at the end");
+        assert_serial_bits(&format!("Grady-Kipp on {ranks} ranks"), &got, &outputs(&serial));
+    }
+}

@@ -1,0 +1,55 @@
+//! A run on several ranks has the serial run's bits (docs/parallel.md): the ranks here are threads
+//! of the test process (`sph_core::ranks::Threads`), so that every build checks it, with or without
+//! MPI; scripts/test-mpi.sh checks the same with `mpirun`.
+
+mod checkpoints;
+mod halos;
+mod replicated;
+
+use sph_core::output::{energy_csv, particles_csv};
+use sph_core::probe::probes_csv;
+use sph_core::ranks::Threads;
+use sph_core::scenario::{parse_scenario, Scenario};
+use sph_core::solver::checkpoint::{Checkpoint, CheckpointPart};
+use sph_core::solver::Solver;
+
+/// `rank` run on each of `ranks` ranks that are threads of this process ([`Threads`]), all at
+/// once; their results in rank order.
+fn on_thread_ranks<T: Send>(ranks: usize, rank: impl Fn(Threads) -> T + Sync) -> Vec<T> {
+    std::thread::scope(|scope| {
+        let runs: Vec<_> = Threads::group(ranks).into_iter().map(|ex| scope.spawn(|| rank(ex))).collect();
+        runs.into_iter().map(|r| r.join().expect("rank thread")).collect()
+    })
+}
+
+/// What a run on ranks must share with the serial run: particles.csv, energy.csv and the pair count.
+fn outputs(s: &Solver) -> (String, String, u64) {
+    (particles_csv(s), energy_csv(&s.history), s.counters.pair_interactions)
+}
+
+/// The [`outputs`] of `sc` run to its end in one process.
+fn serial_outputs(sc: &Scenario) -> (String, String, u64) {
+    let mut serial = Solver::new(sc.clone());
+    serial.run(|_| true).expect("serial run");
+    outputs(&serial)
+}
+
+/// The iron Taylor bar (case 7) and the normal impact at twice the paper's spacing, as text.
+fn bar_and_coarse_impact() -> [String; 2] {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/");
+    let read = |f: &str| std::fs::read_to_string(format!("{root}{f}")).expect("scenario file");
+    let normal = read("impact/normal.toml")
+        .replace("spacing = 0.65e-3", "spacing = 1.3e-3")
+        .replace("spacing = 0.625e-3", "spacing = 1.25e-3")
+        .replace("center = [0.0, 0.0, 5.0e-3]", "center = [0.0, 0.0, 5.6e-3]");
+    [read("taylor/case07_iron.toml"), normal]
+}
+
+/// Every rank's outputs `got` are the serial run's `want`; `what` names the run in the messages.
+fn assert_serial_bits(what: &str, got: &[(String, String, u64)], want: &(String, String, u64)) {
+    for (rank, g) in got.iter().enumerate() {
+        assert!(g.0 == want.0, "{what}, rank {rank}: particles.csv differs");
+        assert!(g.1 == want.1, "{what}, rank {rank}: energy.csv differs");
+        assert_eq!(g.2, want.2, "{what}, rank {rank}: pairs");
+    }
+}
