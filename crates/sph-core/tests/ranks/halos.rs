@@ -85,47 +85,66 @@ fn a_halo_decomposition_keeps_the_serial_bits() {
     }
 }
 
+/// `sc` on `ranks` thread ranks holding halos from the setup against its serial run `serial`:
+/// every rank holds fewer rows than the run and passes `check` after the run, records the serial
+/// `probes.csv`, and the state gathered on rank 0 has the serial bits.
+fn assert_halo_run_is_serial(
+    what: &str,
+    sc: &Scenario,
+    ranks: usize,
+    serial: &Solver,
+    check: impl Fn(&Solver) -> bool + Sync,
+) {
+    let (want_probes, n) = (probes_csv(&serial.probes), serial.n_particles());
+    let got = on_thread_ranks(ranks, |ex| {
+        // No assertion before the last collective (the gather).
+        let mut s = Solver::new_on_ranks_with_halos(sc.clone(), Box::new(ex));
+        let on = s.holds_halo_only() && s.particles.n_real < n;
+        s.run(|_| true).expect("run on ranks");
+        let (checked, csv) = (check(&s), probes_csv(&s.probes));
+        s.gather_on_first_rank();
+        let whole = !s.holds_halo_only() && s.particles.n_real == n;
+        ((on, checked, csv), whole.then(|| outputs(&s)))
+    });
+    for (rank, ((on, checked, csv), _)) in got.iter().enumerate() {
+        assert!(*on, "{what} on {ranks} ranks, rank {rank}: no halos");
+        assert!(*checked, "{what} on {ranks} ranks, rank {rank}: the check of its state failed");
+        assert!(*csv == want_probes, "{what} on {ranks} ranks, rank {rank}: probes.csv differs from the serial run's");
+    }
+    let got: Vec<_> = got.into_iter().filter_map(|g| g.1).collect();
+    assert_eq!(got.len(), 1, "{what} on {ranks} ranks: ranks holding every row at the end");
+    assert_serial_bits(&format!("{what} on {ranks} ranks"), &got, &outputs(serial));
+}
+
+/// A `[[probe]]` table of the body `bar` over the box `min..max` (m).
+fn probe_table(name: &str, min: [f64; 3], max: [f64; 3]) -> String {
+    format!(
+        "[[probe]]\nname = \"{name}\"\nbody = \"bar\"\nregion = {{ type = \"box\", min = {min:?}, max = {max:?} }}\n"
+    )
+}
+
 /// Velocity probes on 2 and 3 ranks holding halos from the setup: one at the bar's foot (the
-/// rows of one rank) and one along its whole axis (members on every rank); every rank records
-/// the serial run's `probes.csv` byte for byte, a record after every step, and the state gathered
-/// on rank 0 has the serial bits.
+/// rows of one rank) and one along its whole axis (members owned by every rank); every rank
+/// records the serial run's `probes.csv` byte for byte, a record after every step, and the state
+/// gathered on rank 0 has the serial bits.
 #[test]
 fn probes_on_ranks_holding_halos_record_the_serial_means() {
     let [taylor, _] = bar_and_coarse_impact();
-    let probes =
-        [("foot", "[-1e-3, -1e-3, 0.0]", "[1e-3, 1e-3, 1e-3]"), ("axis", "[-1e-3, -1e-3, 0.0]", "[1e-3, 1e-3, 1.0]")]
-            .map(|(name, min, max)| {
-                format!(
-            "[[probe]]\nname = \"{name}\"\nbody = \"bar\"\nregion = {{ type = \"box\", min = {min}, max = {max} }}\n"
-        )
-            })
-            .concat();
-    let mut sc = parse_scenario(&format!("{taylor}\n{probes}"), "taylor.toml").expect("scenario with probes");
+    let foot = probe_table("foot", [-1e-3, -1e-3, 0.0], [1e-3, 1e-3, 1e-3]);
+    let axis = probe_table("axis", [-1e-3, -1e-3, 0.0], [1e-3, 1e-3, 1.0]);
+    let mut sc = parse_scenario(&format!("{taylor}\n{foot}{axis}"), "taylor.toml").expect("scenario with probes");
     (sc.max_steps, sc.energy_every) = (Some(20), 0.0);
     let mut serial = Solver::new(sc.clone());
     serial.run(|_| true).expect("serial run");
-    let want_probes = probes_csv(&serial.probes);
-    let (records, n) = (serial.probes[1].records.len(), serial.n_particles());
+    let records = serial.probes[1].records.len();
     assert!(records > 20, "{records} records of 20 steps");
+    // Every rank owns members of the axis probe.
+    let axis_owned = |s: &Solver| {
+        let (r, bounds, _) = s.own_piece().expect("ranks");
+        s.probes[1].members.iter().any(|g| (bounds[r]..bounds[r + 1]).contains(g))
+    };
     for ranks in [2, 3] {
-        let got = on_thread_ranks(ranks, |ex| {
-            let mut s = Solver::new_on_ranks_with_halos(sc.clone(), Box::new(ex));
-            let on = s.holds_halo_only() && s.particles.n_real < n;
-            s.run(|_| true).expect("run on ranks");
-            let csv = probes_csv(&s.probes);
-            let (r, bounds, _) = s.own_piece().expect("ranks");
-            let axis_owned = s.probes[1].members.iter().filter(|&&g| (bounds[r]..bounds[r + 1]).contains(&g)).count();
-            s.gather_on_first_rank();
-            let whole = !s.holds_halo_only() && s.particles.n_real == n;
-            (on && axis_owned > 0, csv, whole.then(|| outputs(&s)))
-        });
-        for (rank, (on, csv, _)) in got.iter().enumerate() {
-            assert!(*on, "{ranks} ranks, rank {rank}: no halos in a scene with probes, or no axis member owned");
-            assert!(*csv == want_probes, "{ranks} ranks, rank {rank}: probes.csv differs from the serial run's");
-        }
-        let got: Vec<_> = got.into_iter().filter_map(|g| g.2).collect();
-        assert_eq!(got.len(), 1, "{ranks} ranks: ranks holding every row at the end");
-        assert_serial_bits(&format!("probes on {ranks} ranks"), &got, &outputs(&serial));
+        assert_halo_run_is_serial("probes", &sc, ranks, &serial, axis_owned);
     }
 }
 
@@ -143,20 +162,7 @@ fn grady_kipp_flaws_on_ranks_holding_halos_keep_the_serial_bits() {
     let n = serial.n_particles();
     let damaged = serial.particles.damage.as_ref().expect("damage").iter().filter(|&&d| d > 0.0).count();
     assert!(damaged > n / 20, "{damaged} of {n} rows damaged: the spall did not open");
-    let want_probes = probes_csv(&serial.probes);
     for ranks in [2, 3] {
-        let got = on_thread_ranks(ranks, |ex| {
-            let mut s = Solver::new_on_ranks_with_halos(sc.clone(), Box::new(ex));
-            let on = s.holds_halo_only() && s.particles.n_real < n;
-            s.run(|_| true).expect("run on ranks");
-            let csv = probes_csv(&s.probes);
-            s.gather_on_first_rank();
-            let whole = !s.holds_halo_only() && s.particles.n_real == n;
-            (on && csv == want_probes, whole.then(|| outputs(&s)))
-        });
-        assert!(got.iter().all(|g| g.0), "{ranks} ranks: no halos, or probes.csv differs from the serial run's");
-        let got: Vec<_> = got.into_iter().filter_map(|g| g.1).collect();
-        assert_eq!(got.len(), 1, "{ranks} ranks: ranks holding every row at the end");
-        assert_serial_bits(&format!("Grady-Kipp on {ranks} ranks"), &got, &outputs(&serial));
+        assert_halo_run_is_serial("Grady-Kipp", &sc, ranks, &serial, |_| true);
     }
 }
