@@ -14,9 +14,12 @@ use crate::plan::Plan;
 use crate::probe::ProbeState;
 use crate::scenario::{parse_scenario, Scenario, Wall};
 use serde::{Deserialize, Serialize};
+use std::ops::Range;
 
 mod parts;
+
 pub use parts::CheckpointPart;
+use parts::{cut, particle_rows};
 
 /// Format version of [`Checkpoint`]; a mismatch is refused rather than misread. Format 2 dropped
 /// the continuity rate (only its logarithmic form is used) and stores `divv` and `balsara` only
@@ -97,7 +100,15 @@ impl Checkpoint {
 impl Solver {
     /// Capture the evolving state.
     pub fn checkpoint(&self) -> Checkpoint {
-        let (nb, r) = (&self.neighbours, &self.rates);
+        self.checkpoint_rows(&(0..self.particles.n_real), true)
+    }
+
+    /// The evolving state with, of every per-particle column, only the real rows `rows` (and the
+    /// ghost rows after them when `tail`), each column copied once: a rank's part costs a copy of
+    /// its part's rows, not of every row it holds.
+    fn checkpoint_rows(&self, rows: &Range<usize>, tail: bool) -> Checkpoint {
+        let (nb, r, n) = (&self.neighbours, &self.rates, self.particles.n_real);
+        let col = |v: &[Real]| cut(v, rows, n, tail);
         Checkpoint {
             format: CHECKPOINT_FORMAT,
             code_version: crate::VERSION.to_string(),
@@ -105,20 +116,20 @@ impl Solver {
             scenario_file: self.scenario.file.clone(),
             time: self.clock.time,
             step: self.clock.step,
-            particles: self.particles.clone(),
+            particles: particle_rows(&self.particles, rows, tail),
             walls: self.walls.iter().map(|w| w.wall.clone()).collect(),
-            x_build: nb.x_build.clone(),
-            h_build: nb.h_build.clone(),
-            h0: self.consts.h0.clone(),
-            a: r.a.clone(),
-            dlnrho: r.dlnrho.clone(),
-            de: r.de.clone(),
-            ds: r.ds.clone(),
-            edot_eff: r.edot_eff.clone(),
-            divv: r.divv.clone(),
-            balsara: r.balsara.clone(),
-            tensor_rate: r.tensor_rate.clone(),
-            volume0_number0: self.consts.volume0_number0.clone(),
+            x_build: cut(&nb.x_build, rows, n, tail),
+            h_build: col(&nb.h_build),
+            h0: col(&self.consts.h0),
+            a: cut(&r.a, rows, n, tail),
+            dlnrho: col(&r.dlnrho),
+            de: col(&r.de),
+            ds: cut(&r.ds, rows, n, tail),
+            edot_eff: col(&r.edot_eff),
+            divv: col(&r.divv),
+            balsara: col(&r.balsara),
+            tensor_rate: cut(&r.tensor_rate, rows, n, tail),
+            volume0_number0: col(&self.consts.volume0_number0),
             viscous_power: self.power.viscous,
             wall_power: self.power.wall,
             repulsive_potential: self.power.repulsive_potential,
@@ -197,8 +208,8 @@ impl Solver {
         let (rank, bounds) = self.rank_rows()?;
         let rk = self.ranks.as_ref()?;
         Some(match rk.layout.as_ref() {
-            None => self.checkpoint().part(bounds, rank),
-            Some(l) => self.checkpoint().local_part(&l.own, bounds, rank, rk.body_ranges.clone()),
+            None => self.checkpoint_rows(&(bounds[rank]..bounds[rank + 1]), rank == 0).into_part(bounds, rank),
+            Some(l) => self.checkpoint_rows(&l.own, false).into_local_part(bounds, rank, rk.body_ranges.clone()),
         })
     }
 
@@ -227,4 +238,80 @@ fn serialize_into(w: &mut dyn std::io::Write, value: &impl serde::Serialize) -> 
         bincode::ErrorKind::Io(e) => e,
         other => std::io::Error::other(other.to_string()),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The checkpoint as a copy of every per-particle column, whole (what `checkpoint` took
+    /// before it copied rows).
+    fn whole_copy(s: &Solver) -> Checkpoint {
+        let (nb, r, c) = (&s.neighbours, &s.rates, &s.consts);
+        Checkpoint {
+            particles: s.particles.clone(),
+            x_build: nb.x_build.clone(),
+            h_build: nb.h_build.clone(),
+            h0: c.h0.clone(),
+            a: r.a.clone(),
+            dlnrho: r.dlnrho.clone(),
+            de: r.de.clone(),
+            ds: r.ds.clone(),
+            edot_eff: r.edot_eff.clone(),
+            divv: r.divv.clone(),
+            balsara: r.balsara.clone(),
+            tensor_rate: r.tensor_rate.clone(),
+            volume0_number0: c.volume0_number0.clone(),
+            ..s.checkpoint()
+        }
+    }
+
+    /// A rank's checkpoint part copied from its part's rows alone (`Solver::checkpoint_part`) has the
+    /// bytes of the part cut from a copy of every row it holds (`Checkpoint::part`,
+    /// `Checkpoint::local_part`), and the whole checkpoint is a copy of every column: the iron Taylor bar (strength, ghost rows at its foot) after a
+    /// rebuild, on 2 thread ranks holding every row and holding halos.
+    #[test]
+    fn a_part_copied_from_its_rows_is_the_part_cut_from_a_whole_copy() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/taylor/case07_iron.toml");
+        let mut sc = parse_scenario(&std::fs::read_to_string(path).expect("scenario"), path).expect("scenario");
+        sc.max_steps = Some(25);
+        for halos in [false, true] {
+            let same = std::thread::scope(|scope| {
+                let ranks = crate::ranks::Threads::group(2).into_iter().map(|ex| {
+                    let sc = sc.clone();
+                    scope.spawn(move || {
+                        let mut s = if halos {
+                            Solver::new_on_ranks_with_halos(sc, Box::new(ex))
+                        } else {
+                            Solver::new_on_ranks(sc, Box::new(ex))
+                        };
+                        s.run(|_| true).expect("run on ranks");
+                        let (rank, bounds) = s.rank_rows().expect("two ranks");
+                        let bounds = bounds.to_vec();
+                        let cut = match s.ranks.as_ref().and_then(|rk| rk.layout.as_ref().map(|l| (l.own.clone(), rk)))
+                        {
+                            Some((own, rk)) => s.checkpoint().local_part(&own, &bounds, rank, rk.body_ranges.clone()),
+                            None => s.checkpoint().part(&bounds, rank),
+                        };
+                        let copied = s.checkpoint_part().expect("two ranks");
+                        let whole = s.checkpoint().to_bytes() == whole_copy(&s).to_bytes();
+                        (
+                            s.holds_halo_only() == halos && whole,
+                            s.particles.n_ghost(),
+                            copied.to_bytes() == cut.to_bytes(),
+                        )
+                    })
+                });
+                ranks.collect::<Vec<_>>().into_iter().map(|r| r.join().expect("rank thread")).collect::<Vec<_>>()
+            });
+            assert!(same.iter().any(|r| r.1 > 0), "halos {halos}: no ghost rows on any rank");
+            for (rank, (mode, _, bytes)) in same.iter().enumerate() {
+                assert!(
+                    mode,
+                    "halos {halos}, rank {rank}: not the mode asked, or the checkpoint is not a copy of every column"
+                );
+                assert!(bytes, "halos {halos}, rank {rank}: the part copied from its rows differs from the part cut");
+            }
+        }
+    }
 }

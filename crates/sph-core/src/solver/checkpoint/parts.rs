@@ -7,6 +7,7 @@
 
 use super::{Checkpoint, CHECKPOINT_FORMAT};
 use crate::error::ConfigError;
+use crate::particles::Particles;
 use serde::{Deserialize, Serialize};
 use std::ops::Range;
 
@@ -64,7 +65,7 @@ macro_rules! row_columns {
 
 /// Rows `rows` of a column of `n_real` real rows (and any ghost rows after them, kept when
 /// `tail`); an empty column (a quantity the scene does not have) stays empty.
-fn cut<T: Clone>(v: &[T], rows: &Range<usize>, n_real: usize, tail: bool) -> Vec<T> {
+pub(crate) fn cut<T: Clone>(v: &[T], rows: &Range<usize>, n_real: usize, tail: bool) -> Vec<T> {
     if v.is_empty() {
         return Vec::new();
     }
@@ -74,6 +75,39 @@ fn cut<T: Clone>(v: &[T], rows: &Range<usize>, n_real: usize, tail: bool) -> Vec
         out.extend_from_slice(&v[n_real..]);
     }
     out
+}
+
+/// [`cut`] of an optional column.
+fn cut_optional<T: Clone>(v: &Option<Vec<T>>, rows: &Range<usize>, n_real: usize, tail: bool) -> Option<Vec<T>> {
+    v.as_ref().map(|v| cut(v, rows, n_real, tail))
+}
+
+/// The particles with only the real rows `rows` of every column (and the ghost rows after them
+/// when `tail`), copied once: what [`Checkpoint::keep_rows`] keeps of a copy of them all. A
+/// struct literal, so that a new column must be named here.
+pub(crate) fn particle_rows(p: &Particles, rows: &Range<usize>, tail: bool) -> Particles {
+    let n = p.n_real;
+    Particles {
+        n_real: n,
+        x: cut(&p.x, rows, n, tail),
+        v: cut(&p.v, rows, n, tail),
+        m: cut(&p.m, rows, n, tail),
+        rho: cut(&p.rho, rows, n, tail),
+        e: cut(&p.e, rows, n, tail),
+        h: cut(&p.h, rows, n, tail),
+        p: cut(&p.p, rows, n, tail),
+        c: cut(&p.c, rows, n, tail),
+        s: cut_optional(&p.s, rows, n, tail),
+        eps_p: cut_optional(&p.eps_p, rows, n, tail),
+        sigma_eff: cut_optional(&p.sigma_eff, rows, n, tail),
+        damage: cut_optional(&p.damage, rows, n, tail),
+        temperature: cut_optional(&p.temperature, rows, n, tail),
+        viscosity_multiplier: cut_optional(&p.viscosity_multiplier, rows, n, tail),
+        smoothing_tensor: cut_optional(&p.smoothing_tensor, rows, n, tail),
+        body: cut(&p.body, rows, n, tail),
+        ghost_of: p.ghost_of.clone(),
+        body_ranges: p.body_ranges.clone(),
+    }
 }
 
 /// The column joined from its parts (rank order): every part's real rows, then part 0's ghost
@@ -100,11 +134,17 @@ impl Checkpoint {
     /// (`R + 1` row bounds, as `Solver::rank_rows` gives them). Consumes the checkpoint, so that
     /// only the part's rows are copied.
     pub fn part(self, bounds: &[usize], rank: usize) -> CheckpointPart {
+        let rows = bounds[rank]..bounds[rank + 1];
+        self.keep_rows(&rows, rank == 0).into_part(bounds, rank)
+    }
+
+    /// Rank `rank`'s part when `self` already holds only the part's columns
+    /// ([`Checkpoint::part`] after the cut).
+    pub(crate) fn into_part(self, bounds: &[usize], rank: usize) -> CheckpointPart {
         let n_real = self.particles.n_real;
         assert_eq!(bounds.last(), Some(&n_real), "the bounds cover the real particles");
         let rows = bounds[rank]..bounds[rank + 1];
-        let ck = self.keep_rows(&rows, rank == 0);
-        CheckpointPart { format: CHECKPOINT_FORMAT, piece: rank, pieces: bounds.len() - 1, rows, n_real, ck }
+        CheckpointPart { format: CHECKPOINT_FORMAT, piece: rank, pieces: bounds.len() - 1, rows, n_real, ck: self }
     }
 
     /// Rank `rank`'s part of the checkpoint of a run whose ranks hold only their own rows and
@@ -113,6 +153,7 @@ impl Checkpoint {
     /// run's. No part holds ghost rows: a run resumed from the joined parts selects them again
     /// from the build state, as the rebuild did, and refreshes them from their parents
     /// (`Solver::restore`); their values are not read before the next step refreshes them.
+    #[cfg(test)]
     pub(crate) fn local_part(
         self,
         local: &Range<usize>,
@@ -120,10 +161,20 @@ impl Checkpoint {
         rank: usize,
         body_ranges: Vec<Range<usize>>,
     ) -> CheckpointPart {
+        self.keep_rows(local, false).into_local_part(bounds, rank, body_ranges)
+    }
+
+    /// [`Checkpoint::local_part`] when `self` already holds only the rank's own rows.
+    pub(crate) fn into_local_part(
+        self,
+        bounds: &[usize],
+        rank: usize,
+        body_ranges: Vec<Range<usize>>,
+    ) -> CheckpointPart {
         let n_real = *bounds.last().expect("bounds");
         let rows = bounds[rank]..bounds[rank + 1];
-        assert_eq!(local.len(), rows.len(), "a rank's own rows are its rows of the cut");
-        let mut ck = self.keep_rows(local, false);
+        let mut ck = self;
+        assert_eq!(ck.particles.x.len(), rows.len(), "a rank's own rows are its rows of the cut");
         ck.particles.ghost_of = Vec::new();
         ck.particles.body_ranges = body_ranges;
         ck.particles.n_real = n_real;
