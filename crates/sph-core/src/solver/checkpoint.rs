@@ -266,10 +266,11 @@ mod tests {
         }
     }
 
-    /// A rank's checkpoint part copied from its part's rows alone (`Solver::checkpoint_part`) has the
-    /// bytes of the part cut from a copy of every row it holds (`Checkpoint::part`,
-    /// `Checkpoint::local_part`), and the whole checkpoint is a copy of every column: the iron Taylor bar (strength, ghost rows at its foot) after a
-    /// rebuild, on 2 thread ranks holding every row and holding halos.
+    /// A rank's checkpoint part copied from its part's rows alone (`Solver::checkpoint_part`) has
+    /// the bytes of the part cut from a copy of every row it holds (`Checkpoint::part`,
+    /// `Checkpoint::local_part`), and the whole checkpoint is a copy of every column: the iron
+    /// Taylor bar (strength, ghost rows at its foot) after a rebuild, on 2 thread ranks holding
+    /// every row and holding halos.
     #[test]
     fn a_part_copied_from_its_rows_is_the_part_cut_from_a_whole_copy() {
         let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/taylor/case07_iron.toml");

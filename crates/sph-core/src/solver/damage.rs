@@ -93,6 +93,7 @@ impl DamageState {
         }
         let bodies: Vec<BodyDamage> = sc.bodies.iter().map(|b| BodyDamage::new(&sc.materials[b.material])).collect();
         let mut flaws = FlawSet::empty_rows(0);
+        // Without a Grady-Kipp body nothing reads the flaws: no flaw rows at all.
         let with_flaws = if bodies.iter().any(|b| b.gk.is_some()) { &p.body_ranges[..] } else { &[] };
         for (b, range) in with_flaws.iter().enumerate() {
             match bodies[b].gk {
