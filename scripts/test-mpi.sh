@@ -35,6 +35,10 @@ name = "foot"
 body = "bar"
 region = { type = "box", min = [-2e-3, -2e-3, 0.0], max = [2e-3, 2e-3, 2e-3] }'
 echo "$foot" >> "$work/taylor.toml"
+# The paper's case 2 bar: summation density and Monaghan-Lattanzio h, whose number density and
+# density each rank sums for its own rows and sends to the ranks holding them in their halos.
+sed -e 's/end_time = .*/end_time = 6.0e-6/' scenarios/taylor/case02_iron.toml > "$work/summation.toml"
+echo "$foot" >> "$work/summation.toml"
 # Grady-Kipp spall (flaws read by global id, a probe at the rear face), to 2 us.
 sed -e 's/^end_time = .*/end_time = 2.0e-6/' scenarios/verification/spall_grady_kipp_coarse.toml > "$work/spall.toml"
 cat >> "$work/normal.toml" <<'TOML'
@@ -72,7 +76,7 @@ snapshot_pieces() {
     echo "taylor on $r ranks: $n snapshots in $r pieces each, read back as the serial snapshots"
 }
 
-for sc in taylor normal spall; do
+for sc in taylor normal spall summation; do
     "$SERIAL" run "$work/$sc.toml" --out "$work/$sc-serial" --quiet --threads 1
     for r in $ranks_list; do
         # The spall's 1,500 steps on 3 ranks of this 2-core machine take two minutes (each
@@ -92,7 +96,7 @@ for sc in taylor normal spall; do
 s, serial = json.load(open(sys.argv[1])), json.load(open(sys.argv[3]))
 m = s["mpi"]
 rows, halo = m["rows_per_rank"], m["halo_rows_per_rank"]
-assert m["halo_decomposition"] is True and m["own_lists"] is True, m
+assert m["halo_decomposition"] is True, m
 assert len(rows) == len(halo) == int(sys.argv[2]) and min(rows) > 0 and min(halo) > 0, m
 assert s["neighbour_rebuilds"] == serial["neighbour_rebuilds"], (s["neighbour_rebuilds"], serial["neighbour_rebuilds"])' \
                 "$work/$sc-$r/summary.json" "$r" "$work/$sc-serial/summary.json" \
@@ -109,7 +113,7 @@ assert s["neighbour_rebuilds"] == serial["neighbour_rebuilds"], (s["neighbour_re
 done
 
 echo "== the replicated state (--replicated): every rank holds every particle, same bits"
-for sc in taylor normal spall; do
+for sc in taylor normal spall summation; do
     for r in $ranks_list; do
         [ "$r" -gt 1 ] || continue
         [ "$sc" != spall ] || [ "$r" -le 2 ] || continue
@@ -121,7 +125,7 @@ for sc in taylor normal spall; do
 m = json.load(open(sys.argv[1]))["mpi"]
 h = json.load(open(sys.argv[3]))["mpi"]
 rows, halo = m["rows_per_rank"], m["halo_rows_per_rank"]
-assert m["halo_decomposition"] is False and m["own_lists"] is True, m
+assert m["halo_decomposition"] is False, m
 assert len(rows) == len(halo) == int(sys.argv[2]) and min(rows) > 0 and min(halo) > 0, m
 assert rows == h["rows_per_rank"] and halo == h["halo_rows_per_rank"], (m, h)' \
             "$work/$sc-repl-$r/summary.json" "$r" "$work/$sc-$r/summary.json" \

@@ -248,7 +248,6 @@ impl RunRecorder {
                     "exchanged_values": st.values,
                     "rows_per_rank": st.rows,
                     "halo_rows_per_rank": st.halo,
-                    "own_lists": st.own_lists,
                     "halo_decomposition": st.halo_decomposition,
                     "rows_arrived": st.arrived_rows,
                     "rows_listed_among": st.listed_among,
@@ -334,7 +333,7 @@ fn execute(
     let threads = rayon::current_num_threads();
     let stop = stop_flag();
     // On several ranks each holds its own particles and their halo unless `--replicated` or the
-    // scene needs every row (a no-op in one process); the same call on every rank.
+    // scene has a user's damage law (a no-op in one process); the same call on every rank.
     let halo = solver.set_halo_decomposition(o.halo);
     if !o.quiet {
         announce(&solver, resumed, threads, halo, o.halo);

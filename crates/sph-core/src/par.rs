@@ -163,6 +163,18 @@ pub fn exact_accumulators<const K: usize>(n: usize, term: impl Fn(usize) -> [f64
         })
 }
 
+/// `f(i)` for every row `i` of `rows` and `fill` for the other rows of `0..n`, in parallel pieces:
+/// a per-row sum over the neighbour lists, which a rank evaluates for the rows it lists only
+/// (the others take their owners' values: `crate::ranks::Ranks::share_rows`).
+pub fn map_rows<T: Copy + Send + Sync>(
+    n: usize,
+    rows: std::ops::Range<usize>,
+    fill: T,
+    f: impl Fn(usize) -> T + Sync,
+) -> Vec<T> {
+    (0..n).into_par_iter().with_min_len(GRAIN).map(|i| if rows.contains(&i) { f(i) } else { fill }).collect()
+}
+
 /// Make `dst` a copy of `src`, in parallel pieces when the lengths agree (a buffer refilled every
 /// step), else with `Vec::clone_from` (which reuses `dst`'s allocation when it can).
 pub fn copy_into<T: Copy + Send + Sync>(dst: &mut Vec<T>, src: &[T]) {

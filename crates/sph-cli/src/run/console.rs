@@ -40,10 +40,7 @@ pub(super) fn announce(solver: &Solver, resumed: bool, threads: usize, halo: boo
             st.ranks,
             match (halo, asked) {
                 (true, _) => "halo decomposition: each rank holds its own rows and their halo",
-                (false, true) => {
-                    "replicated state, which this scene needs: a user's damage law or a stage reading \
-                     every row's neighbours"
-                }
+                (false, true) => "replicated state, which this scene needs: a user's damage law",
                 (false, false) => "replicated state (--replicated)",
             }
         );

@@ -63,38 +63,6 @@ pub enum Stage {
 }
 
 impl Stage {
-    /// True when the stage sums over the neighbour lists of every real row. On several ranks
-    /// each rank lists only the rows whose pair pass it evaluates unless some stage of the plan
-    /// does this (`crate::ranks`). Exhaustive on purpose: a new stage must say.
-    pub fn reads_every_rows_neighbours(self) -> bool {
-        match self {
-            Stage::SummationDensity | Stage::KernelCorrection | Stage::Xsph | Stage::SmoothingTensorRate => true,
-            Stage::TimeStep
-            | Stage::SmoothingLengthBenz
-            | Stage::SmoothingTensor
-            | Stage::HalfKick
-            | Stage::SmoothingLengthMl
-            | Stage::Drift
-            | Stage::Neighbours
-            | Stage::Ghosts
-            | Stage::Eos
-            | Stage::YieldProjection
-            | Stage::Damage
-            | Stage::ArtificialStress
-            | Stage::ForcePass
-            | Stage::StressRate
-            | Stage::RepulsiveWall
-            | Stage::WallFriction
-            | Stage::FinalKick
-            | Stage::RadialReturn
-            | Stage::CommitRates
-            | Stage::ViscositySwitch
-            | Stage::EnergyAccounts
-            | Stage::HealthCheck
-            | Stage::EnergyRecord => false,
-        }
-    }
-
     /// Stage name as printed by `sph plan`.
     pub fn name(self) -> &'static str {
         match self {

@@ -2,8 +2,8 @@
 //! exchange the solver calls to share what each rank evaluated (docs/parallel.md).
 //!
 //! **This is the first slice: replicated state.** Every rank holds every particle and runs every
-//! stage of the step on all of them, except the fused pair pass (the bulk of a step's work) and,
-//! when no other stage reads the lists, the neighbour queries of a rebuild: each rank lists and
+//! stage of the step on all of them, except the neighbour queries of a rebuild, the fused pair pass
+//! (the bulk of a step's work) and the other sums over the lists ([`share`]): each rank lists and
 //! evaluates only the rows it owns, a contiguous range of global ids weighted by the rows'
 //! neighbour counts ([`partition`]; a body's rows are in recursive-bisection order,
 //! `crate::scenario::bisection`, so such a range is a compact piece of the body), and the ranks
@@ -20,6 +20,8 @@
 //! ranks of the threads of one process (for the tests, in every build).
 
 mod collective;
+mod share;
+pub(crate) use share::share_rows;
 pub(crate) mod layout;
 #[cfg(feature = "mpi")]
 pub mod mpi;
@@ -75,8 +77,7 @@ pub fn partition(weights: &[u64], parts: usize) -> Vec<usize> {
 /// For each rank of the cut `bounds` ([`partition`]), its halo: the number of distinct real rows
 /// outside its range that its rows' neighbour lists name (`j < n_real`; ghost rows are images of
 /// real rows and are not counted). That is what a halo decomposition with this cut would have to
-/// receive every step (the neighbours within the search radius plus the Verlet skin); the
-/// replicated state of today holds every row instead.
+/// receive every step (the neighbours within the search radius plus the Verlet skin).
 pub fn halo_rows(nl: &NeighbourList, bounds: &[usize], n_real: usize) -> Vec<usize> {
     // `seen[j] == r + 1`: row `j` already counted for rank `r` (no clearing between ranks).
     let mut seen = vec![0u32; n_real];
@@ -111,14 +112,11 @@ pub(crate) struct Ranks {
     pub(crate) exchange: Box<dyn Exchange>,
     /// Row bounds of the ranks ([`partition`]), set at every neighbour-list rebuild.
     pub(crate) bounds: Vec<usize>,
-    /// True when the cut is made before each rebuild and this rank lists only its own rows
-    /// ([`Ranks::cut_for_build`]); false when every rank holds every row's list and the cut is
-    /// made from them after the rebuild ([`Ranks::after_build`]).
-    own_lists: bool,
-    /// Every row's weight (its list length plus one) at the last build; with own lists gathered
-    /// from the ranks that listed it (empty before the first build: equal weights).
+    /// Every row's weight (its list length plus one) at the last build, gathered from the ranks
+    /// that listed it (empty before the first build: equal weights). The cut is made from them
+    /// before each rebuild ([`Ranks::cut_for_build`]), and each rank lists only its own rows.
     weights: Vec<u64>,
-    /// With own lists: every rank's halo at the last build, gathered.
+    /// Every rank's halo at the last build, gathered.
     halos: Vec<usize>,
     /// The pass's terms of the totals of this rank's rows, in row order.
     pub(crate) terms: Vec<RowTerms>,
@@ -154,7 +152,6 @@ impl Ranks {
         Ranks {
             exchange,
             bounds: Vec::new(),
-            own_lists: false,
             weights: Vec::new(),
             halos: Vec::new(),
             terms: Vec::new(),
@@ -172,18 +169,7 @@ impl Ranks {
         }
     }
 
-    /// List only this rank's own rows from now on: the cut is then made before every rebuild
-    /// ([`Ranks::cut_for_build`]), from the weights of the previous one.
-    pub(crate) fn use_own_lists(&mut self) {
-        self.own_lists = true;
-    }
-
-    /// True when this rank lists only its own rows.
-    pub(crate) fn own_lists(&self) -> bool {
-        self.own_lists
-    }
-
-    /// Before a rebuild with own lists: cut the `rows` real rows by the weights of the last build
+    /// Before a rebuild: cut the `rows` real rows by the weights of the last build
     /// (equal weights at the first build). Every rank has the same weights, so every rank computes
     /// the same cut; the cut decides only which rank evaluates a row, never its bits.
     pub(crate) fn cut_for_build(&mut self, rows: usize) {
@@ -196,20 +182,13 @@ impl Ranks {
     /// After every rebuild: each row weighs its list length plus one (the pass tests every listed
     /// neighbour against the support and evaluates the pairs inside it; a weight that adds the
     /// row's pairs inside the support, four times over, was measured slower on 2 ranks:
-    /// docs/parallel.md). With whole lists (every rank has them) the rows are cut by them now;
-    /// with own lists (`nl` holds this rank's rows of the cut) the ranks gather every row's
-    /// weight, for the next cut, and every rank's halo, for the reports: a collective.
+    /// docs/parallel.md). `nl` holds this rank's rows of the cut: the ranks gather every row's
+    /// weight, for the next cut, and every rank's halo, for the reports. A collective.
     pub(crate) fn after_build(&mut self, nl: &NeighbourList) {
-        if !self.own_lists {
-            self.weights.clear();
-            self.weights.extend((0..nl.rows()).map(|i| nl.row(i).len() as u64 + 1));
-            self.bounds = partition(&self.weights, self.exchange.size());
-            return;
-        }
         self.after_build_rows(nl, self.own());
     }
 
-    /// [`Ranks::after_build`] with own lists, this rank's rows being the rows `own` of `nl`
+    /// [`Ranks::after_build`], this rank's rows being the rows `own` of `nl`
     /// (whose real rows may be fewer than the run's: the halo decomposition's candidates).
     pub(crate) fn after_build_rows(&mut self, nl: &NeighbourList, own: Range<usize>) {
         let t0 = std::time::Instant::now();
@@ -233,24 +212,17 @@ impl Ranks {
         self.seconds += t0.elapsed().as_secs_f64();
     }
 
-    /// Statistics of the exchange so far, with the halos of the last cut: with own lists those
-    /// gathered at the last rebuild (which stay the last cut's when the lists are dropped or the
-    /// rows gathered at the end), else counted on the lists `nl` if it was made on them (none if
-    /// the lists have other rows).
-    pub(crate) fn stats(&self, nl: &NeighbourList) -> ExchangeStats {
-        let cut = self.layout.is_some() || self.bounds.last() == Some(&nl.rows());
+    /// Statistics of the exchange so far, with the halos of the last cut gathered at the last
+    /// rebuild (which stay the last cut's when the lists are dropped or the rows gathered at the
+    /// end).
+    pub(crate) fn stats(&self) -> ExchangeStats {
         ExchangeStats {
             ranks: self.exchange.size(),
             rank: self.exchange.rank(),
             seconds: self.seconds,
             values: self.values,
             rows: self.bounds.windows(2).map(|b| b[1] - b[0]).collect(),
-            halo: match (self.own_lists, cut) {
-                (true, _) => self.halos.clone(),
-                (false, true) => halo_rows(nl, &self.bounds, nl.rows()),
-                (false, false) => Vec::new(),
-            },
-            own_lists: self.own_lists,
+            halo: self.halos.clone(),
             arrived_rows: self.arrived_rows,
             listed_among: self.listed_among,
             resident_bytes: self.resident.clone(),
@@ -322,9 +294,6 @@ pub struct ExchangeStats {
     pub rows: Vec<usize>,
     /// Every rank's halo under the last cut ([`halo_rows`]).
     pub halo: Vec<usize>,
-    /// True when each rank lists the neighbours of its own rows only (no stage but the pass
-    /// reads the lists; docs/parallel.md), false when every rank lists every row.
-    pub own_lists: bool,
     /// Rows that arrived whole from other ranks at the rebuilds of a halo decomposition: rows
     /// that became this rank's own or its halo (`Solver::set_halo_decomposition`).
     pub arrived_rows: u64,

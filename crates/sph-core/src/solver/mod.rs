@@ -15,7 +15,7 @@ mod fragments;
 mod halo;
 mod last_good;
 mod measures;
-mod rows;
+pub(crate) mod rows;
 pub mod stages;
 mod state;
 pub mod terms;
@@ -303,17 +303,14 @@ impl Solver {
         }
     }
 
-    /// Connect this solver to the other ranks of a run (`None`: one process). When no stage but
-    /// the pair pass reads the neighbour lists, each rank lists only its own rows (the rebuild's
-    /// queries are then shared among the ranks instead of repeated on each); the lists, if
-    /// already built (a resumed run), are rebuilt on the ranks, which cuts the rows among them.
+    /// Connect this solver to the other ranks of a run (`None`: one process). Each rank lists
+    /// only its own rows (the rebuild's queries are shared among the ranks instead of repeated on
+    /// each); the lists, if already built (a resumed run), are rebuilt on the ranks, which cuts
+    /// the rows among them.
     pub(crate) fn attach_ranks(&mut self, exchange: Option<Box<dyn crate::ranks::Exchange>>) {
         self.ranks = exchange.map(crate::ranks::Ranks::new);
         let Some(rk) = self.ranks.as_mut() else { return };
         rk.body_ranges.clone_from(&self.particles.body_ranges);
-        if !self.plan.stages.iter().any(|s| s.reads_every_rows_neighbours()) {
-            rk.use_own_lists();
-        }
         if !self.neighbours.x_build.is_empty() {
             self.lists_from_build_state();
         }
@@ -335,7 +332,7 @@ impl Solver {
 
     /// The communication of a run on several ranks so far (`None` in one process).
     pub fn exchange_stats(&self) -> Option<crate::ranks::ExchangeStats> {
-        self.ranks.as_ref().map(|r| r.stats(&self.neighbours.nl))
+        self.ranks.as_ref().map(|r| r.stats())
     }
 
     /// The evaluation that starts a run: the plan's evaluation stages

@@ -6,7 +6,7 @@
 //! thread-rank tests compare with the serial run.
 
 use super::Solver;
-use crate::math::{Real, Sym3, Vec3};
+use crate::math::{Mat3, Real, Sym3, Vec3};
 use crate::particles::Particles;
 
 /// One per-row column, by value type.
@@ -14,6 +14,7 @@ pub(crate) enum Column<'a> {
     Real(&'a mut Vec<Real>),
     Vec3(&'a mut Vec<Vec3>),
     Sym3(&'a mut Vec<Sym3>),
+    Mat3(&'a mut Vec<Mat3>),
     Index(&'a mut Vec<u32>),
 }
 
@@ -31,6 +32,7 @@ impl Column<'_> {
             Column::Real(_) | Column::Index(_) => 1,
             Column::Vec3(_) => 3,
             Column::Sym3(_) => 6,
+            Column::Mat3(_) => 9,
         }
     }
 
@@ -41,6 +43,18 @@ impl Column<'_> {
             Column::Index(c) => out.push(f64::from(c[i])),
             Column::Vec3(c) => out.extend_from_slice(&[c[i].x, c[i].y, c[i].z]),
             Column::Sym3(c) => out.extend_from_slice(&c[i].components()),
+            Column::Mat3(c) => out.extend_from_slice(c[i].as_slice()),
+        }
+    }
+
+    /// Set row `i` from the first values of `v` (as [`Column::pack`] wrote them).
+    pub(crate) fn set(&mut self, i: usize, v: &[f64]) {
+        match self {
+            Column::Real(c) => c[i] = v[0],
+            Column::Index(c) => c[i] = v[0] as u32,
+            Column::Vec3(c) => c[i] = Vec3::new(v[0], v[1], v[2]),
+            Column::Sym3(c) => c[i] = Sym3::from_components(v),
+            Column::Mat3(c) => c[i] = Mat3::from_column_slice(&v[..9]),
         }
     }
 
@@ -53,6 +67,7 @@ impl Column<'_> {
             Column::Index(c) => rebuild(c, sources, |k| v(k)[0] as u32),
             Column::Vec3(c) => rebuild(c, sources, |k| Vec3::new(v(k)[0], v(k)[1], v(k)[2])),
             Column::Sym3(c) => rebuild(c, sources, |k| Sym3::from_components(v(k))),
+            Column::Mat3(c) => rebuild(c, sources, |k| Mat3::from_column_slice(&v(k)[..9])),
         }
     }
 }
@@ -149,8 +164,16 @@ impl Solver {
                 cols.push(Column::Real(col));
             }
         }
-        if r.ds.len() >= n && n > 0 {
-            cols.push(Column::Sym3(&mut r.ds));
+        // The deviatoric stress rate; the anisotropic smoothing's `A^(n+1/2)`, which lives across
+        // the rebuild of a step, and its rate, which the next step's half kick reads (a rebuild
+        // between steps: halos switched on, a resumed run).
+        for col in [&mut r.ds, &mut hs.a_half] {
+            if col.len() >= n && n > 0 {
+                cols.push(Column::Sym3(col));
+            }
+        }
+        if r.tensor_rate.len() >= n && n > 0 {
+            cols.push(Column::Mat3(&mut r.tensor_rate));
         }
         if let Some(d) = self.damage.as_mut() {
             cols.push(Column::Real(&mut d.p_raw));

@@ -85,6 +85,37 @@ fn a_halo_decomposition_keeps_the_serial_bits() {
     }
 }
 
+/// Scenes with a sum over the lists besides the pass (the summation density, the kernel-gradient
+/// correction with XSPH, anisotropic smoothing: [`list_sum_variants`]) on 2 and 3 ranks holding
+/// halos from the setup: each rank sums its own rows and sends its halo rows' sums to the ranks
+/// holding them; the lists are rebuilt during the run (rows move with the columns these scenes
+/// add); the probes and the state gathered on rank 0 have the serial bits. And switched on
+/// after 10 steps on 2 ranks holding every row: the rows then move with the rates of the last
+/// step, which the next half kick reads (the smoothing tensor's rate among them).
+#[test]
+fn sums_over_the_lists_on_ranks_holding_halos_keep_the_serial_bits() {
+    for (what, sc) in list_sum_variants() {
+        let mut serial = Solver::new(sc.clone());
+        let built = serial.counters.rebuilds;
+        serial.run(|_| true).expect("serial run");
+        assert!(serial.counters.rebuilds > built, "{what}: no rebuild during the run");
+        for ranks in [2, 3] {
+            assert_halo_run_is_serial(what, &sc, ranks, &serial, |s| s.counters.rebuilds > built);
+        }
+        let got = on_thread_ranks(2, |ex| {
+            let mut s = Solver::new_on_ranks(sc.clone(), Box::new(ex));
+            s.run(|s| s.clock.step < 10).expect("run on ranks");
+            let on = s.set_halo_decomposition(true) && s.particles.n_real < serial.n_particles();
+            s.run(|_| true).expect("run on ranks");
+            s.replicate();
+            (outputs(&s), on)
+        });
+        assert!(got.iter().all(|g| g.1), "{what}: no halos after 10 steps");
+        let got: Vec<_> = got.into_iter().map(|g| g.0).collect();
+        assert_serial_bits(&format!("{what}, halos after 10 steps"), &got, &outputs(&serial));
+    }
+}
+
 /// `sc` on `ranks` thread ranks holding halos from the setup against its serial run `serial`:
 /// every rank holds fewer rows than the run and passes `check` after the run, records the serial
 /// `probes.csv`, and the state gathered on rank 0 has the serial bits.

@@ -45,6 +45,29 @@ fn bar_and_coarse_impact() -> [String; 2] {
     [read("taylor/case07_iron.toml"), normal]
 }
 
+/// The iron Taylor bar (case 7, 30 steps) with each sum over the lists besides the pass: the
+/// summation density, the kernel-gradient correction with XSPH, anisotropic smoothing.
+fn list_sum_variants() -> Vec<(&'static str, Scenario)> {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/taylor/case07_iron.toml"))
+        .expect("scenario");
+    let smoothing = "smoothing = { scheme = \"constant\", factor = 1.25 }";
+    assert!(text.contains(smoothing) && text.contains("density = \"continuity\""));
+    let variants = [
+        ("summation density", text.replace("density = \"continuity\"", "density = \"summation\"")),
+        (
+            "corrected gradient and XSPH",
+            text.replace("[sph]\n", "[sph]\nkernel_gradient = \"corrected\"\nxsph = 0.5\n"),
+        ),
+        ("anisotropic smoothing", text.replace(smoothing, "smoothing = { scheme = \"anisotropic\", factor = 1.25 }")),
+    ];
+    let scene = |(what, text): (&'static str, String)| {
+        let mut sc = parse_scenario(&text, "taylor.toml").unwrap_or_else(|e| panic!("{what}: {e}"));
+        sc.max_steps = Some(30);
+        (what, sc)
+    };
+    variants.into_iter().map(scene).collect()
+}
+
 /// Every rank's outputs `got` are the serial run's `want`; `what` names the run in the messages.
 fn assert_serial_bits(what: &str, got: &[(String, String, u64)], want: &(String, String, u64)) {
     for (rank, g) in got.iter().enumerate() {

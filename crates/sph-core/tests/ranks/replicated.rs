@@ -1,5 +1,5 @@
-//! The replicated state on thread ranks: every rank holds every row and evaluates the pair
-//! pass of its own rows; the lists of its own rows only where no other stage reads them.
+//! The replicated state on thread ranks: every rank holds every row, lists its own rows and
+//! evaluates their pair pass and the other sums over the lists.
 
 use super::*;
 
@@ -25,50 +25,30 @@ fn runs_on_ranks_have_the_serial_bits() {
     }
 }
 
-/// Scenes with a stage that reads every row's neighbours besides the pass (the summation
-/// density, the kernel-gradient correction with XSPH, anisotropic smoothing) keep every row's
-/// lists on every rank and give the serial bits on 2 ranks; the scenes without list only their
-/// own rows there (`every_rank_lists_its_own_rows_and_reports_the_halo_of_its_cut`). Asked for
-/// halos, as `sph run` asks on several ranks unless `--replicated`, these scenes keep the
-/// replicated state, with the serial bits.
+/// Scenes with a sum over the lists besides the pass (the summation density, the kernel-gradient
+/// correction with XSPH, anisotropic smoothing) on 2 ranks holding every row: each rank lists
+/// its own rows only (every other row's list is empty) and takes the other rows' sums from
+/// their owners, and every rank has the serial bits. With halos: `halos.rs`,
+/// `sums_over_the_lists_on_ranks_holding_halos_keep_the_serial_bits`.
 #[test]
-fn stages_that_read_every_rows_neighbours_keep_the_whole_lists_on_ranks() {
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/taylor/case07_iron.toml"))
-        .expect("scenario");
-    let smoothing = "smoothing = { scheme = \"constant\", factor = 1.25 }";
-    assert!(text.contains(smoothing) && text.contains("density = \"continuity\""));
-    let variants = [
-        ("summation density", text.replace("density = \"continuity\"", "density = \"summation\"")),
-        (
-            "corrected gradient and XSPH",
-            text.replace("[sph]\n", "[sph]\nkernel_gradient = \"corrected\"\nxsph = 0.5\n"),
-        ),
-        ("anisotropic smoothing", text.replace(smoothing, "smoothing = { scheme = \"anisotropic\", factor = 1.25 }")),
-    ];
-    for (what, text) in variants {
-        let mut sc = parse_scenario(&text, "taylor.toml").unwrap_or_else(|e| panic!("{what}: {e}"));
-        sc.max_steps = Some(10);
+fn sums_over_the_lists_on_ranks_holding_every_row_keep_the_serial_bits() {
+    for (what, sc) in list_sum_variants() {
         let want = serial_outputs(&sc);
-        for halos in [false, true] {
-            let got = on_thread_ranks(2, |ex| {
-                let mut s = if halos {
-                    Solver::new_on_ranks_with_halos(sc.clone(), Box::new(ex))
-                } else {
-                    Solver::new_on_ranks(sc.clone(), Box::new(ex))
-                };
-                let on = s.set_halo_decomposition(halos);
-                s.run(|_| true).expect("run on ranks");
-                let nl = s.neighbour_list();
-                let whole = (0..nl.rows()).all(|i| !nl.row(i).is_empty()) && nl.rows() >= s.particles.n_real;
-                (outputs(&s), whole, s.exchange_stats().expect("two ranks").own_lists, on || s.holds_halo_only())
-            });
-            for (rank, g) in got.iter().enumerate() {
-                assert!(g.1 && !g.2, "{what}, rank {rank}: a rank's lists miss rows, or are reported as its own");
-                assert!(!g.3, "{what}, rank {rank}: halos taken by a scene that reads every row's lists");
-            }
-            let got: Vec<_> = got.into_iter().map(|g| g.0).collect();
-            assert_serial_bits(&format!("{what}, asked for halos: {halos}"), &got, &want);
+        let got = on_thread_ranks(2, |ex| {
+            let mut s = Solver::new_on_ranks(sc.clone(), Box::new(ex));
+            let on = s.set_halo_decomposition(false);
+            s.run(|_| true).expect("run on ranks");
+            let (rank, bounds) = s.rank_rows().expect("two ranks");
+            let nl = s.neighbour_list();
+            let own = |i: usize| (bounds[rank]..bounds[rank + 1]).contains(&i);
+            let listed = (0..s.particles.n_real).all(|i| nl.row(i).is_empty() != own(i));
+            (outputs(&s), listed && !on && s.particles.n_real == s.n_particles())
+        });
+        for (rank, g) in got.iter().enumerate() {
+            assert!(g.1, "{what}, rank {rank}: lists rows it does not own, or misses its own, or holds halos");
         }
+        let got: Vec<_> = got.into_iter().map(|g| g.0).collect();
+        assert_serial_bits(&format!("{what}, every row on every rank"), &got, &want);
     }
 }
 
@@ -104,7 +84,6 @@ fn every_rank_lists_its_own_rows_and_reports_the_halo_of_its_cut() {
         let stats = s.exchange_stats().expect("two ranks");
         assert_eq!(stats.rows, bounds.windows(2).map(|b| b[1] - b[0]).collect::<Vec<_>>());
         assert!(stats.halo.iter().all(|&h| h > 0));
-        assert!(stats.own_lists);
         (bounds.to_vec(), stats.halo)
     });
     assert_eq!(reports[0], reports[1], "the ranks disagree on the cut or its halo");

@@ -9,9 +9,11 @@
 //!   owner, every per-row column ([`super::rows`]). The lists are then renumbered locally; an
 //!   increasing map, so every row keeps its neighbours in the serial order.
 //! - **Every step** each rank evaluates the pair pass for its own rows and sends each rank the
-//!   pass's outputs of the rows that rank holds in its halo; every other stage is per row and
-//!   runs on the halo rows too, from the same bits, giving the owner's bits. The halo's state
-//!   therefore needs no other exchange.
+//!   pass's outputs of the rows that rank holds in its halo; so do the other sums over the lists
+//!   (summation density, kernel correction, XSPH, the anisotropic smoothing's velocity gradient:
+//!   [`crate::ranks::Ranks::share_rows`]). Every other stage is per row and runs on the halo rows
+//!   too, from the same bits, giving the owner's bits. The halo's state therefore needs no other
+//!   exchange.
 //! - **Sums and decisions** are taken over the own rows and merged across the ranks: the exact
 //!   sums limb by limb, the time step as the smallest (with the lowest global id on ties), the
 //!   Verlet check as the largest displacement; a failed health check replicates the state and
@@ -40,8 +42,8 @@ use candidates::Candidates;
 impl Solver {
     /// Hold only this rank's own rows and their halo from now on (`true`), or every row again
     /// (`false`, [`Solver::replicate`]). Returns whether the decomposition is on: it needs a run
-    /// on several ranks in which only the pair pass reads the neighbour lists, without users'
-    /// damage laws (which may keep state by row index). The bits are those of
+    /// on several ranks without users' damage laws (which may keep state by row index). The
+    /// bits are those of
     /// the serial run either way. While on, the public `particles` hold this rank's rows only
     /// ([`Solver::global_ids`]) between the calls of [`Solver::replicate`], which the measures
     /// and the writers need first.
@@ -61,11 +63,11 @@ impl Solver {
         true
     }
 
-    /// True when the run can hold halos: several ranks, only the pair pass reading the neighbour
-    /// lists, no users' damage laws (which may keep state by row index).
+    /// True when the run can hold halos: several ranks, no users' damage laws (which may keep
+    /// state by row index).
     pub(crate) fn halo_eligible(&self) -> bool {
         let damage_ok = self.damage.as_ref().is_none_or(|d| d.rows_migrate());
-        self.ranks.as_ref().is_some_and(|rk| rk.own_lists()) && damage_ok
+        self.ranks.is_some() && damage_ok
     }
 
     /// True when this rank holds only its own rows and their halo.

@@ -54,6 +54,16 @@ impl StepCtx {
 }
 
 impl Solver {
+    /// The real rows whose sums over the neighbour lists this process evaluates: on several ranks
+    /// the rows it lists, its own (`crate::ranks::Ranks::pass_rows`; the other rows' values come
+    /// from their owners, `crate::ranks::share_rows`), else every real row.
+    pub(crate) fn summed_rows(&self) -> std::ops::Range<usize> {
+        match self.ranks.as_ref() {
+            Some(rk) => rk.pass_rows(),
+            None => 0..self.particles.n_real,
+        }
+    }
+
     /// Run one stage and record it in the trace of executed stages. The match is the whole
     /// dispatch: each arm calls the stage's own function in its file.
     pub(crate) fn run_stage(&mut self, stage: Stage, ctx: &mut StepCtx) -> Result<(), SimError> {

@@ -67,15 +67,14 @@ impl Solver {
     /// rebuild (`x_build`, `h_build`, and the ghost rows chosen then), so that a restart rebuilds
     /// exactly the lists of the uninterrupted run.
     ///
-    /// On several ranks the rows are cut among the ranks after the build
-    /// (`crate::ranks::Ranks::after_build`); with own lists they are cut first
+    /// On several ranks the rows are cut among the ranks first
     /// (`crate::ranks::Ranks::cut_for_build`), this rank lists only its own, and the ranks then
-    /// share the lists' lengths.
+    /// share the lists' lengths (`crate::ranks::Ranks::after_build`).
     pub(crate) fn lists_from_build_state(&mut self) {
         let p = &self.particles;
         let support = self.list_support();
         let search = self.scenario.neighbour_search;
-        let own = match self.ranks.as_mut().filter(|rk| rk.own_lists()) {
+        let own = match self.ranks.as_mut() {
             Some(rk) => {
                 rk.cut_for_build(p.n_real);
                 rk.own()

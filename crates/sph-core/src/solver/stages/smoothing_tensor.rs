@@ -22,10 +22,13 @@ use crate::kernel::anisotropic::{self, Ellipsoid};
 use crate::kernel::{CubicSpline, Kernel, KernelKind, WendlandC2};
 use crate::math::{Mat3, Real, Sym3, Vec3};
 use crate::neighbors::NeighbourList;
-use crate::par::GRAIN;
+use crate::par::{map_rows, GRAIN};
+use crate::ranks::share_rows;
+use crate::solver::rows::Column;
 use crate::solver::terms::velocity_gradient;
 use crate::solver::Solver;
 use rayon::prelude::*;
+use std::ops::Range;
 
 impl Solver {
     /// The smoothing tensor's half kick and prediction before the evaluation, its final kick with
@@ -57,15 +60,18 @@ impl Solver {
     }
 
     /// The rate of the smoothing tensors: `L_i` of every real particle at the evaluated state,
-    /// over the pass's pairs (mirror rows included) with the anisotropic kernels.
+    /// over the pass's pairs (mirror rows included) with the anisotropic kernels (of the rows
+    /// this process sums, [`Solver::summed_rows`]; the others' from their owners).
     pub(crate) fn smoothing_tensor_rate_stage(&mut self) {
-        let p = &self.particles;
+        let (p, rows) = (&self.particles, self.summed_rows());
         let e = ellipsoids(p.smoothing_tensor.as_deref().unwrap_or(&[]));
-        let nl = &self.neighbours.nl;
-        self.rates.tensor_rate = match self.scenario.kernel {
-            KernelKind::CubicSpline => velocity_gradients::<CubicSpline>(nl, &p.x, &p.v, &p.m, &p.rho, &e, p.n_real),
-            KernelKind::WendlandC2 => velocity_gradients::<WendlandC2>(nl, &p.x, &p.v, &p.m, &p.rho, &e, p.n_real),
+        let (nl, state) = (&self.neighbours.nl, (&p.x[..], &p.v[..], &p.m[..], &p.rho[..]));
+        let mut rate = match self.scenario.kernel {
+            KernelKind::CubicSpline => velocity_gradients::<CubicSpline>(nl, state, &e, (p.n_real, rows)),
+            KernelKind::WendlandC2 => velocity_gradients::<WendlandC2>(nl, state, &e, (p.n_real, rows)),
         };
+        share_rows(self.ranks.as_mut(), Column::Mat3(&mut rate));
+        self.rates.tensor_rate = rate;
     }
 }
 
@@ -79,7 +85,7 @@ pub(crate) fn ellipsoids(a: &[Sym3]) -> Vec<Ellipsoid> {
     a.par_iter().with_min_len(GRAIN).map(Ellipsoid::of).collect()
 }
 
-/// The velocity gradient of the real rows `0..n_real`, normalised so that it is exact for a
+/// The velocity gradient of the real rows `rows.1` of `0..rows.0` (zero for the others), normalised so that it is exact for a
 /// linear velocity field (Randles & Libersky 1996; Bonet & Lok 1999):
 ///
 /// `L_i = [sum_j V_j (v_j - v_i) (x) grad_i W_ij] [sum_j V_j (x_j - x_i) (x) grad_i W_ij]^-1`,
@@ -91,27 +97,20 @@ pub(crate) fn ellipsoids(a: &[Sym3]) -> Vec<Ellipsoid> {
 /// and the tensors would lag the lattice they are meant to follow.
 pub(crate) fn velocity_gradients<K: Kernel>(
     nl: &NeighbourList,
-    x: &[Vec3],
-    v: &[Vec3],
-    m: &[Real],
-    rho: &[Real],
+    (x, v, m, rho): (&[Vec3], &[Vec3], &[Real], &[Real]),
     e: &[Ellipsoid],
-    n_real: usize,
+    (n_real, rows): (usize, Range<usize>),
 ) -> Vec<Mat3> {
-    (0..n_real)
-        .into_par_iter()
-        .with_min_len(GRAIN)
-        .map(|i| {
-            let (mut l, mut b) = (Mat3::zeros(), Mat3::zeros());
-            for &j in nl.row(i) {
-                let j = j as usize;
-                let dx = x[i] - x[j];
-                if let Some((gw, _)) = anisotropic::pair::<K>(&e[i], &e[j], &dx, dx.norm()) {
-                    velocity_gradient::accumulate(&mut l, v[i] - v[j], gw, m[j], rho[j]);
-                    velocity_gradient::accumulate(&mut b, dx, gw, m[j], rho[j]);
-                }
+    map_rows(n_real, rows, Mat3::zeros(), |i| {
+        let (mut l, mut b) = (Mat3::zeros(), Mat3::zeros());
+        for &j in nl.row(i) {
+            let j = j as usize;
+            let dx = x[i] - x[j];
+            if let Some((gw, _)) = anisotropic::pair::<K>(&e[i], &e[j], &dx, dx.norm()) {
+                velocity_gradient::accumulate(&mut l, v[i] - v[j], gw, m[j], rho[j]);
+                velocity_gradient::accumulate(&mut b, dx, gw, m[j], rho[j]);
             }
-            b.try_inverse().map_or(l, |bi| l * bi)
-        })
-        .collect()
+        }
+        b.try_inverse().map_or(l, |bi| l * bi)
+    })
 }

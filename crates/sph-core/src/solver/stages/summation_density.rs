@@ -10,26 +10,41 @@ use crate::kernel::anisotropic::{self, Ellipsoid};
 use crate::kernel::{CubicSpline, Kernel, KernelKind, WendlandC2};
 use crate::math::{Real, Vec3};
 use crate::neighbors::NeighbourList;
+use crate::par::map_rows;
+use crate::ranks::share_rows;
+use crate::solver::rows::Column;
 use crate::solver::Solver;
-use rayon::prelude::*;
+use std::ops::Range;
 
 impl Solver {
     /// The summation-density stage (with mirror ghosts, the ghost stage before it has refreshed
-    /// their positions).
+    /// their positions): the number density of the rows this process sums ([`Solver::summed_rows`]),
+    /// the other rows' from their owners, the initial `V0 n0` at the first call, then the
+    /// density, likewise.
     pub(crate) fn summation_density_stage(&mut self) {
-        if self.consts.volume0_number0.is_empty() {
-            self.consts.volume0_number0 = self.initial_volume_number();
-        }
-        let p = &self.particles;
+        let rows = self.summed_rows();
         let mat = self.point_materials();
-        let v0n0 = &self.consts.volume0_number0;
-        let nl = &self.neighbours.nl;
+        let p = &self.particles;
         let e = p.smoothing_tensor.as_deref().map(ellipsoids).unwrap_or_default();
         let g = Geometry { x: &p.x, h: &p.h, ellipsoids: &e, n_real: p.n_real, ghost_of: &p.ghost_of };
-        let rho = match self.scenario.kernel {
-            KernelKind::CubicSpline => summation_density::<CubicSpline>(&g, &p.m, &mat, v0n0, nl),
-            KernelKind::WendlandC2 => summation_density::<WendlandC2>(&g, &p.m, &mat, v0n0, nl),
+        let nl = &self.neighbours.nl;
+        let mut number = match self.scenario.kernel {
+            KernelKind::CubicSpline => number_density::<CubicSpline>(&g, &mat, nl, rows.clone()),
+            KernelKind::WendlandC2 => number_density::<WendlandC2>(&g, &mat, nl, rows.clone()),
         };
+        share_rows(self.ranks.as_mut(), Column::Real(&mut number));
+        let (p, c) = (&self.particles, &mut self.consts);
+        if c.volume0_number0.is_empty() {
+            // `V0 n0` of every real particle at the start: lattice volume times number density.
+            c.volume0_number0 = (0..p.n_real).map(|i| p.m[i] / p.rho[i] * number[i]).collect();
+        }
+        let g = Geometry { x: &p.x, h: &p.h, ellipsoids: &e, n_real: p.n_real, ghost_of: &p.ghost_of };
+        let d = Densities { m: &p.m, material: &mat, volume0_number0: &c.volume0_number0, number: &number };
+        let mut rho = match self.scenario.kernel {
+            KernelKind::CubicSpline => summation_density::<CubicSpline>(&g, &d, nl, rows.clone()),
+            KernelKind::WendlandC2 => summation_density::<WendlandC2>(&g, &d, nl, rows.clone()),
+        };
+        share_rows(self.ranks.as_mut(), Column::Real(&mut rho));
         self.particles.rho[..rho.len()].copy_from_slice(&rho);
     }
 
@@ -37,20 +52,6 @@ impl Solver {
     fn point_materials(&self) -> Vec<u32> {
         let p = &self.particles;
         p.body[..p.n_real].iter().map(|&b| self.scenario.bodies[b as usize].material as u32).collect()
-    }
-
-    /// `V0 n0` of every real particle at the start: lattice volume times number density.
-    fn initial_volume_number(&self) -> Vec<Real> {
-        let p = &self.particles;
-        let mat = self.point_materials();
-        let nl = &self.neighbours.nl;
-        let e = p.smoothing_tensor.as_deref().map(ellipsoids).unwrap_or_default();
-        let g = Geometry { x: &p.x, h: &p.h, ellipsoids: &e, n_real: p.n_real, ghost_of: &p.ghost_of };
-        let n0 = match self.scenario.kernel {
-            KernelKind::CubicSpline => number_density::<CubicSpline>(&g, &mat, nl),
-            KernelKind::WendlandC2 => number_density::<WendlandC2>(&g, &mat, nl),
-        };
-        (0..p.n_real).map(|i| p.m[i] / p.rho[i] * n0[i]).collect()
     }
 }
 
@@ -90,10 +91,22 @@ impl Geometry<'_> {
     }
 }
 
-/// Number density `n_i = sum_j W_ij` (self term included) of the real rows, over neighbours of the
-/// same material.
-pub fn number_density<K: Kernel>(g: &Geometry, material: &[u32], nl: &NeighbourList) -> Vec<Real> {
-    (0..g.n_real).into_par_iter().map(|i| same_material_sum::<K>(g, material, nl, i, &|_| 1.0)).collect()
+/// Number density `n_i = sum_j W_ij` (self term included) of the real rows `rows` (0 for the
+/// other real rows), over neighbours of the same material.
+pub fn number_density<K: Kernel>(g: &Geometry, material: &[u32], nl: &NeighbourList, rows: Range<usize>) -> Vec<Real> {
+    map_rows(g.n_real, rows, 0.0, |i| same_material_sum::<K>(g, material, nl, i, &|_| 1.0))
+}
+
+/// What the summation density reads of every real row besides its geometry.
+pub struct Densities<'a> {
+    /// Masses (kg).
+    pub m: &'a [Real],
+    /// Material index.
+    pub material: &'a [u32],
+    /// `V0 n0`: initial volume (m^3) times initial number density (m^-3).
+    pub volume0_number0: &'a [Real],
+    /// Number density now, [`number_density`] (m^-3).
+    pub number: &'a [Real],
 }
 
 #[inline]
@@ -115,10 +128,11 @@ fn same_material_sum<K: Kernel>(
     acc
 }
 
-/// Shepard-normalised summation density (paper section 3.2):
+/// Shepard-normalised summation density (paper section 3.2) of the real rows `rows` (0 for the
+/// other real rows):
 /// `rho_i = sum_j m_j W_ij / sum_j V_j W_ij` over neighbours of the same material (self terms
 /// included, `W_ij = W(r, h_ij)`), with the particle volume `V_j = V0_j n0_j / n_j` from the number
-/// density `n_j = sum_k W_jk` now and at the start (`V0 n0` is `volume0_number0`). At the start
+/// density `n_j = sum_k W_jk` now (`d.number`) and at the start (`d.volume0_number0`). At the start
 /// `V = V0` and the density is exactly `rho0`; under a compression by a factor `c` the volumes
 /// shrink by `1/c` and the density grows by `c`; the normalisation corrects the kernel deficiency at
 /// free surfaces.
@@ -128,22 +142,12 @@ fn same_material_sum<K: Kernel>(
 /// initial density whatever the motion. Only neighbours of the same material count: across an
 /// interface of materials of different density a mixed sum would smear the density jump into a
 /// spurious pressure. `g.ghost_of` maps ghost rows (`n_real..`) to their parents.
-pub fn summation_density<K: Kernel>(
-    g: &Geometry,
-    m: &[Real],
-    material: &[u32],
-    volume0_number0: &[Real],
-    nl: &NeighbourList,
-) -> Vec<Real> {
-    let number = number_density::<K>(g, material, nl);
+pub fn summation_density<K: Kernel>(g: &Geometry, d: &Densities, nl: &NeighbourList, rows: Range<usize>) -> Vec<Real> {
     let (n_real, ghost_of) = (g.n_real, g.ghost_of);
     let parent = |j: usize| if j < n_real { j } else { ghost_of[j - n_real].0 as usize };
-    let volume = |j: usize| volume0_number0[parent(j)] / number[parent(j)];
-    (0..n_real)
-        .into_par_iter()
-        .map(|i| {
-            let mass = same_material_sum::<K>(g, material, nl, i, &|j| m[j]);
-            mass / same_material_sum::<K>(g, material, nl, i, &volume)
-        })
-        .collect()
+    let volume = |j: usize| d.volume0_number0[parent(j)] / d.number[parent(j)];
+    map_rows(n_real, rows, 0.0, |i| {
+        let mass = same_material_sum::<K>(g, d.material, nl, i, &|j| d.m[j]);
+        mass / same_material_sum::<K>(g, d.material, nl, i, &volume)
+    })
 }

@@ -9,10 +9,12 @@ use crate::boundary;
 use crate::kernel::{CubicSpline, Kernel, KernelKind, WendlandC2};
 use crate::math::{Real, Vec3};
 use crate::neighbors::NeighbourList;
-use crate::par::GRAIN;
+use crate::par::map_rows;
+use crate::ranks::share_rows;
+use crate::solver::rows::Column;
 use crate::solver::terms::xsph;
 use crate::solver::Solver;
-use rayon::prelude::*;
+use std::ops::Range;
 
 /// What the XSPH sum reads of every row (real rows and mirror rows): positions, masses and
 /// smoothing lengths of all rows; half-step velocities and densities of the real rows (the rate
@@ -41,7 +43,8 @@ impl XsphInput<'_> {
 }
 
 impl Solver {
-    /// The XSPH stage: `half_step.xsph` <- the drift velocity of every real row.
+    /// The XSPH stage: `half_step.xsph` <- the drift velocity of every real row (of the rows
+    /// this process sums, [`Solver::summed_rows`]; the others' from their owners).
     pub(crate) fn xsph_stage(&mut self) {
         let eps = self.plan.xsph.expect("the plan runs XSPH only with an epsilon");
         let p = &self.particles;
@@ -64,36 +67,40 @@ impl Solver {
             v_ghost: &v_ghost,
             rho_ghost: &rho_ghost,
         };
-        let nl = &self.neighbours.nl;
-        self.half_step.xsph = match self.scenario.kernel {
-            KernelKind::CubicSpline => drift_velocities::<CubicSpline>(nl, &inp, n, eps),
-            KernelKind::WendlandC2 => drift_velocities::<WendlandC2>(nl, &inp, n, eps),
+        let (nl, rows) = (&self.neighbours.nl, self.summed_rows());
+        let mut xsph = match self.scenario.kernel {
+            KernelKind::CubicSpline => drift_velocities::<CubicSpline>(nl, &inp, (n, rows), eps),
+            KernelKind::WendlandC2 => drift_velocities::<WendlandC2>(nl, &inp, (n, rows), eps),
         };
+        share_rows(self.ranks.as_mut(), Column::Vec3(&mut xsph));
+        self.half_step.xsph = xsph;
     }
 }
 
-/// `v_i + epsilon sum_j (m_j/rho_ij) (v_j - v_i) W_ij` of the real rows `0..n_real`, over their
-/// neighbours inside the support `K::SUPPORT h_ij` (the pass's pairs), added in list order.
-pub(crate) fn drift_velocities<K: Kernel>(nl: &NeighbourList, inp: &XsphInput, n_real: usize, eps: Real) -> Vec<Vec3> {
-    (0..n_real)
-        .into_par_iter()
-        .with_min_len(GRAIN)
-        .map(|i| {
-            let mut sum = Vec3::zeros();
-            let (vi, rhoi) = inp.state(i);
-            for &j in nl.row(i) {
-                let j = j as usize;
-                let r2 = (inp.x[i] - inp.x[j]).norm_squared();
-                let hij = 0.5 * (inp.h[i] + inp.h[j]);
-                let rc = K::SUPPORT * hij;
-                if r2 >= rc * rc {
-                    continue;
-                }
-                let w = K::w(r2.sqrt(), hij);
-                let (vj, rhoj) = inp.state(j);
-                sum += xsph::pair(inp.m[j], rhoi, rhoj, vi, vj, w);
+/// `v_i + epsilon sum_j (m_j/rho_ij) (v_j - v_i) W_ij` of the real rows `rows.1` of `0..rows.0`
+/// (zero for the others), over their neighbours inside the support `K::SUPPORT h_ij` (the pass's
+/// pairs), added in list order.
+pub(crate) fn drift_velocities<K: Kernel>(
+    nl: &NeighbourList,
+    inp: &XsphInput,
+    (n_real, rows): (usize, Range<usize>),
+    eps: Real,
+) -> Vec<Vec3> {
+    map_rows(n_real, rows, Vec3::zeros(), |i| {
+        let mut sum = Vec3::zeros();
+        let (vi, rhoi) = inp.state(i);
+        for &j in nl.row(i) {
+            let j = j as usize;
+            let r2 = (inp.x[i] - inp.x[j]).norm_squared();
+            let hij = 0.5 * (inp.h[i] + inp.h[j]);
+            let rc = K::SUPPORT * hij;
+            if r2 >= rc * rc {
+                continue;
             }
-            vi + sum * eps
-        })
-        .collect()
+            let w = K::w(r2.sqrt(), hij);
+            let (vj, rhoj) = inp.state(j);
+            sum += xsph::pair(inp.m[j], rhoi, rhoj, vi, vj, w);
+        }
+        vi + sum * eps
+    })
 }

@@ -71,22 +71,12 @@ impl Solver {
     /// of the own rows merged across the ranks.
     pub(super) fn exchange_halo(&mut self, rk: &mut Ranks) -> PassTotals {
         let t0 = std::time::Instant::now();
-        let l = rk.layout.take().expect("a halo layout");
         let width = self.output_width();
-        rk.local.clear();
-        for &i in l.export.iter().flatten() {
-            self.pack_outputs(i, &mut rk.local);
-        }
-        let sent: Vec<usize> = l.export.iter().map(|e| e.len() * width).collect();
-        let received: Vec<usize> = l.import.iter().map(|i| i.len() * width).collect();
-        rk.all.resize(received.iter().sum(), 0.0);
-        rk.exchange.all_to_all(&rk.local, &sent, &mut rk.all, &received);
-        let all = std::mem::take(&mut rk.all);
-        for (&i, v) in l.import.iter().flatten().zip(all.chunks_exact(width)) {
+        rk.receive_halo_rows(width, |i, out| self.pack_outputs(i, out));
+        let l = rk.layout.as_ref().expect("a halo layout");
+        for (&i, v) in l.import.iter().flatten().zip(rk.all.chunks_exact(width)) {
             self.unpack_outputs(i, v);
         }
-        rk.values += all.len() as u64;
-        rk.all = all;
         let mut sums = pass::PassSums::default();
         for t in &rk.terms {
             sums.add(t);
@@ -96,7 +86,6 @@ impl Solver {
         let size = rk.exchange.size();
         let mut every = vec![0.0; size];
         rk.exchange.all_gather(&[pairs as f64], &vec![1; size], &mut every);
-        rk.layout = Some(l);
         rk.seconds += t0.elapsed().as_secs_f64();
         PassTotals {
             viscous_power: powers[0].value(),
