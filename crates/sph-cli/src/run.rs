@@ -332,11 +332,11 @@ fn execute(
     let mut recorder = recorder?;
     let threads = rayon::current_num_threads();
     let stop = stop_flag();
-    // On several ranks each holds its own particles and their halo unless `--replicated` or the
-    // scene has a user's damage law (a no-op in one process); the same call on every rank.
+    // On several ranks each holds its own particles and their halo unless `--replicated` (a
+    // no-op in one process); the same call on every rank.
     let halo = solver.set_halo_decomposition(o.halo);
     if !o.quiet {
-        announce(&solver, resumed, threads, halo, o.halo);
+        announce(&solver, resumed, threads, halo);
     }
     let mut progress = Progress::new(&solver, o.quiet);
     let mut interrupted = false;

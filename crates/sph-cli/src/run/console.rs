@@ -22,9 +22,8 @@ fn progress_bar(quiet: bool) -> Option<ProgressBar> {
 }
 
 /// The first line of a run: scene, particles, threads, end time; on several ranks a second, the
-/// mode: `halo` whether the ranks hold halos, `asked` whether they
-/// were asked to (the default; `--replicated` not given).
-pub(super) fn announce(solver: &Solver, resumed: bool, threads: usize, halo: bool, asked: bool) {
+/// mode: `halo` whether the ranks hold halos (the default; `--replicated` not given).
+pub(super) fn announce(solver: &Solver, resumed: bool, threads: usize, halo: bool) {
     eprintln!(
         "sph: {}{} with {} particles ({} repulsive wall particles) on {} threads, to t = {:e} s",
         if resumed { "resuming " } else { "" },
@@ -38,10 +37,10 @@ pub(super) fn announce(solver: &Solver, resumed: bool, threads: usize, halo: boo
         eprintln!(
             "sph: on {} MPI ranks ({}; each rank evaluates the pair pass of its own rows)",
             st.ranks,
-            match (halo, asked) {
-                (true, _) => "halo decomposition: each rank holds its own rows and their halo",
-                (false, true) => "replicated state, which this scene needs: a user's damage law",
-                (false, false) => "replicated state (--replicated)",
+            if halo {
+                "halo decomposition: each rank holds its own rows and their halo"
+            } else {
+                "replicated state (--replicated)"
             }
         );
     }

@@ -15,7 +15,9 @@ use crate::material::{Eos, Material, StrengthModel};
 use crate::math::{Real, Sym3};
 use crate::par::{for_each_piece, GRAIN};
 use crate::particles::Particles;
+use crate::ranks::share_rows;
 use crate::scenario::Scenario;
+use crate::solver::rows::Column;
 
 /// The damage constants of one body's material.
 #[derive(Clone, Debug, Default)]
@@ -34,13 +36,6 @@ pub(crate) struct BodyDamage {
 }
 
 impl BodyDamage {
-    /// True when the body's damage is a function of the row's state alone (no users' laws, which
-    /// may keep state of their own by row), so that a halo row's damage, computed from the
-    /// owner's bits on another rank, is the owner's.
-    pub(crate) fn index_free(&self) -> bool {
-        self.custom.is_empty()
-    }
-
     fn new(mat: &Material) -> BodyDamage {
         let mut b = BodyDamage::default();
         for m in &mat.damage {
@@ -112,13 +107,19 @@ impl DamageState {
 
 impl Solver {
     /// The damage stage, after the EOS and the predicted radial return: with `dt > 0` each
-    /// particle's damage is updated from its undamaged pressure and stress (cut-off and
-    /// Grady-Kipp), then its pressure becomes the damaged one. Per particle, so the result does
-    /// not depend on the number of threads (nor on the ranks: a row's flaws are its global id's).
+    /// particle's damage is updated from its undamaged pressure and stress (cut-off,
+    /// Grady-Kipp, then users' laws), then its pressure becomes the damaged one. Per particle,
+    /// so the result does not depend on the number of threads (nor on the ranks: a row's flaws
+    /// are its global id's). A user's law is called once per step and particle, told its global
+    /// id: on several ranks by the rank that owns the particle ([`Solver::summed_rows`]), the
+    /// other ranks holding it taking its damage from there.
     pub(crate) fn damage_stage(&mut self, dt: Real) {
+        let owned = self.summed_rows();
         let p = &mut self.particles;
         let gids = self.ranks.as_ref().and_then(|rk| rk.layout.as_ref()).map(|l| l.gids.as_slice());
+        let gid = |i: usize| gids.map_or(i, |g| g[i]);
         let (Some(ds), Some(d)) = (self.damage.as_mut(), p.damage.as_mut()) else { return };
+        let users = dt > 0.0 && ds.bodies.iter().any(|b| !b.custom.is_empty());
         let n = p.n_real;
         let support = self.scenario.kernel.support();
         ds.p_raw[..n].copy_from_slice(&p.p[..n]);
@@ -136,19 +137,26 @@ impl Solver {
                         let sigma = s.map_or(Sym3::isotropic(-pr[k]), |s| s[i] - Sym3::isotropic(pr[k]));
                         let eps = max_principal(&sigma) / bd.young;
                         // The flaws of the row's global id (the row itself in one process).
-                        let row_flaws = flaws.row(gids.map_or(i, |g| g[i]));
+                        let row_flaws = flaws.row(gid(i));
                         d[k] = g.update(d[k], eps, row_flaws, dt, bd.crack_speed, support * h[i]);
                     }
-                    for law in &bd.custom {
+                    for law in bd.custom.iter().filter(|_| owned.contains(&i)) {
                         let stress = s.map_or(Sym3::isotropic(-pr[k]), |s| s[i] - Sym3::isotropic(pr[k]));
-                        let input =
-                            DamageInput { pressure: pr[k], stress, dt, support_radius: support * h[i], particle: i };
+                        let (support_radius, particle) = (support * h[i], gid(i));
+                        let input = DamageInput { pressure: pr[k], stress, dt, support_radius, particle };
                         d[k] = law.0.update(d[k], &input).clamp(d[k], 1.0);
                     }
                 }
                 pr[k] = damaged_pressure(pr[k], d[k]);
             }
         });
+        if users {
+            // The damage of the rows other ranks own, then their damaged pressure from it.
+            share_rows(self.ranks.as_mut(), Column::Real(d));
+            for ((p, &raw), &d) in p.p[..n].iter_mut().zip(&ds.p_raw[..n]).zip(&d[..n]) {
+                *p = damaged_pressure(raw, d);
+            }
+        }
     }
 
     /// Damage of row `k` of the pass (ghost rows take their parent's), 0 without damage.

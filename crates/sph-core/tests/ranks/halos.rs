@@ -197,3 +197,58 @@ fn grady_kipp_flaws_on_ranks_holding_halos_keep_the_serial_bits() {
         assert_halo_run_is_serial("Grady-Kipp", &sc, ranks, &serial, |_| true);
     }
 }
+
+/// A user's damage law (`DamageLaw`) keyed by the particle's id in place of Grady-Kipp in the
+/// coarse spall scene (to 2 us) on 2 and 3 thread ranks holding halos from the setup: every
+/// particle's call is made once per step by the rank owning it (the calls counted over the ranks
+/// are the serial run's), told its global id, and the other ranks take its damage, so the damage
+/// (155 of the 1,200 rows: those whose id is a multiple of 7 and whose pressure fell below
+/// -0.1 GPa) and the state
+/// gathered on rank 0 have the serial bits; on 2 ranks holding every row too.
+#[test]
+fn a_users_damage_law_on_ranks_holding_halos_keeps_the_serial_bits() {
+    use sph_core::material::damage::{CustomDamage, DamageInput, DamageLaw, DamageModel};
+    use std::sync::atomic::{AtomicU64, Ordering::Relaxed};
+    use std::sync::Arc;
+    struct EverySeventhInTension(Arc<AtomicU64>);
+    impl DamageLaw for EverySeventhInTension {
+        fn update(&self, d: f64, input: &DamageInput) -> f64 {
+            self.0.fetch_add(1, Relaxed);
+            if input.particle.is_multiple_of(7) && input.pressure < -1e8 {
+                (d + 0.05).min(1.0)
+            } else {
+                d
+            }
+        }
+    }
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/verification/spall_grady_kipp_coarse.toml");
+    let text = std::fs::read_to_string(path).expect("scenario");
+    let scene = |calls: &Arc<AtomicU64>| {
+        let mut sc = parse_scenario(&text, path).expect("scenario");
+        sc.end_time = 2.0e-6;
+        let law = DamageModel::Custom(CustomDamage::new(EverySeventhInTension(calls.clone())));
+        sc.materials[0].damage = vec![law];
+        sc
+    };
+    let serial_calls = Arc::new(AtomicU64::new(0));
+    let mut serial = Solver::new(scene(&serial_calls));
+    serial.run(|_| true).expect("serial run");
+    let d = serial.particles.damage.as_deref().expect("a damage field");
+    let damaged = d.iter().filter(|&&d| d > 0.0).count();
+    assert!(damaged > d.len() / 50, "{damaged} of {} rows damaged", d.len());
+    for ranks in [2, 3] {
+        let calls = Arc::new(AtomicU64::new(0));
+        assert_halo_run_is_serial("a user's damage law", &scene(&calls), ranks, &serial, |_| true);
+        assert_eq!(calls.load(Relaxed), serial_calls.load(Relaxed), "{ranks} ranks: the law's calls");
+    }
+    // Every row on every rank: the same calls, gathered from the owners.
+    let calls = Arc::new(AtomicU64::new(0));
+    let sc = scene(&calls);
+    let got = on_thread_ranks(2, |ex| {
+        let mut s = Solver::new_on_ranks(sc.clone(), Box::new(ex));
+        s.run(|_| true).expect("run on ranks");
+        outputs(&s)
+    });
+    assert_serial_bits("a user's damage law, every row on every rank", &got, &outputs(&serial));
+    assert_eq!(calls.load(Relaxed), serial_calls.load(Relaxed), "every row on 2 ranks: the law's calls");
+}

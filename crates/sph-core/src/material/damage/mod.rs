@@ -40,13 +40,19 @@ pub struct DamageInput {
     pub dt: Real,
     /// Kernel support radius `SUPPORT h` (m).
     pub support_radius: Real,
-    /// Row of the particle.
+    /// The particle's global id: its row in one process (the setup's order), the same on any
+    /// number of ranks and whichever rank holds the particle.
     pub particle: usize,
 }
 
 /// A damage law defined outside `sph-core` ([`DamageModel::Custom`]): it updates the particle's
 /// damage `D` in the damage stage, after the built-in models of the material, once per step and
 /// particle (`dt > 0`, `D < 1`). Damage never heals: a result below `d` or above 1 is clamped.
+/// Calls come from several threads at once, in no fixed order. On several ranks each particle's
+/// call is made by the rank that owns it at that step (which changes as the rows move between
+/// ranks), the others taking the result: a law that keeps state of its own keeps it per process,
+/// so give it the state as data read by `particle` (a table fixed at the setup) rather than
+/// state written in `update`.
 pub trait DamageLaw {
     /// The new damage from the current `d` and the undamaged state.
     fn update(&self, d: Real, input: &DamageInput) -> Real;

@@ -42,8 +42,7 @@ use candidates::Candidates;
 impl Solver {
     /// Hold only this rank's own rows and their halo from now on (`true`), or every row again
     /// (`false`, [`Solver::replicate`]). Returns whether the decomposition is on: it needs a run
-    /// on several ranks without users' damage laws (which may keep state by row index). The
-    /// bits are those of
+    /// on several ranks. The bits are those of
     /// the serial run either way. While on, the public `particles` hold this rank's rows only
     /// ([`Solver::global_ids`]) between the calls of [`Solver::replicate`], which the measures
     /// and the writers need first.
@@ -63,11 +62,9 @@ impl Solver {
         true
     }
 
-    /// True when the run can hold halos: several ranks, no users' damage laws (which may keep
-    /// state by row index).
+    /// True when the run can hold halos: several ranks.
     pub(crate) fn halo_eligible(&self) -> bool {
-        let damage_ok = self.damage.as_ref().is_none_or(|d| d.rows_migrate());
-        self.ranks.is_some() && damage_ok
+        self.ranks.is_some()
     }
 
     /// True when this rank holds only its own rows and their halo.
@@ -377,13 +374,4 @@ fn new_layout(rk: &Ranks, gids: Vec<usize>, own: std::ops::Range<usize>) -> Layo
     let (asked, import) = halo_by_owner(&gids, &rk.own(), &rk.bounds);
     let export = exports(&gids, &exchange_index_lists(&*rk.exchange, &asked));
     Layout { gids, own, n_global: *rk.bounds.last().expect("bounds"), bounds: rk.bounds.clone(), export, import }
-}
-
-impl super::damage::DamageState {
-    /// True when no body's damage is a user's law (which may keep state by row index): rows
-    /// can then move between ranks with their damage columns alone (the Grady-Kipp flaws are
-    /// read by global id).
-    pub(crate) fn rows_migrate(&self) -> bool {
-        self.bodies.iter().all(|b| b.index_free())
-    }
 }
