@@ -11,9 +11,9 @@
 //! - **Every step** each rank evaluates the pair pass for its own rows and sends each rank the
 //!   pass's outputs of the rows that rank holds in its halo; so do the other sums over the lists
 //!   (summation density, kernel correction, XSPH, the anisotropic smoothing's velocity gradient:
-//!   [`crate::ranks::Ranks::share_rows`]). Every other stage is per row and runs on the halo rows
-//!   too, from the same bits, giving the owner's bits. The halo's state therefore needs no other
-//!   exchange.
+//!   [`crate::ranks::Ranks::share_rows`]), and so does a user's damage law, which only the owner
+//!   calls. Every other stage is per row and runs on the halo rows too, from the same bits,
+//!   giving the owner's bits. The halo's state therefore needs no other exchange.
 //! - **Sums and decisions** are taken over the own rows and merged across the ranks: the exact
 //!   sums limb by limb, the time step as the smallest (with the lowest global id on ties), the
 //!   Verlet check as the largest displacement; a failed health check replicates the state and
