@@ -18,8 +18,8 @@ impl Ranks {
     pub(crate) fn share_rows(&mut self, col: &mut Column<'_>) {
         let t0 = Instant::now();
         let width = col.width();
-        self.local.clear();
         if self.layout.is_none() {
+            self.local.clear();
             for i in self.own() {
                 col.pack(i, &mut self.local);
             }

@@ -114,7 +114,7 @@ impl Solver {
     /// id: on several ranks by the rank that owns the particle ([`Solver::summed_rows`]), the
     /// other ranks holding it taking its damage from there.
     pub(crate) fn damage_stage(&mut self, dt: Real) {
-        let owned = self.summed_rows();
+        let (owned, on_ranks) = (self.summed_rows(), self.ranks.is_some());
         let p = &mut self.particles;
         let gids = self.ranks.as_ref().and_then(|rk| rk.layout.as_ref()).map(|l| l.gids.as_slice());
         let gid = |i: usize| gids.map_or(i, |g| g[i]);
@@ -150,7 +150,7 @@ impl Solver {
                 pr[k] = damaged_pressure(pr[k], d[k]);
             }
         });
-        if users {
+        if users && on_ranks {
             // The damage of the rows other ranks own, then their damaged pressure from it.
             share_rows(self.ranks.as_mut(), Column::Real(d));
             for ((p, &raw), &d) in p.p[..n].iter_mut().zip(&ds.p_raw[..n]).zip(&d[..n]) {

@@ -256,8 +256,8 @@ impl Solver {
         let mut s = Solver::assemble(scenario, plan, p, walls, neighbours, consts, rates, records, damage);
         s.probes = probes;
         s.attach_ranks(exchange);
-        if halo && s.halo_eligible() {
-            s.ranks.as_mut().expect("eligible runs have ranks").halo = true;
+        if let Some(rk) = s.ranks.as_mut().filter(|_| halo) {
+            rk.halo = true;
         }
         s.rebuild_neighbours();
         // The rates of the rows held (with halos, this rank's rows only: never the whole run's).

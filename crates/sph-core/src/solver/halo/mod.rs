@@ -47,7 +47,7 @@ impl Solver {
     /// ([`Solver::global_ids`]) between the calls of [`Solver::replicate`], which the measures
     /// and the writers need first.
     pub fn set_halo_decomposition(&mut self, on: bool) -> bool {
-        if !(on && self.halo_eligible()) {
+        if !(on && self.ranks.is_some()) {
             self.replicate();
             if let Some(rk) = self.ranks.as_mut() {
                 rk.halo = false;
@@ -60,11 +60,6 @@ impl Solver {
             self.rebuild_neighbours();
         }
         true
-    }
-
-    /// True when the run can hold halos: several ranks.
-    pub(crate) fn halo_eligible(&self) -> bool {
-        self.ranks.is_some()
     }
 
     /// True when this rank holds only its own rows and their halo.
