@@ -185,11 +185,20 @@ timeout "$limit" mpirun -n 2 "$SPH" run "$work/resume.toml" --out "$work/halo-ck
 [ -e "$work/halo-ck/checkpoint_r0000.bin" ] && [ -e "$work/halo-ck/checkpoint_r0001.bin" ] \
     || fail "the run on 2 ranks with halos wrote no checkpoint parts"
 rm "$work/halo-ck/particles.csv" "$work/halo-ck/energy.csv" "$work/halo-ck/probes.csv"
+cp -r "$work/halo-ck" "$work/halo-ck3"
 timeout "$limit" "$SERIAL" run --resume "$work/halo-ck" --quiet --threads 1 || fail "serial resume from halo parts: exit code $?"
 for f in particles.csv energy.csv probes.csv; do
     cmp "$work/resume-serial/$f" "$work/halo-ck/$f" || fail "resumed from halo parts: $f differs from the serial run"
 done
 echo "checkpoint parts of 2 ranks with halos, resumed in one process: particles.csv, energy.csv and probes.csv identical to serial"
+# The same parts resumed on 3 ranks holding halos (the default): each rank reads only the parts
+# holding its share of the rows (rank 0 the first, rank 1 both, rank 2 the second).
+timeout "$limit" mpirun -n 3 "$SPH" run --resume "$work/halo-ck3" --quiet --threads 1 \
+    || fail "resume from halo parts on 3 ranks with halos: exit code $?"
+for f in particles.csv energy.csv probes.csv; do
+    cmp "$work/resume-serial/$f" "$work/halo-ck3/$f" || fail "resumed from halo parts on 3 ranks: $f differs from the serial run"
+done
+echo "the same parts resumed on 3 ranks holding halos, each reading its share of the rows: particles.csv, energy.csv and probes.csv identical to serial"
 
 echo "== an unstable run stops on every rank at the serial step, naming the same particle (global id)"
 cat > "$work/unstable.toml" <<'TOML'

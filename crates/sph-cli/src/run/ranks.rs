@@ -1,11 +1,13 @@
 //! `mpirun -n R sph run FILE`: one scenario on R ranks (the `mpi` feature; docs/parallel.md).
 //!
-//! Every rank reads the scenario and builds the same solver ([`Solver::new_on_ranks`]); each step
-//! the ranks share the rows of the pair pass that each evaluated, so that every rank holds the
-//! state of the serial run, bit for bit (with `--halo`, only its own rows and their halo from the
-//! setup on, [`Solver::new_on_ranks_with_halos`]; a resumed run takes them after restoring,
-//! [`Solver::set_halo_decomposition`]). Rank 0 alone prints and writes the outputs (the same
-//! files as one process). The ranks agree before they start (a bad scenario or option fails on
+//! Every rank reads the scenario; each holds only its own rows and their halo from the setup on
+//! ([`Solver::new_on_ranks_with_halos`]; a resumed run reads only its share of the checkpoint's
+//! rows, [`Solver::from_checkpoint_rows_on_ranks`]), and after each pair pass the ranks send each
+//! other the rows they hold of one another, so that every rank's rows have the serial run's bits.
+//! With `--replicated` every rank holds the whole state instead ([`Solver::new_on_ranks`]), the
+//! ranks sharing every row they evaluated. Rank 0 alone prints and writes the outputs that read
+//! every row (the same files as one process); each rank writes its pieces of the snapshots and
+//! its checkpoint parts. The ranks agree before they start (a bad scenario or option fails on
 //! every rank, with one message, that of rank 0, or of the rank that alone failed, named) and
 //! after every step (a rank that stops, on Ctrl-C or a failed write, stops them all at the same
 //! step). A rank that panics names itself and aborts every rank (the panic hook of
@@ -71,14 +73,19 @@ fn run_checked(o: RunOptions) -> Result<u8, u8> {
         None => Ok(()),
     })?;
     let (mut solver, dir, resumed) = match &o.resume {
-        // Every rank restores the same checkpoint (it holds the whole, replicated state), so a run
-        // resumes on any number of ranks, whatever number wrote it.
+        // With halos each rank reads its share of the rows alone, from the parts that hold them
+        // (`--replicated`: every rank restores the whole checkpoint), so a run resumes on any
+        // number of ranks, whatever number wrote it.
+        Some(dir) if o.halo => {
+            let rows = super::checkpoints::read_checkpoint_rows(dir, World.size(), rank);
+            let ckr = agree(rows.map_err(|e| (EXIT_BAD_INPUT, e)))?;
+            let s = Solver::from_checkpoint_rows_on_ranks(ckr, Box::new(World));
+            (agree(s.map_err(|e| (EXIT_BAD_INPUT, e.to_string())))?, dir.clone(), true)
+        }
         Some(dir) => {
             let ck = agree(super::read_checkpoint(dir).map_err(|e| (EXIT_BAD_INPUT, e)))?;
-            let s = agree(
-                Solver::from_checkpoint_on_ranks(ck, Box::new(World)).map_err(|e| (EXIT_BAD_INPUT, e.to_string())),
-            )?;
-            (s, dir.clone(), true)
+            let s = Solver::from_checkpoint_on_ranks(ck, Box::new(World));
+            (agree(s.map_err(|e| (EXIT_BAD_INPUT, e.to_string())))?, dir.clone(), true)
         }
         None => {
             let file = o.file.clone().expect("clap requires a file without --resume");

@@ -74,6 +74,13 @@ pub fn partition(weights: &[u64], parts: usize) -> Vec<usize> {
     bounds
 }
 
+/// The rows `0..rows` cut into `parts` contiguous ranges of equal size but for one row (`parts + 1`
+/// bounds, `bounds[r] = r rows / parts`): the [`partition`] of equal weights, without them.
+pub fn even_bounds(rows: usize, parts: usize) -> Vec<usize> {
+    assert!(parts > 0, "a partition into no parts");
+    (0..=parts).map(|r| (r as u128 * rows as u128 / parts as u128) as usize).collect()
+}
+
 /// For each rank of the cut `bounds` ([`partition`]), its halo: the number of distinct real rows
 /// outside its range that its rows' neighbour lists name (`j < n_real`; ghost rows are images of
 /// real rows and are not counted). That is what a halo decomposition with this cut would have to
@@ -312,7 +319,7 @@ pub struct ExchangeStats {
 
 #[cfg(test)]
 mod tests {
-    use super::{halo_rows, partition};
+    use super::{even_bounds, halo_rows, partition};
     use crate::math::Vec3;
     use crate::neighbors::brute_force;
 
@@ -333,6 +340,17 @@ mod tests {
         // More parts than rows: empty ranges, still covering everything.
         assert_eq!(partition(&[5, 5], 4), vec![0, 0, 1, 1, 2]);
         assert_eq!(partition(&[], 3), vec![0, 0, 0, 0]);
+    }
+
+    /// The even cut is the partition of equal weights (what a resumed run's ranks take before
+    /// any list gives them weights), here for every row count up to 50 on 1 to 7 parts.
+    #[test]
+    fn the_even_cut_is_the_partition_of_equal_weights() {
+        for rows in 0..50 {
+            for parts in 1..8 {
+                assert_eq!(even_bounds(rows, parts), partition(&vec![1; rows], parts), "{rows} rows, {parts} parts");
+            }
+        }
     }
 
     #[test]

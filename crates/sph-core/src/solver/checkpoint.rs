@@ -16,10 +16,14 @@ use crate::scenario::{parse_scenario, Scenario, Wall};
 use serde::{Deserialize, Serialize};
 use std::ops::Range;
 
+mod header;
 mod parts;
+mod rows;
 
+pub use header::{CheckpointHeader, PartHeader};
 pub use parts::CheckpointPart;
 use parts::{cut, particle_rows};
+pub use rows::CheckpointRows;
 
 /// Format version of [`Checkpoint`]; a mismatch is refused rather than misread. Format 2 dropped
 /// the continuity rate (only its logarithmic form is used) and stores `divv` and `balsara` only
@@ -83,6 +87,11 @@ impl Checkpoint {
     /// all in memory (a whole checkpoint of the 1e6 cube is 294 MB).
     pub fn write_to(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
         serialize_into(w, self)
+    }
+
+    /// Real particles of the run.
+    pub fn n_particles(&self) -> usize {
+        self.particles.n_real
     }
 
     /// Decode, refusing other formats. `origin` names the file in the error.
@@ -169,10 +178,24 @@ impl Solver {
 
     /// Continue a run from a checkpoint with an already resolved scenario (custom bodies).
     pub fn restore(scenario: Scenario, ck: Checkpoint) -> Solver {
-        let plan = Plan::new(&scenario);
-        let walls: Vec<WallState> = ck.walls.into_iter().map(|w| WallState::new(w, &[])).collect();
         let skin = super::stages::verlet_skin::skin_length(&scenario, &ck.h0);
         let damage = super::damage::DamageState::new(&scenario, &ck.particles);
+        let mut s = Self::restore_state(scenario, ck, skin, damage);
+        s.select_ghosts_from_build_state();
+        s.lists_from_build_state();
+        s
+    }
+
+    /// The solver of the checkpoint's state, with the Verlet skin and the damage state given
+    /// (which read every row's smoothing length and mass), without lists or ghost rows.
+    fn restore_state(
+        scenario: Scenario,
+        ck: Checkpoint,
+        skin: Real,
+        damage: Option<super::damage::DamageState>,
+    ) -> Solver {
+        let plan = Plan::new(&scenario);
+        let walls: Vec<WallState> = ck.walls.into_iter().map(|w| WallState::new(w, &[])).collect();
         let neighbours = Neighbours { nl: NeighbourList::default(), x_build: ck.x_build, h_build: ck.h_build, skin };
         let mut consts = super::constants(&scenario, ck.h0);
         consts.volume0_number0 = ck.volume0_number0;
@@ -196,8 +219,6 @@ impl Solver {
         (s.accounts, s.history, s.probes) = (ck.accounts, ck.history, ck.probes);
         (s.counters.pair_interactions, s.counters.rebuilds, s.counters.timers) =
             (ck.pair_interactions, ck.rebuilds, ck.timers);
-        s.select_ghosts_from_build_state();
-        s.lists_from_build_state();
         s
     }
 

@@ -83,25 +83,41 @@ impl DamageState {
     /// `None` when no material has a damage model. The flaws of body `b` are drawn with the seed
     /// of its material's model plus `b`, so two bodies of one material get different flaws.
     pub(crate) fn new(sc: &Scenario, p: &Particles) -> Option<DamageState> {
+        Self::with_masses(sc, &p.body_ranges, &p.m, p.n_real)
+    }
+
+    /// True when the scene draws flaws (a Grady-Kipp body), which read every row's mass.
+    pub(crate) fn draws_flaws(sc: &Scenario) -> bool {
+        sc.bodies.iter().any(|b| sc.materials[b.material].damage.iter().any(|m| matches!(m, DamageModel::GradyKipp(_))))
+    }
+
+    /// [`DamageState::new`] from the whole run's body ranges and masses (`masses` may be empty
+    /// when the scene draws no flaws, [`DamageState::draws_flaws`]) for `rows` real rows held.
+    pub(crate) fn with_masses(
+        sc: &Scenario,
+        body_ranges: &[std::ops::Range<usize>],
+        masses: &[Real],
+        rows: usize,
+    ) -> Option<DamageState> {
         if sc.materials.iter().all(|m| m.damage.is_empty()) {
             return None;
         }
         let bodies: Vec<BodyDamage> = sc.bodies.iter().map(|b| BodyDamage::new(&sc.materials[b.material])).collect();
         let mut flaws = FlawSet::empty_rows(0);
         // Without a Grady-Kipp body nothing reads the flaws: no flaw rows at all.
-        let with_flaws = if bodies.iter().any(|b| b.gk.is_some()) { &p.body_ranges[..] } else { &[] };
+        let with_flaws = if bodies.iter().any(|b| b.gk.is_some()) { body_ranges } else { &[] };
         for (b, range) in with_flaws.iter().enumerate() {
             match bodies[b].gk {
                 Some(g) => {
                     let rho0 = sc.materials[sc.bodies[b].material].rho0();
-                    let volume: Real = p.m[range.clone()].iter().map(|m| m / rho0).sum();
+                    let volume: Real = masses[range.clone()].iter().map(|m| m / rho0).sum();
                     let g = GradyKipp { seed: g.seed.wrapping_add(b as u64), ..g };
                     flaws.append(&g.flaws(range.len(), volume));
                 }
                 None => flaws.append(&FlawSet::empty_rows(range.len())),
             }
         }
-        Some(DamageState { bodies, flaws, p_raw: vec![0.0; p.n_real] })
+        Some(DamageState { bodies, flaws, p_raw: vec![0.0; rows] })
     }
 }
 

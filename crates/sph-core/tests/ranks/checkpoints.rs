@@ -130,3 +130,87 @@ fn a_checkpoint_in_parts_joins_into_the_serial_checkpoint() {
     let e = Checkpoint::join(mixed, "parts").expect_err("parts of two steps");
     assert!(e.to_string().contains("step 16"), "{e}");
 }
+
+/// A run on ranks holding halos resumes from each rank's rows of the checkpoint alone
+/// ([`CheckpointRows`], [`Solver::from_checkpoint_rows_on_ranks`]): from the parts of 2 ranks
+/// holding halos on 3 ranks, each reading only the parts that hold its share of the rows, and
+/// from a serial checkpoint on 2 ranks, each keeping its share of it. No rank lists its rows
+/// among every row at the first rebuild (the candidates come from the ranks), and the runs end
+/// with the serial bits: the iron Taylor bar (a wall, so ghost rows) from step 20 of 1.5 us, and
+/// Grady-Kipp fragmentation (the coarse spall scene, whose flaws are drawn again from every
+/// row's mass) from step 60 of 2 us, before the spall opens, and the normal impact at twice the
+/// paper's spacing (two smoothing lengths: the Verlet skin is set by the smallest over every
+/// rank's rows) from step 15 of 3 us.
+#[test]
+fn a_run_on_ranks_resumes_from_each_ranks_rows_of_the_checkpoint() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/");
+    let bar = std::fs::read_to_string(format!("{root}taylor/case07_iron.toml"))
+        .expect("scenario file")
+        .replace("end_time = 60e-6", "end_time = 1.5e-06");
+    assert!(bar.contains("end_time = 1.5e-06"), "the bar's end time was not shortened");
+    let bar = parse_scenario(&bar, "taylor.toml").expect("scenario");
+    // The ends in the scenarios' text: a resumed run re-reads it from the checkpoint.
+    let spall = std::fs::read_to_string(format!("{root}verification/spall_grady_kipp_coarse.toml"))
+        .expect("scenario file")
+        .replace("end_time = 3.5e-06", "end_time = 2.0e-06");
+    assert!(spall.contains("end_time = 2.0e-06"), "the spall's end time was not shortened");
+    let spall = parse_scenario(&spall, "spall.toml").expect("scenario");
+    let [_, normal] = bar_and_coarse_impact();
+    let normal = normal.replace("end_time = 20e-6", "end_time = 3.0e-6");
+    let normal = parse_scenario(&normal, "normal.toml").expect("scenario");
+    let scenes = [("the bar", bar, 20), ("the spall", spall, 60), ("the coarse normal impact", normal, 15)];
+    for (what, sc, step) in scenes {
+        assert_resumes_from_rows(what, &sc, step);
+    }
+}
+
+/// [`a_run_on_ranks_resumes_from_each_ranks_rows_of_the_checkpoint`] for `sc` stopped after `step`.
+fn assert_resumes_from_rows(what: &str, sc: &Scenario, step: u64) {
+    let want = serial_outputs(sc);
+    let parts: Vec<Vec<u8>> = on_thread_ranks(2, |ex| {
+        let mut s = Solver::new_on_ranks_with_halos(sc.clone(), Box::new(ex));
+        s.run(|s| s.clock.step < step).expect("first part on ranks");
+        assert!(!s.finished(), "{what}: the first part must stop before the end");
+        s.checkpoint_part().expect("a run on ranks").to_bytes()
+    });
+    let parts: Vec<CheckpointPart> =
+        parts.iter().map(|b| CheckpointPart::from_bytes(b, "checkpoint_r.bin").expect("part")).collect();
+    let n = parts[0].n_real;
+    let parts_rows: Vec<_> = parts.iter().map(|p| p.rows.clone()).collect();
+    let resumed = |s: &mut Solver, read: usize| {
+        let stats = s.exchange_stats().expect("several ranks");
+        let first = (s.holds_halo_only(), s.particles.n_real < n, stats.listed_among < n, read);
+        s.run(|_| true).expect("resumed run on ranks");
+        s.replicate();
+        (outputs(s), first)
+    };
+    let got = on_thread_ranks(3, |ex| {
+        let share = CheckpointRows::share(n, 3, ex.rank());
+        let read = CheckpointRows::parts_holding(&parts_rows, &share);
+        let ckr = CheckpointRows::join(parts[read.clone()].to_vec(), share, "checkpoint parts").expect("rows");
+        assert_eq!(ckr.step(), step);
+        let mut s = Solver::from_checkpoint_rows_on_ranks(ckr, Box::new(ex)).expect("restore");
+        resumed(&mut s, read.len())
+    });
+    let reads: Vec<_> = got.iter().map(|g| g.1 .3).collect();
+    assert_eq!(reads, [1, 2, 1], "{what}: the parts read by each of 3 ranks from 2 parts");
+    for (rank, g) in got.iter().enumerate() {
+        assert!(g.1 .0 && g.1 .1 && g.1 .2, "{what}, rank {rank}: not its rows and their halo alone: {:?}", g.1);
+    }
+    let got: Vec<_> = got.into_iter().map(|g| g.0).collect();
+    assert_serial_bits(&format!("{what}, resumed from each rank's rows of 2 halo parts on 3 ranks"), &got, &want);
+    let mut serial = Solver::new(sc.clone());
+    serial.run(|s| s.clock.step < step).expect("first part");
+    let bytes = serial.checkpoint().to_bytes();
+    let got = on_thread_ranks(2, |ex| {
+        let ck = Checkpoint::from_bytes(&bytes, "checkpoint.bin").expect("checkpoint");
+        let ckr = CheckpointRows::of_whole(ck, CheckpointRows::share(n, 2, ex.rank()));
+        let mut s = Solver::from_checkpoint_rows_on_ranks(ckr, Box::new(ex)).expect("restore");
+        resumed(&mut s, 1).0
+    });
+    assert_serial_bits(
+        &format!("{what}, resumed from each rank's rows of a serial checkpoint on 2 ranks"),
+        &got,
+        &want,
+    );
+}

@@ -8,9 +8,9 @@ mod replicated;
 
 use sph_core::output::{energy_csv, particles_csv};
 use sph_core::probe::probes_csv;
-use sph_core::ranks::Threads;
+use sph_core::ranks::{Exchange, Threads};
 use sph_core::scenario::{parse_scenario, Scenario};
-use sph_core::solver::checkpoint::{Checkpoint, CheckpointPart};
+use sph_core::solver::checkpoint::{Checkpoint, CheckpointPart, CheckpointRows};
 use sph_core::solver::Solver;
 
 /// `rank` run on each of `ranks` ranks that are threads of this process ([`Threads`]), all at

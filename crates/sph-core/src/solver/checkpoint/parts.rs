@@ -110,23 +110,79 @@ pub(crate) fn particle_rows(p: &Particles, rows: &Range<usize>, tail: bool) -> P
     }
 }
 
-/// The column joined from its parts (rank order): every part's real rows, then part 0's ghost
-/// rows. `None` when the parts disagree on its length.
-fn join<T: Clone>(cols: &[&Vec<T>], rows: &[Range<usize>]) -> Option<Vec<T>> {
+/// The rows `rows` (global ids) of a column joined from consecutive parts holding the rows
+/// `parts_rows` (each part's real rows first; what follows them, part 0's ghost rows, is not
+/// read). `None` when a part's column is shorter than its rows.
+fn join_rows<T: Clone>(cols: &[&Vec<T>], parts_rows: &[Range<usize>], rows: &Range<usize>) -> Option<Vec<T>> {
     if cols.iter().all(|c| c.is_empty()) {
         return Some(Vec::new());
     }
-    let own0 = rows[0].len();
-    if cols[0].len() < own0 || cols.iter().zip(rows).skip(1).any(|(c, r)| c.len() != r.len()) {
+    let mut out = Vec::with_capacity(rows.len());
+    for (c, r) in cols.iter().zip(parts_rows) {
+        if c.len() < r.len() {
+            return None;
+        }
+        let (lo, hi) = (rows.start.max(r.start), rows.end.min(r.end));
+        if lo < hi {
+            out.extend_from_slice(&c[lo - r.start..hi - r.start]);
+        }
+    }
+    Some(out)
+}
+
+/// The whole column joined from every part (rank order): every part's real rows, then part 0's
+/// ghost rows. `None` when the parts disagree on its length.
+fn join<T: Clone>(cols: &[&Vec<T>], rows: &[Range<usize>]) -> Option<Vec<T>> {
+    if cols.iter().zip(rows).skip(1).any(|(c, r)| !c.is_empty() && c.len() != r.len()) {
         return None;
     }
-    let mut out = Vec::with_capacity(cols.iter().map(|c| c.len()).sum());
-    out.extend_from_slice(&cols[0][..own0]);
-    for c in &cols[1..] {
-        out.extend_from_slice(c);
+    let n = rows.last().map_or(0, |r| r.end);
+    let mut out = join_rows(cols, rows, &(0..n))?;
+    if let Some(c) = cols.first().filter(|c| !c.is_empty()) {
+        out.extend_from_slice(&c[rows[0].len()..]);
     }
-    out.extend_from_slice(&cols[0][own0..]);
     Some(out)
+}
+
+/// A column of the parts joined: whole ([`join`], `rows` `None`) or its rows `rows` ([`join_rows`]).
+fn join_column<T: Clone>(cols: &[&Vec<T>], parts_rows: &[Range<usize>], rows: Option<&Range<usize>>) -> Option<Vec<T>> {
+    match rows {
+        None => join(cols, parts_rows),
+        Some(r) => join_rows(cols, parts_rows, r),
+    }
+}
+
+/// The parts (sorted by rank) are consecutive parts of one checkpoint (the same step, count and
+/// particles, each rank once, their rows following each other) and hold the rows `rows`, or with
+/// `rows` `None` are every part; else the message that says why not.
+fn check_parts(parts: &[CheckpointPart], rows: Option<&Range<usize>>) -> Result<(), String> {
+    let first = parts.first().ok_or("no checkpoint part")?;
+    let (pieces, n_real, step, piece0) = (first.pieces, first.n_real, first.ck.step, first.piece);
+    let start0 = if rows.is_none() { 0 } else { first.rows.start };
+    // A part comes from `part` or `from_bytes`, both of this format.
+    for (k, p) in parts.iter().enumerate() {
+        if (p.piece, p.pieces, p.n_real, p.ck.step) != (piece0 + k, pieces, n_real, step) {
+            return Err(format!(
+                "part {} of {} (step {}) does not belong with part {piece0} of {pieces} (step {step})",
+                p.piece, p.pieces, p.ck.step
+            ));
+        }
+        let start = if k == 0 { start0 } else { parts[k - 1].rows.end };
+        if p.rows.start != start {
+            return Err(format!("part {} starts at row {}, not {start}", p.piece, p.rows.start));
+        }
+    }
+    let last = parts[parts.len() - 1].rows.end;
+    match rows {
+        None if parts.len() != pieces || last != n_real => Err(format!("{} of {pieces} checkpoint parts", parts.len())),
+        Some(r) if r.start < start0 || r.end > last => Err(format!(
+            "parts {piece0} to {} hold rows {start0}..{last}, not {}..{}",
+            piece0 + parts.len() - 1,
+            r.start,
+            r.end
+        )),
+        _ => Ok(()),
+    }
 }
 
 impl Checkpoint {
@@ -183,7 +239,7 @@ impl Checkpoint {
 
     /// The checkpoint with only the real rows `rows` of every per-particle column (and the ghost
     /// rows after them when `tail`).
-    fn keep_rows(self, rows: &Range<usize>, tail: bool) -> Checkpoint {
+    pub(super) fn keep_rows(self, rows: &Range<usize>, tail: bool) -> Checkpoint {
         let n_real = self.particles.n_real;
         let mut ck = self;
         macro_rules! plain {
@@ -203,48 +259,60 @@ impl Checkpoint {
     /// The checkpoint the parts were cut from: they must be every part of one checkpoint (the
     /// same step, count and particles, each rank once, their rows covering the particles in
     /// order). `origin` names the files in the error.
-    pub fn join(mut parts: Vec<CheckpointPart>, origin: &str) -> Result<Checkpoint, ConfigError> {
+    pub fn join(parts: Vec<CheckpointPart>, origin: &str) -> Result<Checkpoint, ConfigError> {
+        Self::join_parts(parts, None, origin)
+    }
+
+    /// The rows `rows` (global ids) of the checkpoint the parts were cut from, without its ghost
+    /// rows (`particles.n_real` the rows held, `ghost_of` empty, the bodies' ranges the whole
+    /// run's): the parts must be consecutive parts of one checkpoint holding those rows.
+    pub(super) fn join_rows(
+        parts: Vec<CheckpointPart>,
+        rows: Range<usize>,
+        origin: &str,
+    ) -> Result<Checkpoint, ConfigError> {
+        Self::join_parts(parts, Some(rows), origin)
+    }
+
+    /// [`Checkpoint::join`] (`rows` `None`) or [`Checkpoint::join_rows`].
+    fn join_parts(
+        mut parts: Vec<CheckpointPart>,
+        rows: Option<Range<usize>>,
+        origin: &str,
+    ) -> Result<Checkpoint, ConfigError> {
         let err = |message: String| ConfigError { file: origin.to_string(), line: None, key: None, message };
         parts.sort_by_key(|p| p.piece);
-        let first = parts.first().ok_or_else(|| err("no checkpoint part".into()))?;
-        let (pieces, n_real, step) = (first.pieces, first.n_real, first.ck.step);
-        // A part comes from `part` or `from_bytes`, both of this format.
-        for (k, p) in parts.iter().enumerate() {
-            if (p.piece, p.pieces, p.n_real, p.ck.step) != (k, pieces, n_real, step) {
-                return Err(err(format!(
-                    "part {} of {} (step {}) does not belong with part 0 of {pieces} (step {step})",
-                    p.piece, p.pieces, p.ck.step
-                )));
-            }
-            let start = if k == 0 { 0 } else { parts[k - 1].rows.end };
-            if p.rows.start != start {
-                return Err(err(format!("part {k} starts at row {}, not {start}", p.rows.start)));
-            }
-        }
-        if parts.len() != pieces || parts[pieces - 1].rows.end != n_real {
-            return Err(err(format!("{} of {pieces} checkpoint parts", parts.len())));
-        }
-        let rows: Vec<Range<usize>> = parts.iter().map(|p| p.rows.clone()).collect();
-        let mut ck = parts[0].ck.clone();
+        check_parts(&parts, rows.as_ref()).map_err(err)?;
+        let n_real = parts[0].n_real;
+        let parts_rows: Vec<Range<usize>> = parts.iter().map(|p| p.rows.clone()).collect();
+        // Part 0's checkpoint becomes the joined one, column by column (no copy of the part).
+        let mut rest = parts;
+        let mut ck = rest.remove(0).ck;
         let bad = |name: &str| err(format!("the parts disagree on the length of `{name}`"));
         macro_rules! plain {
             ($($f:ident).+) => {
-                let cols: Vec<_> = parts.iter().map(|p| &p.ck.$($f).+).collect();
-                ck.$($f).+ = join(&cols, &rows).ok_or_else(|| bad(stringify!($($f).+)))?;
+                let cols: Vec<_> = std::iter::once(&ck.$($f).+).chain(rest.iter().map(|p| &p.ck.$($f).+)).collect();
+                let joined = join_column(&cols, &parts_rows, rows.as_ref());
+                ck.$($f).+ = joined.ok_or_else(|| bad(stringify!($($f).+)))?;
             };
         }
         macro_rules! optional {
             ($($f:ident).+) => {
-                let cols: Option<Vec<_>> = parts.iter().map(|p| p.ck.$($f).+.as_ref()).collect();
-                ck.$($f).+ = match cols {
-                    Some(cols) => Some(join(&cols, &rows).ok_or_else(|| bad(stringify!($($f).+)))?),
-                    None if parts.iter().all(|p| p.ck.$($f).+.is_none()) => None,
+                let all = std::iter::once(&ck.$($f).+).chain(rest.iter().map(|p| &p.ck.$($f).+));
+                let cols: Option<Vec<_>> = all.clone().map(Option::as_ref).collect();
+                let joined = match cols {
+                    Some(cols) => Some(join_column(&cols, &parts_rows, rows.as_ref()).ok_or_else(|| bad(stringify!($($f).+)))?),
+                    None if all.clone().all(Option::is_none) => None,
                     None => return Err(bad(stringify!($($f).+))),
                 };
+                ck.$($f).+ = joined;
             };
         }
         row_columns!(plain, optional);
-        ck.particles.n_real = n_real;
+        ck.particles.n_real = rows.as_ref().map_or(n_real, |r| r.len());
+        if rows.is_some() {
+            ck.particles.ghost_of = Vec::new();
+        }
         Ok(ck)
     }
 }
