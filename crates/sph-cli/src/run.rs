@@ -181,6 +181,8 @@ pub struct RunRecorder {
     checkpoints: Schedule,
     snap_err: Option<anyhow::Error>,
     ck_err: Option<anyhow::Error>,
+    /// The step of a checkpoint written at the end by [`RunRecorder::checkpoint_now`].
+    final_checkpoint: Option<u64>,
 }
 
 impl RunRecorder {
@@ -198,6 +200,7 @@ impl RunRecorder {
             checkpoints: Schedule::new(solver, checkpoint_every),
             snap_err: None,
             ck_err: None,
+            final_checkpoint: None,
         })
     }
 
@@ -220,6 +223,16 @@ impl RunRecorder {
             }
         }
         true
+    }
+
+    /// The checkpoint of a run that stops before its end, now (on several ranks holding halos,
+    /// before the rows are gathered: each rank's part from its own rows), so that
+    /// [`RunRecorder::finish`] does not write it again; an error is reported by `finish`.
+    pub fn checkpoint_now(&mut self, s: &Solver) {
+        if self.ck_err.is_none() {
+            self.ck_err = write_checkpoint(&self.dir, s).err();
+            self.final_checkpoint = Some(s.clock.step);
+        }
     }
 
     /// The end of the run: for a failed run the failed state into [`FAILED_STATE`] and the
@@ -273,7 +286,7 @@ impl RunRecorder {
         if let Some(e) = self.ck_err.take() {
             return Err(e);
         }
-        if matches!(end, RunEnd::Interrupted | RunEnd::Paused) {
+        if matches!(end, RunEnd::Interrupted | RunEnd::Paused) && self.final_checkpoint != Some(solver.clock.step) {
             write_checkpoint(&dir, solver)?;
         }
         Ok(Finished { summary, restored })
@@ -282,36 +295,39 @@ impl RunRecorder {
 
 /// Step `solver` until its end or until `progress` returns false, as [`Solver::run`] does (the
 /// outputs after each step, snapshot pieces and checkpoint parts, are written from each rank's
-/// own rows when the ranks hold halos); on ranks holding halos the rows are gathered at the end,
-/// after every rank's resident set is noted ([`Solver::note_resident_sets`]): on rank 0 alone
-/// when the run reached its end (the outputs that read every row are rank 0's;
-/// [`Solver::gather_on_first_rank`]), on every rank when it stopped early (a failed or
-/// interrupted run, whose last good state and checkpoint parts are every rank's). Every rank
-/// stops for the same reason at the same step, so all gather alike.
+/// own rows when the ranks hold halos). Returns the steps' result and whether `progress` stopped
+/// them; the rows are gathered after by [`gather_after_steps`] (an interrupted run first writes
+/// its checkpoint parts, from each rank's own rows).
 pub(crate) fn run_steps(
     solver: &mut Solver,
     mut progress: impl FnMut(&Solver) -> bool,
-) -> Result<(), sph_core::error::SimError> {
-    let mut stopped = false;
-    let result = loop {
+) -> (Result<(), sph_core::error::SimError>, bool) {
+    loop {
         if solver.finished() {
-            break Ok(());
+            return (Ok(()), false);
         }
         if let Err(e) = solver.step() {
-            break Err(e);
+            return (Err(e), false);
         }
         if !progress(solver) {
-            stopped = true;
-            break Ok(());
+            return (Ok(()), true);
         }
-    };
-    solver.note_resident_sets();
-    if result.is_ok() && !stopped {
-        solver.gather_on_first_rank();
-    } else {
-        solver.replicate();
     }
-    result
+}
+
+/// After the steps on ranks holding halos, with every rank's resident set noted
+/// ([`Solver::note_resident_sets`]): the rows gathered on rank 0 alone
+/// ([`Solver::gather_on_first_rank`]: the outputs that read every row are rank 0's), or, after
+/// a failed step, on every rank ([`Solver::replicate`]: its last good state is every rank's).
+/// Every rank stops for the same reason at the same step, so all gather alike. Nothing to do
+/// in one process.
+pub(crate) fn gather_after_steps(solver: &mut Solver, failed: bool) {
+    solver.note_resident_sets();
+    if failed {
+        solver.replicate();
+    } else {
+        solver.gather_on_first_rank();
+    }
 }
 
 /// Run `solver` to its end, recording it into `dir`. `stop_any` turns this process's wish to stop
@@ -340,7 +356,7 @@ fn execute(
     }
     let mut progress = Progress::new(&solver, o.quiet);
     let mut interrupted = false;
-    let result = run_steps(&mut solver, |s| {
+    let (result, _) = run_steps(&mut solver, |s| {
         let recorded = recorder.after_step(s);
         if recorded {
             progress.show(s, started);
@@ -353,6 +369,12 @@ fn execute(
         interrupted = recorded;
         false
     });
+    if interrupted {
+        // The checkpoint (on ranks holding halos, this rank's part, from its own rows) before
+        // the rows are gathered.
+        recorder.checkpoint_now(&solver);
+    }
+    gather_after_steps(&mut solver, result.is_err());
     progress.finish();
     let wall = started.elapsed().as_secs_f64();
     let end = match &result {

@@ -126,7 +126,7 @@ fn run_checked(o: RunOptions) -> Result<u8, u8> {
     let mut interrupted = false;
     outputs.write(&solver, false);
     solver.set_halo_decomposition(o.halo);
-    let result = super::run_steps(&mut solver, |s| {
+    let (result, _) = super::run_steps(&mut solver, |s| {
         let recorded = outputs.write(s, false);
         injected_failure(s);
         if stop_any(!recorded || stop.load(Ordering::SeqCst)) {
@@ -135,14 +135,16 @@ fn run_checked(o: RunOptions) -> Result<u8, u8> {
         }
         true
     });
-    // The final state of the outputs, as on rank 0: the last good one after a failure.
+    // As on rank 0: the checkpoint part of an interrupted run from this rank's own rows, then
+    // the gather; the final state of the outputs the last good one after a failure.
+    if interrupted {
+        outputs.checkpoint(&solver);
+    }
+    super::gather_after_steps(&mut solver, result.is_err());
     if result.is_err() && !o.no_last_good {
         solver.restore_last_good();
     }
     outputs.write(&solver, true);
-    if interrupted {
-        outputs.checkpoint(&solver);
-    }
     if let Some(e) = outputs.failed {
         eprintln!("error: rank {rank}: {e:#}");
         return Ok(EXIT_FAILED);
