@@ -49,18 +49,23 @@ fn part_files(dir: &Path) -> std::io::Result<Vec<String>> {
 
 /// Write `s`'s checkpoint into `dir`: `checkpoint.bin` in one process; on several ranks this
 /// rank's part (its previous part kept aside until the new one is complete).
+/// Both are encoded from the solver's columns in place ([`Solver::write_checkpoint_part_to`],
+/// [`Solver::write_checkpoint_to`]), no copy of the state taken first.
 pub fn write_checkpoint(dir: &Path, s: &Solver) -> anyhow::Result<()> {
     let context = || format!("writing the checkpoint into {}", dir.display());
-    match s.checkpoint_part() {
-        Some(part) => {
-            let rank = part.piece;
+    match s.rank_rows() {
+        Some((rank, _)) => {
             let (path, previous) = (dir.join(part_name(rank, false)), dir.join(part_name(rank, true)));
             if path.exists() {
                 std::fs::rename(&path, &previous).with_context(context)?;
             }
-            output::write_atomic_with(&path, |w| part.write_to(w)).with_context(context)
+            let write = |w: &mut dyn std::io::Write| {
+                let written = s.write_checkpoint_part_to(w).expect("a solver on ranks has a part");
+                written.map(|_| ())
+            };
+            output::write_atomic_with(&path, write).with_context(context)
         }
-        None => output::write_atomic_with(&dir.join(CHECKPOINT), |w| s.checkpoint().write_to(w)).with_context(context),
+        None => output::write_atomic_with(&dir.join(CHECKPOINT), |w| s.write_checkpoint_to(w)).with_context(context),
     }
 }
 

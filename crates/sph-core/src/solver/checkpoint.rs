@@ -16,6 +16,7 @@ use crate::scenario::{parse_scenario, Scenario, Wall};
 use serde::{Deserialize, Serialize};
 use std::ops::Range;
 
+mod encode;
 mod header;
 mod parts;
 mod rows;
@@ -315,12 +316,17 @@ mod tests {
                             Some((own, rk)) => s.checkpoint().local_part(&own, &bounds, rank, rk.body_ranges.clone()),
                             None => s.checkpoint().part(&bounds, rank),
                         };
-                        let copied = s.checkpoint_part().expect("two ranks");
-                        let whole = s.checkpoint().to_bytes() == whole_copy(&s).to_bytes();
+                        let copied = s.checkpoint_part().expect("two ranks").to_bytes();
+                        let whole = s.checkpoint().to_bytes();
+                        let mut encoded = Vec::new();
+                        let piece = s.write_checkpoint_part_to(&mut encoded).expect("a part").expect("written");
+                        let mut encoded_whole = Vec::new();
+                        s.write_checkpoint_to(&mut encoded_whole).expect("written");
+                        let whole_ok = whole == whole_copy(&s).to_bytes() && encoded_whole == whole;
                         (
-                            s.holds_halo_only() == halos && whole,
+                            s.holds_halo_only() == halos && whole_ok,
                             s.particles.n_ghost(),
-                            copied.to_bytes() == cut.to_bytes(),
+                            copied == cut.to_bytes() && encoded == copied && piece == rank,
                         )
                     })
                 });
@@ -330,9 +336,13 @@ mod tests {
             for (rank, (mode, _, bytes)) in same.iter().enumerate() {
                 assert!(
                     mode,
-                    "halos {halos}, rank {rank}: not the mode asked, or the checkpoint is not a copy of every column"
+                    "halos {halos}, rank {rank}: not the mode asked, or the checkpoint is not a copy of every column \
+                     (or its encoding in place differs)"
                 );
-                assert!(bytes, "halos {halos}, rank {rank}: the part copied from its rows differs from the part cut");
+                assert!(
+                    bytes,
+                    "halos {halos}, rank {rank}: the part copied from its rows, or encoded in place, differs from the part cut"
+                );
             }
         }
     }
