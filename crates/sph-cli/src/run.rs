@@ -295,24 +295,19 @@ impl RunRecorder {
 
 /// Step `solver` until its end or until `progress` returns false, as [`Solver::run`] does (the
 /// outputs after each step, snapshot pieces and checkpoint parts, are written from each rank's
-/// own rows when the ranks hold halos). Returns the steps' result and whether `progress` stopped
-/// them; the rows are gathered after by [`gather_after_steps`] (an interrupted run first writes
-/// its checkpoint parts, from each rank's own rows).
+/// own rows when the ranks hold halos); the rows are gathered after by [`gather_after_steps`]
+/// (an interrupted run first writes its checkpoint parts, from each rank's own rows).
 pub(crate) fn run_steps(
     solver: &mut Solver,
     mut progress: impl FnMut(&Solver) -> bool,
-) -> (Result<(), sph_core::error::SimError>, bool) {
-    loop {
-        if solver.finished() {
-            return (Ok(()), false);
-        }
-        if let Err(e) = solver.step() {
-            return (Err(e), false);
-        }
+) -> Result<(), sph_core::error::SimError> {
+    while !solver.finished() {
+        solver.step()?;
         if !progress(solver) {
-            return (Ok(()), true);
+            break;
         }
     }
+    Ok(())
 }
 
 /// After the steps on ranks holding halos, with every rank's resident set noted
@@ -356,7 +351,7 @@ fn execute(
     }
     let mut progress = Progress::new(&solver, o.quiet);
     let mut interrupted = false;
-    let (result, _) = run_steps(&mut solver, |s| {
+    let result = run_steps(&mut solver, |s| {
         let recorded = recorder.after_step(s);
         if recorded {
             progress.show(s, started);

@@ -126,7 +126,7 @@ fn run_checked(o: RunOptions) -> Result<u8, u8> {
     let mut interrupted = false;
     outputs.write(&solver, false);
     solver.set_halo_decomposition(o.halo);
-    let (result, _) = super::run_steps(&mut solver, |s| {
+    let result = super::run_steps(&mut solver, |s| {
         let recorded = outputs.write(s, false);
         injected_failure(s);
         if stop_any(!recorded || stop.load(Ordering::SeqCst)) {

@@ -214,3 +214,25 @@ fn assert_resumes_from_rows(what: &str, sc: &Scenario, step: u64) {
         &want,
     );
 }
+
+/// A rank given rows other than its share of the checkpoint fails, and so does every other rank
+/// (a collective: none waits for it), each with a message: the rank that holds other rows names
+/// them and its share, the others say that another rank failed.
+#[test]
+fn a_rank_given_other_rows_than_its_share_fails_on_every_rank() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/taylor/case07_iron.toml");
+    let sc = parse_scenario(&std::fs::read_to_string(path).expect("scenario"), path).expect("scenario");
+    let ck = Solver::new(sc).checkpoint();
+    let n = ck.n_particles();
+    let got = on_thread_ranks(2, |ex| {
+        // Rank 1 takes rank 0's rows.
+        let rows = CheckpointRows::share(n, 2, 0);
+        let ckr = CheckpointRows::of_whole(ck.clone(), rows);
+        Solver::from_checkpoint_rows_on_ranks(ckr, Box::new(ex)).err().map(|e| e.to_string())
+    });
+    let half = n / 2;
+    let e1 = got[1].as_deref().expect("rank 1 fails");
+    assert!(e1.contains(&format!("holds rows 0..{half}")) && e1.contains(&format!("share {half}..{n}")), "{e1}");
+    let e0 = got[0].as_deref().expect("rank 0 fails too");
+    assert!(e0.contains("another rank"), "{e0}");
+}

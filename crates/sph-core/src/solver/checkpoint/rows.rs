@@ -88,24 +88,9 @@ impl Solver {
         exchange: Box<dyn Exchange>,
     ) -> Result<Solver, ConfigError> {
         let CheckpointRows { mut ck, rows, n_global } = ckr;
-        let (size, rank) = (exchange.size(), exchange.rank());
+        let size = exchange.size();
         let bounds = even_bounds(n_global, size);
-        let refuse = |message: String| ConfigError { file: ck.scenario_file.clone(), line: None, key: None, message };
-        let scenario = parse_scenario(&ck.scenario_source, &ck.scenario_file);
-        let share = bounds[rank]..bounds[rank + 1];
-        let ok = scenario.is_ok() && rows == share && n_global >= size;
-        if size > 1 && max_over_ranks(&*exchange, f64::from(u8::from(!ok))) != 0.0 {
-            return Err(match scenario {
-                Err(e) => e,
-                Ok(_) if n_global < size => refuse(format!("{n_global} particles cannot be shared among {size} ranks")),
-                Ok(_) if rows != share => refuse(format!(
-                    "rank {rank} of {size} holds rows {}..{} of the checkpoint, not its share {}..{}",
-                    rows.start, rows.end, share.start, share.end
-                )),
-                Ok(_) => refuse("another rank could not restore its rows of the checkpoint".into()),
-            });
-        }
-        let scenario = scenario?;
+        let scenario = agree_on_share(&*exchange, &ck, &rows, &bounds)?;
         if size == 1 {
             return Ok(Self::restore(scenario, ck));
         }
@@ -114,13 +99,10 @@ impl Solver {
         rows::finish_rows(&mut ck.particles, n);
         let h_min = ck.h0.iter().copied().fold(Real::INFINITY, Real::min);
         let skin = skin_length(&scenario, &[-max_over_ranks(&*exchange, -h_min)]);
-        let masses = if DamageState::draws_flaws(&scenario) {
-            let mut all = vec![0.0; n_global];
-            let counts: Vec<usize> = bounds.windows(2).map(|b| b[1] - b[0]).collect();
-            exchange.all_gather(&ck.particles.m[..n], &counts, &mut all);
-            all
-        } else {
-            Vec::new()
+        // The flaws are drawn from every row's mass (a column for a moment, then given back).
+        let masses = match DamageState::draws_flaws(&scenario) {
+            true => gather_column(&*exchange, &ck.particles.m[..n], &bounds),
+            false => Vec::new(),
         };
         let damage = DamageState::with_masses(&scenario, &body_ranges, &masses, n);
         drop(masses);
@@ -135,4 +117,40 @@ impl Solver {
         s.rebuild_neighbours();
         Ok(s)
     }
+}
+
+/// The scenario of the checkpoint, once every rank found its rows to be its share of the even
+/// cut `bounds` and the scenario readable (a collective on several ranks: if any rank fails,
+/// every rank does, each with its own message or, where it was fine, one naming the others).
+fn agree_on_share(
+    ex: &dyn Exchange,
+    ck: &Checkpoint,
+    rows: &Range<usize>,
+    bounds: &[usize],
+) -> Result<crate::scenario::Scenario, ConfigError> {
+    let (size, rank, n_global) = (ex.size(), ex.rank(), bounds[bounds.len() - 1]);
+    let refuse = |message: String| ConfigError { file: ck.scenario_file.clone(), line: None, key: None, message };
+    let scenario = parse_scenario(&ck.scenario_source, &ck.scenario_file);
+    let share = bounds[rank]..bounds[rank + 1];
+    let ok = scenario.is_ok() && *rows == share && n_global >= size;
+    if size == 1 || max_over_ranks(ex, f64::from(u8::from(!ok))) == 0.0 {
+        return scenario;
+    }
+    Err(match scenario {
+        Err(e) => e,
+        Ok(_) if n_global < size => refuse(format!("{n_global} particles cannot be shared among {size} ranks")),
+        Ok(_) if *rows != share => refuse(format!(
+            "rank {rank} of {size} holds rows {}..{} of the checkpoint, not its share {}..{}",
+            rows.start, rows.end, share.start, share.end
+        )),
+        Ok(_) => refuse("another rank could not restore its rows of the checkpoint".into()),
+    })
+}
+
+/// Every rank's rows `local` of a column cut at `bounds`, in global order, on every rank.
+fn gather_column(ex: &dyn Exchange, local: &[Real], bounds: &[usize]) -> Vec<Real> {
+    let mut all = vec![0.0; bounds[bounds.len() - 1]];
+    let counts: Vec<usize> = bounds.windows(2).map(|b| b[1] - b[0]).collect();
+    ex.all_gather(local, &counts, &mut all);
+    all
 }
