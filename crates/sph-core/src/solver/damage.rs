@@ -105,7 +105,7 @@ impl DamageState {
         let bodies: Vec<BodyDamage> = sc.bodies.iter().map(|b| BodyDamage::new(&sc.materials[b.material])).collect();
         let mut flaws = FlawSet::empty_rows(0);
         // Without a Grady-Kipp body nothing reads the flaws: no flaw rows at all.
-        let with_flaws = if bodies.iter().any(|b| b.gk.is_some()) { body_ranges } else { &[] };
+        let with_flaws = if Self::draws_flaws(sc) { body_ranges } else { &[] };
         for (b, range) in with_flaws.iter().enumerate() {
             match bodies[b].gk {
                 Some(g) => {

@@ -11,7 +11,7 @@ use super::{Checkpoint, CheckpointPart};
 use crate::error::ConfigError;
 use crate::math::Real;
 use crate::ranks::layout::Layout;
-use crate::ranks::{even_bounds, max_over_ranks, Exchange, Ranks};
+use crate::ranks::{even_bounds, gather_lists, max_over_ranks, Exchange, Ranks};
 use crate::scenario::parse_scenario;
 use crate::solver::damage::DamageState;
 use crate::solver::stages::verlet_skin::skin_length;
@@ -101,7 +101,7 @@ impl Solver {
         let skin = skin_length(&scenario, &[-max_over_ranks(&*exchange, -h_min)]);
         // The flaws are drawn from every row's mass (a column for a moment, then given back).
         let masses = match DamageState::draws_flaws(&scenario) {
-            true => gather_column(&*exchange, &ck.particles.m[..n], &bounds),
+            true => gather_lists(&*exchange, &ck.particles.m[..n]).concat(),
             false => Vec::new(),
         };
         let damage = DamageState::with_masses(&scenario, &body_ranges, &masses, n);
@@ -145,12 +145,4 @@ fn agree_on_share(
         )),
         Ok(_) => refuse("another rank could not restore its rows of the checkpoint".into()),
     })
-}
-
-/// Every rank's rows `local` of a column cut at `bounds`, in global order, on every rank.
-fn gather_column(ex: &dyn Exchange, local: &[Real], bounds: &[usize]) -> Vec<Real> {
-    let mut all = vec![0.0; bounds[bounds.len() - 1]];
-    let counts: Vec<usize> = bounds.windows(2).map(|b| b[1] - b[0]).collect();
-    ex.all_gather(local, &counts, &mut all);
-    all
 }
