@@ -42,19 +42,32 @@ impl WallState {
     /// Lay out the repulsive particles on a square lattice of the plane. A zero `half_width`
     /// means "cover the bodies": twice the largest distance of a particle's projection from the
     /// wall point, plus two spacings.
-    pub fn new(mut wall: Wall, real_x: &[Vec3]) -> Self {
+    pub fn new(wall: Wall, real_x: &[Vec3]) -> Self {
+        let reach = WallState::reach(&wall, real_x);
+        WallState::reaching(wall, reach)
+    }
+
+    /// The largest distance of a particle of `real_x` from the wall point along the plane:
+    /// what a repulsive wall of zero `half_width` covers ([`WallState::new`]).
+    pub fn reach(wall: &Wall, real_x: &[Vec3]) -> Real {
+        let n = wall.normal;
+        real_x
+            .iter()
+            .map(|x| {
+                let d = x - wall.point;
+                (d - n * d.dot(&n)).norm()
+            })
+            .fold(0.0, Real::max)
+    }
+
+    /// [`WallState::new`] for bodies whose particles reach `reach` from the wall point along the
+    /// plane ([`WallState::reach`]; on ranks, the largest of the ranks' reaches).
+    pub fn reaching(mut wall: Wall, reach: Real) -> Self {
         let n = wall.normal;
         let reflection = Mat3::identity() - 2.0 * n * n.transpose();
         let mut repulsive_points = Vec::new();
         if let Some(rep) = &mut wall.repulsive {
             if rep.half_width == 0.0 {
-                let reach = real_x
-                    .iter()
-                    .map(|x| {
-                        let d = x - wall.point;
-                        (d - n * d.dot(&n)).norm()
-                    })
-                    .fold(0.0, Real::max);
                 rep.half_width = 2.0 * reach + 2.0 * rep.spacing;
             }
             let trial = if n.x.abs() < 0.9 { Vec3::x() } else { Vec3::y() };

@@ -152,6 +152,10 @@ pub(crate) struct Ranks {
     /// The whole run's row range of every body (global ids), as the setup or the restored
     /// checkpoint laid them out: what a checkpoint part of the halo decomposition records.
     pub(crate) body_ranges: Vec<Range<usize>>,
+    /// The real rows this rank laid out at the setup or read at a resume (its share with halos
+    /// from the setup; every row otherwise), and every rank's, gathered with the resident sets.
+    pub(crate) laid_out: usize,
+    pub(crate) laid_out_all: Vec<usize>,
 }
 
 impl Ranks {
@@ -173,6 +177,8 @@ impl Ranks {
             resident: Vec::new(),
             ended: false,
             body_ranges: Vec::new(),
+            laid_out: 0,
+            laid_out_all: Vec::new(),
         }
     }
 
@@ -233,6 +239,8 @@ impl Ranks {
             arrived_rows: self.arrived_rows,
             listed_among: self.listed_among,
             resident_bytes: self.resident.clone(),
+            laid_out: self.laid_out,
+            laid_out_per_rank: self.laid_out_all.clone(),
             halo_decomposition: self.halo,
         }
     }
@@ -310,9 +318,14 @@ pub struct ExchangeStats {
     pub listed_among: usize,
     /// Every rank's resident set and its peak so far in bytes (Linux's `VmRSS` and `VmHWM`, 0
     /// where unknown) after its last step, before the outputs of the end gather the whole
-    /// state; empty until noted. The peak includes the setup, which builds the whole scene on
-    /// every rank.
+    /// state; empty until noted. The peak includes the setup (with halos from the setup, each
+    /// rank lays out its share of the rows: `laid_out`).
     pub resident_bytes: Vec<(u64, u64)>,
+    /// The real rows this rank laid out at the setup, or read at a resume: its share of the
+    /// even cut when the ranks hold halos from the setup, every row when they do not.
+    pub laid_out: usize,
+    /// Every rank's `laid_out`, gathered with the resident sets (empty until noted).
+    pub laid_out_per_rank: Vec<usize>,
     /// True when the ranks hold only their own rows and their halos between checkpoints.
     pub halo_decomposition: bool,
 }

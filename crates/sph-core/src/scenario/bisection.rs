@@ -15,7 +15,7 @@
 use crate::math::Vec3;
 
 /// Below this many points a box is ordered lexicographically instead of split further.
-const LEAF: usize = 8;
+pub(super) const LEAF: usize = 8;
 
 /// The points `pts` (each with its integer lattice index, distinct) in recursive-bisection
 /// order: the box of the indices is split across its longest extent (the lowest axis of equal

@@ -122,63 +122,26 @@ impl Shape {
         self.rotated(super::bisection::bisection_order(self.indexed_lattice(d)), rotation)
     }
 
+    /// The rows `rows` of [`Shape::lattice_rows`], laid out without the others (a rank's share
+    /// of a body: [`super::bisection_range`]); the same points, bit for bit.
+    pub fn lattice_rows_in(
+        &self,
+        d: Vec3,
+        rotation: Option<&Rotation3<Real>>,
+        rows: std::ops::Range<usize>,
+    ) -> Vec<Vec3> {
+        let lat = super::lattice::Lattice::new(self, d);
+        self.rotated(super::bisection_range::bisection_range(&lat, rows), rotation)
+    }
+
+    /// The number of points of [`Shape::lattice_per_axis`], counted without laying them out.
+    pub fn lattice_count(&self, d: Vec3) -> usize {
+        super::bisection_range::count(&super::lattice::Lattice::new(self, d))
+    }
+
     /// The unrotated lattice points with their integer lattice indices, in raster order.
     fn indexed_lattice(&self, d: Vec3) -> Vec<([i64; 3], Vec3)> {
-        let dx = d.x;
-        match self {
-            Shape::Cylinder { base, axis, radius, length, inner_radius } => {
-                let e3 = *axis;
-                let trial = if e3.x.abs() < 0.9 { Vec3::x() } else { Vec3::y() };
-                let e1 = (trial - e3 * trial.dot(&e3)).normalize();
-                let e2 = e3.cross(&e1);
-                let nr = (radius / dx).ceil() as i64 + 1;
-                let nz = ((length / dx).round() as i64).max(1);
-                let mut out = Vec::new();
-                for k in 0..nz {
-                    let c = (k as Real + 0.5) * dx;
-                    for i in -nr..nr {
-                        let a = (i as Real + 0.5) * dx;
-                        for j in -nr..nr {
-                            let b = (j as Real + 0.5) * dx;
-                            let rr = a * a + b * b;
-                            if rr <= radius * radius && rr >= inner_radius * inner_radius {
-                                out.push(([i, j, k], base + e1 * a + e2 * b + e3 * c));
-                            }
-                        }
-                    }
-                }
-                out
-            }
-            Shape::Sphere { center, radius } => {
-                let n = (radius / dx).ceil() as i64 + 1;
-                let mut out = Vec::new();
-                for i in -n..n {
-                    for j in -n..n {
-                        for k in -n..n {
-                            let p = Vec3::new(i as Real + 0.5, j as Real + 0.5, k as Real + 0.5) * dx;
-                            if p.norm_squared() <= radius * radius {
-                                out.push(([i, j, k], center + p));
-                            }
-                        }
-                    }
-                }
-                out
-            }
-            Shape::Box { min, max } => {
-                let ext = max - min;
-                let n: Vec<i64> = (0..3).map(|k| ((ext[k] / d[k]).round() as i64).max(1)).collect();
-                let mut out = Vec::with_capacity((n[0] * n[1] * n[2]) as usize);
-                for k in 0..n[2] {
-                    for j in 0..n[1] {
-                        for i in 0..n[0] {
-                            let cell = Vec3::new(i as Real + 0.5, j as Real + 0.5, k as Real + 0.5);
-                            out.push(([i, j, k], min + cell.component_mul(&d)));
-                        }
-                    }
-                }
-                out
-            }
-        }
+        super::lattice::Lattice::new(self, d).indexed()
     }
 
     /// `pts` turned by `rotation` about the reference point.

@@ -6,8 +6,10 @@
 //! Every error names the file, the line and the key (see [`crate::error::ConfigError`]).
 
 pub mod bisection;
+mod bisection_range;
 pub mod file;
 pub mod geometry;
+mod lattice;
 pub mod locate;
 mod resolve;
 pub mod schema;
@@ -136,6 +138,20 @@ impl Body {
     /// [`crate::scenario::bisection`]).
     pub fn lattice_rows(&self) -> Vec<Vec3> {
         self.shape.lattice_rows(self.lattice_spacing, self.rotation.as_ref())
+    }
+
+    /// The rows `rows` of [`Body::lattice_rows`], laid out without the others.
+    pub fn lattice_rows_in(&self, rows: std::ops::Range<usize>) -> Vec<Vec3> {
+        self.shape.lattice_rows_in(self.lattice_spacing, self.rotation.as_ref(), rows)
+    }
+
+    /// The body's number of particles: its custom particles, or its lattice's points (counted,
+    /// not laid out).
+    pub fn row_count(&self) -> usize {
+        match &self.custom {
+            Some(c) => c.x.len(),
+            None => self.shape.lattice_count(self.lattice_spacing),
+        }
     }
 
     /// Volume of one lattice cell, `dx dy dz` (m^3).

@@ -16,6 +16,7 @@ mod halo;
 mod last_good;
 mod measures;
 pub(crate) mod rows;
+mod setup;
 pub mod stages;
 mod state;
 pub mod terms;
@@ -32,10 +33,10 @@ pub use stages::kick_drift::MAX_LOG_DENSITY_STEP;
 pub use stages::neighbours::H_HEADROOM;
 
 use crate::boundary::WallState;
-use crate::diagnostics::{taylor_extent, EnergyRecord, ImpactFrame};
+use crate::diagnostics::EnergyRecord;
 use crate::error::SimError;
 use crate::material::StrengthModel;
-use crate::math::{Real, Sym3, Vec3};
+use crate::math::Real;
 use crate::neighbors::NeighbourList;
 use crate::particles::Particles;
 use crate::plan::{Plan, Stage};
@@ -144,67 +145,6 @@ pub struct Solver {
     ranks: Option<crate::ranks::Ranks>,
 }
 
-/// Lay out the particles of every body (lattice or custom points) with the fields the plan asks
-/// for; returns them and the initial smoothing lengths.
-fn build_particles(scenario: &Scenario, plan: &Plan) -> (Particles, Vec<Real>) {
-    let mut p = Particles { s: None, ..Default::default() };
-    let mut h0 = Vec::new();
-    for (b, body) in scenario.bodies.iter().enumerate() {
-        let rho0 = scenario.materials[body.material].rho0();
-        let start = p.x.len();
-        let factor = scenario.smoothing.factor;
-        let mut push = |x: Vec3, v: Vec3, volume: Real| {
-            let hb = factor * volume.cbrt();
-            p.x.push(x);
-            p.v.push(v);
-            p.m.push(rho0 * volume);
-            p.rho.push(rho0);
-            p.e.push(body.internal_energy);
-            p.h.push(hb);
-            p.body.push(b as u32);
-            h0.push(hb);
-        };
-        match &body.custom {
-            Some(c) => {
-                for k in 0..c.x.len() {
-                    push(c.x[k], c.v[k], c.volume[k]);
-                }
-            }
-            None => {
-                let volume = body.cell_volume();
-                for x in body.lattice_rows() {
-                    push(x, body.velocity, volume);
-                }
-            }
-        }
-        p.body_ranges.push(start..p.x.len());
-    }
-    let n = p.x.len();
-    p.n_real = n;
-    p.p = vec![0.0; n];
-    p.c = vec![0.0; n];
-    if plan.strength {
-        p.s = Some(vec![Sym3::ZERO; n]);
-        p.eps_p = Some(vec![0.0; n]);
-        p.sigma_eff = Some(vec![0.0; n]);
-    }
-    if plan.fields.temperature {
-        p.temperature = Some(vec![0.0; n]);
-    }
-    if plan.fields.damage {
-        p.damage = Some(vec![0.0; n]);
-    }
-    if let Some(switch) = scenario.viscosity.and_then(|v| v.switch) {
-        // Material at rest has no shock: the multipliers start at their floor.
-        p.viscosity_multiplier = Some(vec![switch.min; n]);
-    }
-    if scenario.smoothing.scheme == crate::scenario::SmoothingScheme::Anisotropic {
-        // Spherical kernels at the start: A0 = h0^2 I.
-        p.smoothing_tensor = Some(h0.iter().map(|h| Sym3::isotropic(h * h)).collect());
-    }
-    (p, h0)
-}
-
 impl Solver {
     /// Build the particles, walls and neighbour lists, and evaluate the initial rates.
     pub fn new(scenario: Scenario) -> Solver {
@@ -231,26 +171,28 @@ impl Solver {
     }
 
     fn new_with(scenario: Scenario, exchange: Option<Box<dyn crate::ranks::Exchange>>, halo: bool) -> Solver {
+        // With halos from the setup each rank lays out only its share of the rows, when every
+        // rank has one.
+        let rows = match (&exchange, halo) {
+            (Some(_), true) => scenario.bodies.iter().map(|b| b.row_count()).sum(),
+            _ => 0,
+        };
+        match exchange {
+            Some(ex) if halo && rows >= ex.size() => Solver::holding_share(scenario, ex, rows),
+            ex => Solver::new_with_whole(scenario, ex, halo),
+        }
+    }
+
+    /// [`Solver::new_with`] laying out every row on this process (the halos, if asked for, taken
+    /// at the first rebuild from the whole state).
+    fn new_with_whole(scenario: Scenario, exchange: Option<Box<dyn crate::ranks::Exchange>>, halo: bool) -> Solver {
         let plan = Plan::new(&scenario);
-        let (p, h0) = build_particles(&scenario, &plan);
+        let (p, h0, _) = setup::build_rows(&scenario, &plan, 0..usize::MAX);
         let damage = damage::DamageState::new(&scenario, &p);
         let walls: Vec<WallState> = scenario.walls.iter().map(|w| WallState::new(w.clone(), &p.x)).collect();
-        let initial_taylor = scenario.measures.taylor_body.map(|b| {
-            let r = p.body_ranges[b].clone();
-            let w = &scenario.walls[0];
-            taylor_extent(&p.x[r.clone()], &p.m[r], &w.point, &w.normal, scenario.bodies[b].spacing)
-        });
-        let impact_frame = scenario.measures.impact.and_then(|(plate, proj)| {
-            let crate::scenario::Shape::Box { min, max } = scenario.bodies[plate].shape else { return None };
-            let r = p.body_ranges[proj].clone();
-            let mass: Real = p.m[r.clone()].iter().sum();
-            let x0 = r.clone().fold(Vec3::zeros(), |a, i| a + p.x[i] * p.m[i]) / mass;
-            let v0 = r.fold(Vec3::zeros(), |a, i| a + p.v[i] * p.m[i]) / mass;
-            Some(ImpactFrame::new(min, max, scenario.bodies[plate].spacing, x0, v0))
-        });
+        let records = setup::records_at_start(&scenario, |b| setup::BodyRows::of(&p, p.body_ranges[b].clone()));
         let probes = crate::probe::start(&scenario.probes, &p);
         let neighbours = Neighbours { skin: stages::verlet_skin::skin_length(&scenario, &h0), ..Default::default() };
-        let records = Records { initial_taylor, impact_frame, next_record: 0.0 };
         let consts = constants(&scenario, h0);
         let rates = Rates::default();
         let mut s = Solver::assemble(scenario, plan, p, walls, neighbours, consts, rates, records, damage);
@@ -259,12 +201,18 @@ impl Solver {
         if let Some(rk) = s.ranks.as_mut().filter(|_| halo) {
             rk.halo = true;
         }
-        s.rebuild_neighbours();
+        s.start()
+    }
+
+    /// The start of a run laid out: the first neighbour lists, the initial rates and the first
+    /// energy record.
+    fn start(mut self) -> Solver {
+        self.rebuild_neighbours();
         // The rates of the rows held (with halos, this rank's rows only: never the whole run's).
-        s.rates = Rates::at_rest(s.particles.n_real, &s.plan);
-        s.initial_evaluation();
-        s.record_energy();
-        s
+        self.rates = Rates::at_rest(self.particles.n_real, &self.plan);
+        self.initial_evaluation();
+        self.record_energy();
+        self
     }
 
     /// A solver of the given state with a fresh clock, accounts and records.
@@ -311,6 +259,7 @@ impl Solver {
         self.ranks = exchange.map(crate::ranks::Ranks::new);
         let Some(rk) = self.ranks.as_mut() else { return };
         rk.body_ranges.clone_from(&self.particles.body_ranges);
+        rk.laid_out = self.particles.n_real;
         if !self.neighbours.x_build.is_empty() {
             self.lists_from_build_state();
         }

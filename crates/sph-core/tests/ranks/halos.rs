@@ -11,8 +11,9 @@ fn rebuilds_after_steps(s: &Solver, first: u64, log: &mut Vec<u64>) -> bool {
 }
 
 /// The iron Taylor bar and the coarse normal impact with the halo decomposition on 2 and 3 thread
-/// ranks, switched on after a replicated setup and taken at the setup: each rank holds only its
-/// own rows and their halo (fewer rows than the run has), lists them among the rows the ranks
+/// ranks, switched on after a replicated setup and taken at the setup (where each rank lays out
+/// only its share of the rows): each rank holds only its own rows and their halo (fewer rows than
+/// the run has), lists them among the rows the ranks
 /// near it send (not every row's position), rows move between ranks at the rebuilds, which come at
 /// the serial run's steps, and the state gathered at the end, on every rank or on rank 0
 /// alone, has the serial bits.
@@ -57,7 +58,7 @@ fn a_halo_decomposition_keeps_the_serial_bits() {
                 let whole = !s.holds_halo_only() && s.n_particles() == n && s.particles.n_real == n;
                 let ended = if from_start && st.rank > 0 { halo_only && s.holds_halo_only() } else { whole };
                 let out = whole.then(|| outputs(&s));
-                (out, (on && halo_only && ended, held, rebuilt, st.arrived_rows, st.listed_among))
+                (out, (on && halo_only && ended, held, rebuilt, st.arrived_rows, st.listed_among, st.laid_out))
             });
             let facts: Vec<_> = got.iter().map(|g| g.1.clone()).collect();
             let what = if from_start {
@@ -67,7 +68,15 @@ fn a_halo_decomposition_keeps_the_serial_bits() {
             };
             let brief: Vec<_> = facts.iter().map(|f| (f.0, f.1, f.2.last(), f.3, f.4)).collect();
             eprintln!("{what}: (halos, rows held, rebuilds, rows arrived, listed among) {brief:?} of {n} rows");
-            for (on, held, rebuilt, _, among) in &facts {
+            // Halos from the setup: each rank laid out its share of the rows alone.
+            let laid_out: Vec<usize> = facts.iter().map(|f| f.5).collect();
+            let shares: Vec<usize> = even_bounds(n, ranks).windows(2).map(|b| b[1] - b[0]).collect();
+            assert_eq!(
+                laid_out,
+                if from_start { shares } else { vec![n; ranks] },
+                "{what}: rows laid out at the setup"
+            );
+            for (on, held, rebuilt, _, among, _) in &facts {
                 assert!(*on, "{what}: no halo decomposition, or not gathered as asked at the end");
                 assert!(*held < n, "{what}: a rank holds {held} of {n} rows");
                 // The last rebuild listed the own rows among the rows near them, not every row.

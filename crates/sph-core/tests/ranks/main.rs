@@ -8,7 +8,7 @@ mod replicated;
 
 use sph_core::output::{energy_csv, particles_csv};
 use sph_core::probe::probes_csv;
-use sph_core::ranks::{Exchange, Threads};
+use sph_core::ranks::{even_bounds, Exchange, Threads};
 use sph_core::scenario::{parse_scenario, Scenario};
 use sph_core::solver::checkpoint::{Checkpoint, CheckpointPart, CheckpointRows};
 use sph_core::solver::Solver;
@@ -22,13 +22,19 @@ fn on_thread_ranks<T: Send>(ranks: usize, rank: impl Fn(Threads) -> T + Sync) ->
     })
 }
 
-/// What a run on ranks must share with the serial run: particles.csv, energy.csv and the pair count.
-fn outputs(s: &Solver) -> (String, String, u64) {
-    (particles_csv(s), energy_csv(&s.history), s.counters.pair_interactions)
+/// What a run on ranks must share with the serial run: particles.csv, energy.csv, the pair count
+/// and the measures.
+fn outputs(s: &Solver) -> Outputs {
+    let measures = format!("{:?}\n{:?}", s.taylor_ratios(), s.impact_measures());
+    (particles_csv(s), energy_csv(&s.history), s.counters.pair_interactions, measures)
 }
 
+/// `particles.csv`, `energy.csv`, the pairs evaluated and the measures (the Taylor ratios and
+/// the impact's, each number in the shortest form that reads back to its bits).
+type Outputs = (String, String, u64, String);
+
 /// The [`outputs`] of `sc` run to its end in one process.
-fn serial_outputs(sc: &Scenario) -> (String, String, u64) {
+fn serial_outputs(sc: &Scenario) -> Outputs {
     let mut serial = Solver::new(sc.clone());
     serial.run(|_| true).expect("serial run");
     outputs(&serial)
@@ -69,10 +75,11 @@ fn list_sum_variants() -> Vec<(&'static str, Scenario)> {
 }
 
 /// Every rank's outputs `got` are the serial run's `want`; `what` names the run in the messages.
-fn assert_serial_bits(what: &str, got: &[(String, String, u64)], want: &(String, String, u64)) {
+fn assert_serial_bits(what: &str, got: &[Outputs], want: &Outputs) {
     for (rank, g) in got.iter().enumerate() {
         assert!(g.0 == want.0, "{what}, rank {rank}: particles.csv differs");
         assert!(g.1 == want.1, "{what}, rank {rank}: energy.csv differs");
         assert_eq!(g.2, want.2, "{what}, rank {rank}: pairs");
+        assert!(g.3 == want.3, "{what}, rank {rank}: the measures differ: {} against {}", g.3, want.3);
     }
 }

@@ -108,8 +108,7 @@ impl Solver {
         drop(masses);
         let mut s = Self::restore_state(scenario, ck, skin, damage);
         let mut rk = Ranks::new(exchange);
-        rk.body_ranges = body_ranges;
-        rk.halo = true;
+        (rk.body_ranges, rk.halo, rk.laid_out) = (body_ranges, true, n);
         let none = vec![Vec::new(); size];
         let gids = rows.collect();
         rk.layout = Some(Layout { gids, own: 0..n, n_global, bounds, export: none.clone(), import: none });

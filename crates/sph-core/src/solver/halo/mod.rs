@@ -27,6 +27,7 @@
 mod candidates;
 mod gather;
 mod probes;
+mod setup;
 
 use super::rows::Source;
 use super::Solver;
@@ -85,15 +86,17 @@ impl Solver {
     }
 
     /// On several ranks, gather every rank's resident set and its peak so far into the exchange
-    /// statistics ([`crate::ranks::ExchangeStats::resident_bytes`]): called after the last step,
+    /// statistics ([`crate::ranks::ExchangeStats::resident_bytes`]), with the rows each laid out
+    /// at its start ([`crate::ranks::ExchangeStats::laid_out_per_rank`]): called after the last step,
     /// before the outputs gather the whole state. A collective; nothing in one process.
     pub fn note_resident_sets(&mut self) {
         let Some(rk) = self.ranks.as_mut() else { return };
         let size = rk.exchange.size();
         let (now, peak) = crate::ranks::resident_bytes().unwrap_or((0, 0));
-        let mut all = vec![0.0; 2 * size];
-        rk.exchange.all_gather(&[now as f64, peak as f64], &vec![2; size], &mut all);
-        rk.resident = all.chunks_exact(2).map(|v| (v[0] as u64, v[1] as u64)).collect();
+        let mut all = vec![0.0; 3 * size];
+        rk.exchange.all_gather(&[now as f64, peak as f64, rk.laid_out as f64], &vec![3; size], &mut all);
+        rk.resident = all.chunks_exact(3).map(|v| (v[0] as u64, v[1] as u64)).collect();
+        rk.laid_out_all = all.chunks_exact(3).map(|v| v[2] as usize).collect();
     }
 
     /// The local rows whose sums this rank contributes (all rows when it holds every row).
