@@ -264,6 +264,7 @@ impl RunRecorder {
                     "halo_decomposition": st.halo_decomposition,
                     "rows_arrived": st.arrived_rows,
                     "rows_listed_among": st.listed_among,
+                    "rows_laid_out_per_rank": st.laid_out_per_rank,
                     "resident_bytes_after_steps": st.resident_bytes.iter().map(|r| r.0).collect::<Vec<_>>(),
                     "peak_resident_bytes_after_steps": st.resident_bytes.iter().map(|r| r.1).collect::<Vec<_>>(),
                 }),

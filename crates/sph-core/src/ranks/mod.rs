@@ -141,7 +141,7 @@ pub(crate) struct Ranks {
     /// Rows that arrived from other ranks at the rebuilds with halos (the migration).
     pub(crate) arrived_rows: u64,
     /// The points this rank listed its own rows among at the last rebuild of the halo
-    /// decomposition (every row at the first, from the whole state; 0 before any).
+    /// decomposition (0 before any; every row when the halos were taken from the whole state).
     pub(crate) listed_among: usize,
     /// Every rank's resident set and its peak (bytes) after its steps, when gathered
     /// ([`crate::solver::Solver::note_resident_sets`]).
@@ -313,8 +313,8 @@ pub struct ExchangeStats {
     /// that became this rank's own or its halo (`Solver::set_halo_decomposition`).
     pub arrived_rows: u64,
     /// The points (real rows) this rank listed its own rows among at the last rebuild of the halo
-    /// decomposition: those the ranks near it sent (every row at the first rebuild, made from
-    /// the whole state; 0 without halos).
+    /// decomposition: those the ranks near it sent (every row at a first rebuild made from the
+    /// whole state, when the halos are switched on after a replicated setup; 0 without halos).
     pub listed_among: usize,
     /// Every rank's resident set and its peak so far in bytes (Linux's `VmRSS` and `VmHWM`, 0
     /// where unknown) after its last step, before the outputs of the end gather the whole

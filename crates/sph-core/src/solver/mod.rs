@@ -160,11 +160,13 @@ impl Solver {
         Solver::new_with(scenario, exchange, false)
     }
 
-    /// [`Solver::new_on_ranks`] with the halo decomposition from the start where the scene allows
-    /// it ([`Solver::set_halo_decomposition`]): the first neighbour lists, the initial evaluation
-    /// and everything after hold only this rank's own rows and their halo, so that no rank keeps
-    /// the whole run's state beyond laying out the particles (docs/parallel.md). The same bits as
-    /// [`Solver::new_on_ranks`] followed by `set_halo_decomposition(true)`, and as one process.
+    /// [`Solver::new_on_ranks`] with the halo decomposition from the start
+    /// ([`Solver::set_halo_decomposition`]): each rank lays out only its share of the rows (the
+    /// even cut; every row when the run has fewer rows than ranks), and the first neighbour
+    /// lists, the initial evaluation and everything after hold only this rank's own rows and
+    /// their halo, so that no rank holds the whole run's state (docs/parallel.md, "The halo
+    /// decomposition", item 5). The same bits as [`Solver::new_on_ranks`] followed by
+    /// `set_halo_decomposition(true)`, and as one process.
     pub fn new_on_ranks_with_halos(scenario: Scenario, exchange: Box<dyn crate::ranks::Exchange>) -> Solver {
         let exchange = (exchange.size() > 1).then_some(exchange);
         Solver::new_with(scenario, exchange, true)
