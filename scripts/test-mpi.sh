@@ -98,9 +98,14 @@ m = s["mpi"]
 rows, halo = m["rows_per_rank"], m["halo_rows_per_rank"]
 assert m["halo_decomposition"] is True, m
 assert len(rows) == len(halo) == int(sys.argv[2]) and min(rows) > 0 and min(halo) > 0, m
-assert s["neighbour_rebuilds"] == serial["neighbour_rebuilds"], (s["neighbour_rebuilds"], serial["neighbour_rebuilds"])' \
+assert s["neighbour_rebuilds"] == serial["neighbour_rebuilds"], (s["neighbour_rebuilds"], serial["neighbour_rebuilds"])
+laid = m["rows_laid_out_per_rank"]
+assert len(laid) == len(rows) and sum(laid) == s["particles"] and max(laid) < s["particles"], laid
+# The figures read from the particles, which rank 0 takes from the measured columns alone.
+for key in ("energy", "momentum_final", "measures", "damage", "particles"):
+    assert s.get(key) == serial.get(key), (key, s.get(key), serial.get(key))' \
                 "$work/$sc-$r/summary.json" "$r" "$work/$sc-serial/summary.json" \
-                || fail "$sc on $r ranks: summary.json does not report the halo decomposition and its halos, or the serial rebuild count"
+                || fail "$sc on $r ranks: summary.json does not report the halo decomposition and its halos, the rows each rank laid out, the serial rebuild count or the serial figures"
         fi
         for f in particles.csv energy.csv probes.csv; do
             cmp "$work/$sc-serial/$f" "$work/$sc-$r/$f" || fail "$sc on $r ranks: $f differs from the serial run"

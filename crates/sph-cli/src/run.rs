@@ -27,6 +27,7 @@ use crate::{load, EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK};
 
 pub mod checkpoints;
 mod console;
+mod end;
 #[cfg(feature = "mpi")]
 pub(crate) mod ranks;
 pub use checkpoints::CHECKPOINT;
@@ -183,6 +184,11 @@ pub struct RunRecorder {
     ck_err: Option<anyhow::Error>,
     /// The step of a checkpoint written at the end by [`RunRecorder::checkpoint_now`].
     final_checkpoint: Option<u64>,
+    /// True once the last snapshot and the XDMF are written ([`RunRecorder::finish_snapshots`]).
+    snapshots_done: bool,
+    /// How `particles.csv` was written before the end's gather on ranks holding halos
+    /// ([`end::end_after_steps`]); `None`: [`RunRecorder::finish`] writes it.
+    particles_written: Option<anyhow::Result<()>>,
 }
 
 impl RunRecorder {
@@ -201,6 +207,8 @@ impl RunRecorder {
             snap_err: None,
             ck_err: None,
             final_checkpoint: None,
+            snapshots_done: false,
+            particles_written: None,
         })
     }
 
@@ -233,6 +241,16 @@ impl RunRecorder {
             self.ck_err = write_checkpoint(&self.dir, s).err();
             self.final_checkpoint = Some(s.clock.step);
         }
+    }
+
+    /// The last snapshot and the XDMF now (on ranks holding halos, before the end's gather:
+    /// rank 0's piece from its own rows), so that [`RunRecorder::finish`] does not write them
+    /// again; an error is reported by `finish`.
+    pub fn finish_snapshots(&mut self, s: &Solver) {
+        if self.snap_err.is_none() {
+            self.snap_err = self.snaps.finish(s).err().map(anyhow::Error::from);
+        }
+        self.snapshots_done = true;
     }
 
     /// The end of the run: for a failed run the failed state into [`FAILED_STATE`] and the
@@ -280,9 +298,13 @@ impl RunRecorder {
         }
         let snapped = match self.snap_err.take() {
             Some(e) => Err(e),
+            None if self.snapshots_done => Ok(()),
             None => self.snaps.finish(solver).map(|_| ()).map_err(anyhow::Error::from),
         };
-        output::write_run(&dir, solver, &summary).with_context(|| format!("writing results into {}", dir.display()))?;
+        let particles = self.particles_written.take();
+        output::write_run_with(&dir, solver, &summary, particles.is_none())
+            .with_context(|| format!("writing results into {}", dir.display()))?;
+        particles.transpose()?;
         snapped.with_context(|| format!("writing snapshots into {}", dir.display()))?;
         if let Some(e) = self.ck_err.take() {
             return Err(e);
@@ -296,8 +318,8 @@ impl RunRecorder {
 
 /// Step `solver` until its end or until `progress` returns false, as [`Solver::run`] does (the
 /// outputs after each step, snapshot pieces and checkpoint parts, are written from each rank's
-/// own rows when the ranks hold halos); the rows are gathered after by [`gather_after_steps`]
-/// (an interrupted run first writes its checkpoint parts, from each rank's own rows).
+/// own rows when the ranks hold halos); the end follows in [`end::end_after_steps`] (an
+/// interrupted run first writes its checkpoint parts, from each rank's own rows).
 pub(crate) fn run_steps(
     solver: &mut Solver,
     mut progress: impl FnMut(&Solver) -> bool,
@@ -309,21 +331,6 @@ pub(crate) fn run_steps(
         }
     }
     Ok(())
-}
-
-/// After the steps on ranks holding halos, with every rank's resident set noted
-/// ([`Solver::note_resident_sets`]): the rows gathered on rank 0 alone
-/// ([`Solver::gather_on_first_rank`]: the outputs that read every row are rank 0's), or, after
-/// a failed step, on every rank ([`Solver::replicate`]: its last good state is every rank's).
-/// Every rank stops for the same reason at the same step, so all gather alike. Nothing to do
-/// in one process.
-pub(crate) fn gather_after_steps(solver: &mut Solver, failed: bool) {
-    solver.note_resident_sets();
-    if failed {
-        solver.replicate();
-    } else {
-        solver.gather_on_first_rank();
-    }
 }
 
 /// Run `solver` to its end, recording it into `dir`. `stop_any` turns this process's wish to stop
@@ -370,7 +377,8 @@ fn execute(
         // the rows are gathered.
         recorder.checkpoint_now(&solver);
     }
-    gather_after_steps(&mut solver, result.is_err());
+    let particles = end::end_after_steps(&mut solver, result.is_err(), Some(dir), |s| recorder.finish_snapshots(s));
+    recorder.particles_written = particles;
     progress.finish();
     let wall = started.elapsed().as_secs_f64();
     let end = match &result {
@@ -420,7 +428,7 @@ fn open_snapshots(dir: &Path, resumed: bool, solver: &Solver) -> anyhow::Result<
 /// A failed run: keep the failed state for diagnosis, then go back to the last good one, which
 /// becomes the final state of every output; true when there was one to go back to.
 fn keep_failed_state(solver: &mut Solver, dir: &Path) -> anyhow::Result<bool> {
-    output::write_atomic(&dir.join(FAILED_STATE), output::particles_csv(solver).as_bytes())
+    output::write_atomic_with(&dir.join(FAILED_STATE), |w| output::write_particles_csv(w, solver))
         .with_context(|| format!("writing the failed state into {}", dir.display()))?;
     Ok(solver.restore_last_good())
 }

@@ -7,6 +7,7 @@ use crate::diagnostics::EnergyRecord;
 use crate::error::Error;
 use crate::fields::{self, FieldId, Values};
 use crate::fragments::Fragments;
+use crate::particles::Particles;
 use crate::solver::Solver;
 use serde_json::{json, Value};
 use std::fmt::Write as _;
@@ -233,35 +234,99 @@ pub fn particles_header() -> String {
 /// scene does not have is written as 0: strength columns in a scene without strength, damage in a
 /// scene without a damage model).
 pub fn particles_csv(s: &Solver) -> String {
+    let mut out = Vec::with_capacity(s.particles.n_real * 200);
+    write_particles_csv(&mut out, s).expect("writing into memory");
+    String::from_utf8(out).expect("the CSV is ASCII")
+}
+
+/// Rows formatted at a time by [`write_particles_csv`] before they are written.
+pub(crate) const CSV_ROWS_PER_WRITE: usize = 4096;
+
+/// [`particles_csv`] written to `w` a few thousand rows at a time, so that a run's file is never
+/// whole in memory (about 110 B a row).
+pub fn write_particles_csv(w: &mut dyn std::io::Write, s: &Solver) -> std::io::Result<()> {
     let p = &s.particles;
-    let columns: Vec<Option<Values>> = PARTICLES_FIELDS.iter().map(|&id| fields::values(id, p, &s.scenario)).collect();
-    let mut out = String::with_capacity(p.n_real * 200);
-    out.push_str(&particles_header());
+    let columns = csv_columns(p, &s.scenario);
+    let mut out = particles_header();
     out.push('\n');
+    let mut row = Vec::new();
     for i in 0..p.n_real {
-        let _ = write!(out, "{i}");
-        for c in &columns {
-            let _ = match c {
-                Some(Values::Scalar(v)) => write!(out, ",{:e}", v[i]),
-                Some(Values::Vector(v)) => write!(out, ",{:e},{:e},{:e}", v[i].x, v[i].y, v[i].z),
-                Some(Values::SymTensor(_)) => unreachable!("particles.csv has no tensor column"),
-                Some(Values::Index(v)) => write!(out, ",{}", v[i]),
-                None => write!(out, ",{:e}", 0.0),
-            };
+        row.clear();
+        pack_csv_row(&columns, i, &mut row);
+        format_csv_row(&mut out, i, &columns, &row);
+        if (i + 1) % CSV_ROWS_PER_WRITE == 0 {
+            w.write_all(out.as_bytes())?;
+            out.clear();
         }
-        out.push('\n');
     }
-    out
+    w.write_all(out.as_bytes())
+}
+
+/// The columns of `particles.csv` of `p`'s real rows ([`PARTICLES_FIELDS`]; `None` for a field
+/// the scene does not have).
+pub(crate) fn csv_columns<'a>(p: &'a Particles, sc: &crate::scenario::Scenario) -> Vec<Option<Values<'a>>> {
+    PARTICLES_FIELDS.iter().map(|&id| fields::values(id, p, sc)).collect()
+}
+
+/// Append row `i` of `columns` to `out` as values (an index as its value; nothing for a field
+/// the scene does not have): what [`format_csv_row`] writes.
+pub(crate) fn pack_csv_row(columns: &[Option<Values>], i: usize, out: &mut Vec<f64>) {
+    for c in columns {
+        match c {
+            Some(Values::Scalar(v)) => out.push(v[i]),
+            Some(Values::Vector(v)) => out.extend_from_slice(&[v[i].x, v[i].y, v[i].z]),
+            Some(Values::SymTensor(_)) => unreachable!("particles.csv has no tensor column"),
+            Some(Values::Index(v)) => out.push(f64::from(v[i])),
+            None => {}
+        }
+    }
+}
+
+/// Append to `out` the line of `particles.csv` of the row `id` whose values `row` were packed by
+/// [`pack_csv_row`] from columns of the kinds of `columns`; values in the shortest form that
+/// reads back to the same 64-bit float, a missing field as 0.
+pub(crate) fn format_csv_row(out: &mut String, id: usize, columns: &[Option<Values>], row: &[f64]) {
+    let _ = write!(out, "{id}");
+    let mut at = 0;
+    for c in columns {
+        let _ = match c {
+            Some(Values::Scalar(_)) => write!(out, ",{:e}", row[at]),
+            Some(Values::Vector(_)) => write!(out, ",{:e},{:e},{:e}", row[at], row[at + 1], row[at + 2]),
+            Some(Values::SymTensor(_)) => unreachable!("particles.csv has no tensor column"),
+            Some(Values::Index(_)) => write!(out, ",{}", row[at] as u32),
+            None => write!(out, ",{:e}", 0.0),
+        };
+        at += csv_width(c);
+    }
+    out.push('\n');
+}
+
+/// The values [`pack_csv_row`] packs of a column of `particles.csv`.
+pub(crate) fn csv_width(column: &Option<Values>) -> usize {
+    match column {
+        Some(Values::Vector(_)) => 3,
+        Some(_) => 1,
+        None => 0,
+    }
 }
 
 /// Write `summary.json`, `energy.csv` and `particles.csv` into `dir`, `fragments.csv` when the
 /// scenario asks for fragments and `probes.csv` when the scene has probes.
 pub fn write_run(dir: &Path, s: &Solver, summary: &Value) -> Result<(), Error> {
+    write_run_with(dir, s, summary, true)
+}
+
+/// [`write_run`], with `particles.csv` only when `particles` (false: a run on ranks holding
+/// halos writes it from the ranks' rows before the end's gather,
+/// [`Solver::end_on_first_rank`]).
+pub fn write_run_with(dir: &Path, s: &Solver, summary: &Value, particles: bool) -> Result<(), Error> {
     std::fs::create_dir_all(dir).map_err(|e| Error::Io { path: dir.display().to_string(), source: e })?;
     let text = serde_json::to_string_pretty(summary).expect("summary serialises");
     write_atomic(&dir.join("summary.json"), text.as_bytes())?;
     write_atomic(&dir.join("energy.csv"), energy_csv(&s.history).as_bytes())?;
-    write_atomic(&dir.join("particles.csv"), particles_csv(s).as_bytes())?;
+    if particles {
+        write_atomic_with(&dir.join("particles.csv"), |w| write_particles_csv(w, s))?;
+    }
     if let Some(f) = s.fragments() {
         write_atomic(&dir.join("fragments.csv"), fragments_csv(&f).as_bytes())?;
     }

@@ -140,11 +140,17 @@ fn run_checked(o: RunOptions) -> Result<u8, u8> {
     if interrupted {
         outputs.checkpoint(&solver);
     }
-    super::gather_after_steps(&mut solver, result.is_err());
+    let mut last_written = false;
+    super::end::end_after_steps(&mut solver, result.is_err(), None, |s| {
+        outputs.write(s, true);
+        last_written = true;
+    });
     if result.is_err() && !o.no_last_good {
         solver.restore_last_good();
     }
-    outputs.write(&solver, true);
+    if !last_written {
+        outputs.write(&solver, true);
+    }
     if let Some(e) = outputs.failed {
         eprintln!("error: rank {rank}: {e:#}");
         return Ok(EXIT_FAILED);

@@ -156,6 +156,9 @@ pub(crate) struct Ranks {
     /// from the setup; every row otherwise), and every rank's, gathered with the resident sets.
     pub(crate) laid_out: usize,
     pub(crate) laid_out_all: Vec<usize>,
+    /// True on rank 0 once it holds the measured columns of every row alone
+    /// ([`crate::solver::Solver::end_on_first_rank`]).
+    pub(crate) measured_only: bool,
 }
 
 impl Ranks {
@@ -179,6 +182,7 @@ impl Ranks {
             body_ranges: Vec::new(),
             laid_out: 0,
             laid_out_all: Vec::new(),
+            measured_only: false,
         }
     }
 

@@ -302,7 +302,7 @@ impl Solver {
     /// step; the state before it can be restored with [`Solver::restore_last_good`].
     pub fn step(&mut self) -> Result<(), SimError> {
         let ended = self.ranks.as_ref().is_some_and(|rk| rk.ended);
-        assert!(!ended, "no step after the rows were gathered on rank 0 (Solver::gather_on_first_rank)");
+        assert!(!ended, "no step after the end of a run on ranks (Solver::end_steps, Solver::gather_on_first_rank)");
         self.save_last_good();
         self.trace.clear();
         let mut ctx = StepCtx::initial();

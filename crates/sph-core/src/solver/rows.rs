@@ -135,6 +135,12 @@ pub(crate) fn finish_rows(p: &mut Particles, n: usize) {
     p.n_real = n;
     p.ghost_of.clear();
     p.set_ghosts(Vec::new());
+    find_body_ranges(p);
+}
+
+/// The bodies' ranges of `p`'s rows found again from their bodies (consecutive global ids, so
+/// consecutive local rows too).
+pub(crate) fn find_body_ranges(p: &mut Particles) {
     for (b, range) in p.body_ranges.iter_mut().enumerate() {
         let lo = p.body.partition_point(|&x| (x as usize) < b);
         let hi = p.body.partition_point(|&x| (x as usize) <= b);

@@ -3,6 +3,7 @@
 //! MPI; scripts/test-mpi.sh checks the same with `mpirun`.
 
 mod checkpoints;
+mod end;
 mod halos;
 mod replicated;
 

@@ -50,13 +50,7 @@ impl Solver {
             self.last_good = self.last_good.take().map(|_| Box::default());
             let root = rk.exchange.rank() == 0;
             if root {
-                self.rates = Default::default();
-                self.half_step = Default::default();
-                self.consts.h0 = Vec::new();
-                self.consts.volume0_number0 = Vec::new();
-                self.neighbours.nl = NeighbourList::default();
-                self.neighbours.x_build = Vec::new();
-                self.neighbours.h_build = Vec::new();
+                self.drop_step_state();
             }
             gather_columns(&*rk.exchange, &mut rows::particle_columns(&mut self.particles), l, Some(0));
             if root {
@@ -65,6 +59,18 @@ impl Solver {
             }
         }
         self.ranks = Some(rk);
+    }
+
+    /// Give back what only a further step reads: the rates, the half step's state, the per-row
+    /// constants and the neighbour lists (rank 0 at the end, before it gathers the rows).
+    pub(super) fn drop_step_state(&mut self) {
+        self.rates = Default::default();
+        self.half_step = Default::default();
+        self.consts.h0 = Vec::new();
+        self.consts.volume0_number0 = Vec::new();
+        self.neighbours.nl = NeighbourList::default();
+        self.neighbours.x_build = Vec::new();
+        self.neighbours.h_build = Vec::new();
     }
 
     /// After the columns were gathered: `n` real rows, no ghost rows (the flaws are every row's
@@ -78,7 +84,7 @@ impl Solver {
 /// `layout`, on every rank (`root` `None`) or on rank `root` alone (the others' columns stay as
 /// they are): one column at a time, so that the gathered buffer is one column of the run, not a
 /// packed row of every column.
-fn gather_columns(ex: &dyn Exchange, cols: &mut [rows::Column<'_>], layout: &Layout, root: Option<usize>) {
+pub(super) fn gather_columns(ex: &dyn Exchange, cols: &mut [rows::Column<'_>], layout: &Layout, root: Option<usize>) {
     let sources: Vec<Source> = (0..layout.n_global).map(Source::Packed).collect();
     let size = ex.size();
     for c in cols.iter_mut() {

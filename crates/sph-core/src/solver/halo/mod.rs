@@ -25,6 +25,7 @@
 //! need only the own rows ([`Solver::own_piece`], [`Solver::checkpoint_part`]).
 
 mod candidates;
+mod end;
 mod gather;
 mod probes;
 mod setup;
@@ -39,6 +40,7 @@ use crate::par::{exact_accumulators, exact_sums};
 use crate::ranks::layout::{exports, halo_by_owner, local_of, owner, Layout};
 use crate::ranks::{exchange_index_lists, exchange_lists, max_over_ranks, merge_sums, Exchange, Ranks};
 use candidates::Candidates;
+use gather::gather_columns;
 
 impl Solver {
     /// Hold only this rank's own rows and their halo from now on (`true`), or every row again
