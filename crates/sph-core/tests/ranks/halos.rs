@@ -261,3 +261,36 @@ fn a_users_damage_law_on_ranks_holding_halos_keeps_the_serial_bits() {
     assert_serial_bits("a user's damage law, every row on every rank", &got, &outputs(&serial));
     assert_eq!(calls.load(Relaxed), serial_calls.load(Relaxed), "every row on 2 ranks: the law's calls");
 }
+
+/// A repulsive wall that covers the bodies (`half_width` 0) on ranks holding halos from the
+/// setup: its reach is the largest over the ranks, so every rank lays out the serial wall even
+/// where its own rows reach less far. A plate of 20 x 20 x 2 particles on a wall whose point is
+/// the plate's corner is cut across the plate, so the ranks' own reaches differ; every rank's
+/// wall has the serial count of repulsive particles, and the run the serial bits.
+#[test]
+fn a_repulsive_wall_covers_the_whole_run_on_every_rank() {
+    let [taylor, _] = bar_and_coarse_impact();
+    let bar = r#"shape = { type = "cylinder", base = [0.0, 0.0, 0.0], axis = [0.0, 0.0, 1.0], radius = 3.8e-3, length = 25.46e-3 }"#;
+    let plate = r#"shape = { type = "box", min = [0.0, 0.0, 0.0], max = [12.8e-3, 12.8e-3, 1.28e-3] }"#;
+    assert!(taylor.contains(bar), "the bar's shape line changed");
+    let text = taylor.replace(bar, plate).replace("taylor = { body = \"bar\" }", "");
+    let mut sc = parse_scenario(&text, "plate.toml").expect("scenario");
+    sc.max_steps = Some(10);
+    let mut serial = Solver::new(sc.clone());
+    let wall = serial.n_repulsive_particles();
+    serial.run(|_| true).expect("serial run");
+    for ranks in [2, 3] {
+        let got = on_thread_ranks(ranks, |ex| {
+            let mut s = Solver::new_on_ranks_with_halos(sc.clone(), Box::new(ex));
+            let wall = s.n_repulsive_particles();
+            s.run(|_| true).expect("run on ranks");
+            s.replicate();
+            (wall, outputs(&s))
+        });
+        for (rank, (n, _)) in got.iter().enumerate() {
+            assert_eq!(*n, wall, "plate on {ranks} ranks, rank {rank}: repulsive wall particles");
+        }
+        let got: Vec<_> = got.into_iter().map(|g| g.1).collect();
+        assert_serial_bits(&format!("plate on {ranks} ranks"), &got, &outputs(&serial));
+    }
+}
