@@ -19,11 +19,10 @@ use rayon::prelude::*;
 use std::ops::Range;
 
 /// The points of `lat` in bisection order, rows `rows` of them: `bisection_order(every
-/// member)[rows]`, bit for bit, without laying out the other rows. Rows beyond the lattice's
-/// members are not there.
-pub(crate) fn bisection_range(lat: &Lattice, rows: Range<usize>) -> Vec<Vec3> {
+/// member)[rows]`, bit for bit, without laying out the other rows; `n` is the number of members
+/// ([`count`]). Rows beyond the lattice's members are not there.
+pub(crate) fn bisection_range(lat: &Lattice, n: usize, rows: Range<usize>) -> Vec<Vec3> {
     let root = Node { lo: lat.lo, hi: lat.hi, cuts: Vec::new() };
-    let n = count(lat);
     let mut out = Vec::with_capacity(rows.len().min(n));
     if rows.start >= n || rows.is_empty() {
         return out;
@@ -229,7 +228,7 @@ mod tests {
             ranges.extend([0..0, 5..5, 7..8, n / 3..n / 3 + 1, 13..n - 17, n / 2 - 9..n / 2 + 9, n - 1..n, 0..n + 10]);
             for rows in ranges {
                 let want = &whole[rows.start.min(n)..rows.end.min(n)];
-                let got = bisection_range(&lat, rows.clone());
+                let got = bisection_range(&lat, n, rows.clone());
                 assert!(
                     got == want,
                     "{shape:?}: rows {rows:?} differ from the whole order's ({} of {})",

@@ -123,15 +123,17 @@ impl Shape {
     }
 
     /// The rows `rows` of [`Shape::lattice_rows`], laid out without the others (a rank's share
-    /// of a body: [`super::bisection_range`]); the same points, bit for bit.
+    /// of a body: [`super::bisection_range`]); the same points, bit for bit. `count` is the
+    /// lattice's number of points ([`Shape::lattice_count`]).
     pub fn lattice_rows_in(
         &self,
         d: Vec3,
         rotation: Option<&Rotation3<Real>>,
+        count: usize,
         rows: std::ops::Range<usize>,
     ) -> Vec<Vec3> {
         let lat = super::lattice::Lattice::new(self, d);
-        self.rotated(super::bisection_range::bisection_range(&lat, rows), rotation)
+        self.rotated(super::bisection_range::bisection_range(&lat, count, rows), rotation)
     }
 
     /// The number of points of [`Shape::lattice_per_axis`], counted without laying them out.

@@ -140,9 +140,10 @@ impl Body {
         self.shape.lattice_rows(self.lattice_spacing, self.rotation.as_ref())
     }
 
-    /// The rows `rows` of [`Body::lattice_rows`], laid out without the others.
-    pub fn lattice_rows_in(&self, rows: std::ops::Range<usize>) -> Vec<Vec3> {
-        self.shape.lattice_rows_in(self.lattice_spacing, self.rotation.as_ref(), rows)
+    /// The rows `rows` of [`Body::lattice_rows`], laid out without the others; `count` is the
+    /// body's number of particles ([`Body::row_count`]).
+    pub fn lattice_rows_in(&self, count: usize, rows: std::ops::Range<usize>) -> Vec<Vec3> {
+        self.shape.lattice_rows_in(self.lattice_spacing, self.rotation.as_ref(), count, rows)
     }
 
     /// The body's number of particles: its custom particles, or its lattice's points (counted,

@@ -175,21 +175,25 @@ impl Solver {
     fn new_with(scenario: Scenario, exchange: Option<Box<dyn crate::ranks::Exchange>>, halo: bool) -> Solver {
         // With halos from the setup each rank lays out only its share of the rows, when every
         // rank has one.
-        let rows = match (&exchange, halo) {
-            (Some(_), true) => scenario.bodies.iter().map(|b| b.row_count()).sum(),
-            _ => 0,
-        };
+        let counts = setup::row_counts(&scenario);
         match exchange {
-            Some(ex) if halo && rows >= ex.size() => Solver::holding_share(scenario, ex, rows),
-            ex => Solver::new_with_whole(scenario, ex, halo),
+            Some(ex) if halo && counts.iter().sum::<usize>() >= ex.size() => {
+                Solver::holding_share(scenario, ex, &counts)
+            }
+            ex => Solver::new_with_whole(scenario, ex, halo, &counts),
         }
     }
 
     /// [`Solver::new_with`] laying out every row on this process (the halos, if asked for, taken
-    /// at the first rebuild from the whole state).
-    fn new_with_whole(scenario: Scenario, exchange: Option<Box<dyn crate::ranks::Exchange>>, halo: bool) -> Solver {
+    /// at the first rebuild from the whole state); `counts` are the bodies' numbers of particles.
+    fn new_with_whole(
+        scenario: Scenario,
+        exchange: Option<Box<dyn crate::ranks::Exchange>>,
+        halo: bool,
+        counts: &[usize],
+    ) -> Solver {
         let plan = Plan::new(&scenario);
-        let (p, h0, _) = setup::build_rows(&scenario, &plan, 0..usize::MAX);
+        let (p, h0, _) = setup::build_rows(&scenario, &plan, counts, 0..usize::MAX);
         let damage = damage::DamageState::new(&scenario, &p);
         let walls: Vec<WallState> = scenario.walls.iter().map(|w| WallState::new(w.clone(), &p.x)).collect();
         let records = setup::records_at_start(&scenario, |b| setup::BodyRows::of(&p, p.body_ranges[b].clone()));

@@ -16,18 +16,20 @@ use std::ops::Range;
 /// the last are not there) at `t = 0`: mass `rho0 V`, density `rho0`, the body's velocity and
 /// internal energy, `h0 = factor V^(1/3)` (V the particle's volume); every stress and history
 /// field zero. Returns them, their initial smoothing lengths and every body's range of global
-/// ids; the particles' own body ranges are those of the rows held.
+/// ids; the particles' own body ranges are those of the rows held. `counts` are the bodies'
+/// numbers of particles ([`row_counts`]).
 pub(crate) fn build_rows(
     scenario: &Scenario,
     plan: &Plan,
+    counts: &[usize],
     rows: Range<usize>,
 ) -> (Particles, Vec<Real>, Vec<Range<usize>>) {
     let mut p = Particles { s: None, ..Default::default() };
     let mut h0 = Vec::new();
     let mut global = Vec::with_capacity(scenario.bodies.len());
-    for (b, body) in scenario.bodies.iter().enumerate() {
+    for (b, (body, &count)) in scenario.bodies.iter().zip(counts).enumerate() {
         let first = global.last().map_or(0, |r: &Range<usize>| r.end);
-        let ids = first..first + body.row_count();
+        let ids = first..first + count;
         let local = |i: usize| i.clamp(ids.start, ids.end) - ids.start;
         let held = local(rows.start)..local(rows.end).max(local(rows.start));
         global.push(ids);
@@ -50,7 +52,7 @@ pub(crate) fn build_rows(
             None if held.is_empty() => {}
             None => {
                 let volume = body.cell_volume();
-                body.lattice_rows_in(held).into_iter().for_each(|x| push(x, body.velocity, volume));
+                body.lattice_rows_in(count, held).into_iter().for_each(|x| push(x, body.velocity, volume));
             }
         }
         p.body_ranges.push(start..p.x.len());
@@ -59,6 +61,12 @@ pub(crate) fn build_rows(
     p.n_real = n;
     add_fields(&mut p, scenario, plan, &h0);
     (p, h0, global)
+}
+
+/// Every body's number of particles, counted without laying them out
+/// ([`crate::scenario::Body::row_count`]).
+pub(crate) fn row_counts(scenario: &Scenario) -> Vec<usize> {
+    scenario.bodies.iter().map(|b| b.row_count()).collect()
 }
 
 /// The fields of `p`'s rows besides the state at rest, as the plan asks for them: pressure and

@@ -9,12 +9,9 @@
 
 use super::{Checkpoint, CheckpointPart};
 use crate::error::ConfigError;
-use crate::math::Real;
-use crate::ranks::layout::Layout;
-use crate::ranks::{even_bounds, gather_lists, max_over_ranks, Exchange, Ranks};
+use crate::ranks::{even_bounds, max_over_ranks, Exchange, Ranks};
 use crate::scenario::parse_scenario;
-use crate::solver::damage::DamageState;
-use crate::solver::stages::verlet_skin::skin_length;
+use crate::solver::halo::setup::{damage_over_ranks, skin_over_ranks};
 use crate::solver::{rows, Solver};
 use std::ops::Range;
 
@@ -97,22 +94,10 @@ impl Solver {
         let body_ranges = ck.particles.body_ranges.clone();
         let n = rows.len();
         rows::finish_rows(&mut ck.particles, n);
-        let h_min = ck.h0.iter().copied().fold(Real::INFINITY, Real::min);
-        let skin = skin_length(&scenario, &[-max_over_ranks(&*exchange, -h_min)]);
-        // The flaws are drawn from every row's mass (a column for a moment, then given back).
-        let masses = match DamageState::draws_flaws(&scenario) {
-            true => gather_lists(&*exchange, &ck.particles.m[..n]).concat(),
-            false => Vec::new(),
-        };
-        let damage = DamageState::with_masses(&scenario, &body_ranges, &masses, n);
-        drop(masses);
+        let skin = skin_over_ranks(&*exchange, &scenario, &ck.h0);
+        let damage = damage_over_ranks(&*exchange, &scenario, &body_ranges, &ck.particles.m[..n]);
         let mut s = Self::restore_state(scenario, ck, skin, damage);
-        let mut rk = Ranks::new(exchange);
-        (rk.body_ranges, rk.halo, rk.laid_out) = (body_ranges, true, n);
-        let none = vec![Vec::new(); size];
-        let gids = rows.collect();
-        rk.layout = Some(Layout { gids, own: 0..n, n_global, bounds, export: none.clone(), import: none });
-        s.ranks = Some(rk);
+        s.ranks = Some(Ranks::holding_share(exchange, rows, bounds, body_ranges));
         s.rebuild_neighbours();
         Ok(s)
     }

@@ -28,7 +28,7 @@ mod candidates;
 mod end;
 mod gather;
 mod probes;
-mod setup;
+pub(crate) mod setup;
 
 use super::rows::Source;
 use super::Solver;

@@ -26,44 +26,76 @@ use crate::ranks::layout::Layout;
 use crate::ranks::{even_bounds, gather_lists, indices_as_values, max_over_ranks, Exchange, Ranks};
 use crate::scenario::Scenario;
 use std::borrow::Cow;
+use std::ops::Range;
 
 impl Solver {
-    /// A run of `n_global` rows on the ranks of `exchange` (more than one, and no more than the
-    /// rows) holding halos from the start, each rank laying out only its share of the rows (the
-    /// module documentation). A collective.
-    pub(crate) fn holding_share(scenario: Scenario, exchange: Box<dyn Exchange>, n_global: usize) -> Solver {
+    /// A run of bodies of `counts` particles on the ranks of `exchange` (more than one, and no
+    /// more than the particles) holding halos from the start, each rank laying out only its
+    /// share of the rows (the module documentation). A collective.
+    pub(crate) fn holding_share(scenario: Scenario, exchange: Box<dyn Exchange>, counts: &[usize]) -> Solver {
         let (size, rank) = (exchange.size(), exchange.rank());
         let plan = Plan::new(&scenario);
-        let bounds = even_bounds(n_global, size);
+        let bounds = even_bounds(counts.iter().sum(), size);
         let share = bounds[rank]..bounds[rank + 1];
-        let (p, h0, body_ranges) = build_rows(&scenario, &plan, share.clone());
+        let (p, h0, body_ranges) = build_rows(&scenario, &plan, counts, share.clone());
         let ex = &*exchange;
-        let masses = match DamageState::draws_flaws(&scenario) {
-            true => gather_lists(ex, &p.m).concat(),
-            false => Vec::new(),
-        };
-        let damage = DamageState::with_masses(&scenario, &body_ranges, &masses, p.n_real);
-        drop(masses);
+        let damage = damage_over_ranks(ex, &scenario, &body_ranges, &p.m[..p.n_real]);
         let walls: Vec<WallState> = (scenario.walls.iter())
             .map(|w| WallState::reaching(w.clone(), max_over_ranks(ex, WallState::reach(w, &p.x))))
             .collect();
         let records = records_at_start(&scenario, |b| gathered_body(ex, &p, b));
         let probes = probes_at_start(ex, &scenario, &p, share.start);
-        let h_min = h0.iter().copied().fold(Real::INFINITY, Real::min);
-        let skin = skin_length(&scenario, &[-max_over_ranks(ex, -h_min)]);
-        let neighbours = Neighbours { skin, ..Default::default() };
+        let neighbours = Neighbours { skin: skin_over_ranks(ex, &scenario, &h0), ..Default::default() };
         let consts = constants(&scenario, h0);
-        let n = p.n_real;
         let mut s = Solver::assemble(scenario, plan, p, walls, neighbours, consts, Rates::default(), records, damage);
         s.probes = probes;
+        s.ranks = Some(Ranks::holding_share(exchange, share, bounds, body_ranges));
+        s.start()
+    }
+}
+
+impl Ranks {
+    /// The ranks of a run holding halos in which this rank holds the rows `share` (global ids,
+    /// its share of the cut `bounds`) and nothing else, as laid out at the setup or read at a
+    /// resume: its first rebuild is a halo rebuild from them. `body_ranges` are every body's
+    /// global ids.
+    pub(crate) fn holding_share(
+        exchange: Box<dyn Exchange>,
+        share: Range<usize>,
+        bounds: Vec<usize>,
+        body_ranges: Vec<Range<usize>>,
+    ) -> Ranks {
+        let (size, n, n_global) = (exchange.size(), share.len(), bounds[bounds.len() - 1]);
         let mut rk = Ranks::new(exchange);
         (rk.body_ranges, rk.halo, rk.laid_out) = (body_ranges, true, n);
         let none = vec![Vec::new(); size];
         rk.layout =
             Some(Layout { gids: share.collect(), own: 0..n, n_global, bounds, export: none.clone(), import: none });
-        s.ranks = Some(rk);
-        s.start()
+        rk
     }
+}
+
+/// The Verlet skin of a run whose ranks hold the initial smoothing lengths `h0` between them:
+/// that of the smallest over the ranks (a collective).
+pub(crate) fn skin_over_ranks(ex: &dyn Exchange, sc: &Scenario, h0: &[Real]) -> Real {
+    let h_min = h0.iter().copied().fold(Real::INFINITY, Real::min);
+    skin_length(sc, &[-max_over_ranks(ex, -h_min)])
+}
+
+/// The damage state of a run whose ranks hold the masses `m` of their rows between them (in rank
+/// order): the Grady-Kipp flaws are drawn from every row's mass, gathered for a moment and given
+/// back (a collective when the scene draws flaws).
+pub(crate) fn damage_over_ranks(
+    ex: &dyn Exchange,
+    sc: &Scenario,
+    body_ranges: &[Range<usize>],
+    m: &[Real],
+) -> Option<DamageState> {
+    let masses = match DamageState::draws_flaws(sc) {
+        true => gather_lists(ex, m).concat(),
+        false => Vec::new(),
+    };
+    DamageState::with_masses(sc, body_ranges, &masses, m.len())
 }
 
 /// Values sent per row of a gathered body: `x`, `v`, `m`.
