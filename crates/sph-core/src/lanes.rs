@@ -61,6 +61,26 @@ pub struct Sym3s<S: Simd> {
     pub yz: F64s<S>,
 }
 
+/// A general 3x3 matrix per lane, `m[3 r + c]` its component `(r, c)`.
+#[derive(Clone, Copy, Debug)]
+pub struct Mat3s<S: Simd> {
+    /// The components, row by row.
+    pub m: [F64s<S>; 9],
+}
+
+impl<S: Simd> Mat3s<S> {
+    /// `L v` in the order of [`crate::math::mat_vec`].
+    #[inline(always)]
+    pub fn mul_vec(&self, v: Vec3s<S>) -> Vec3s<S> {
+        let m = &self.m;
+        Vec3s {
+            x: m[0] * v.x + m[1] * v.y + m[2] * v.z,
+            y: m[3] * v.x + m[4] * v.y + m[5] * v.z,
+            z: m[6] * v.x + m[7] * v.y + m[8] * v.z,
+        }
+    }
+}
+
 impl<S: Simd> F64s<S> {
     /// Every lane `v`.
     #[inline(always)]
@@ -209,6 +229,15 @@ impl<S: Simd> Vec3s<S> {
     #[inline(always)]
     pub fn dot(self, o: Vec3s<S>) -> F64s<S> {
         self.x * o.x + self.y * o.y + self.z * o.z
+    }
+}
+
+impl<S: Simd> Add for Vec3s<S> {
+    type Output = Vec3s<S>;
+    /// `a + b` per component.
+    #[inline(always)]
+    fn add(self, b: Vec3s<S>) -> Vec3s<S> {
+        Vec3s { x: self.x + b.x, y: self.y + b.y, z: self.z + b.z }
     }
 }
 

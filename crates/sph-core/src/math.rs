@@ -14,6 +14,14 @@ pub type Vec3 = nalgebra::Vector3<Real>;
 /// A general 3x3 matrix (velocity gradient `L^ab = d v^a / d x^b`, in 1/s).
 pub type Mat3 = nalgebra::Matrix3<Real>;
 
+/// `L v` in a fixed order, `(L_r0 v_x + L_r1 v_y) + L_r2 v_z` for each row `r` (the packed
+/// [`crate::lanes::Mat3s::mul_vec`] has the same arithmetic).
+#[inline(always)]
+pub fn mat_vec(l: &Mat3, v: &Vec3) -> Vec3 {
+    let row = |r: usize| l[(r, 0)] * v.x + l[(r, 1)] * v.y + l[(r, 2)] * v.z;
+    Vec3::new(row(0), row(1), row(2))
+}
+
 /// A symmetric 3x3 tensor stored as `(xx, yy, zz, xy, xz, yz)`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Sym3 {

@@ -39,6 +39,8 @@ pub struct Plan {
     pub heat: bool,
     /// Balsara shear limiter on the viscosity.
     pub balsara: bool,
+    /// The viscosity's limited linear reconstruction of the velocity jump.
+    pub reconstruction: bool,
     /// Monaghan / Gray-Monaghan-Swift artificial stress, when on.
     pub artificial_stress: Option<ArtificialStress>,
     /// Randles-Libersky kernel-gradient correction on.
@@ -148,6 +150,7 @@ impl Plan {
             viscosity: sc.viscosity.is_some(),
             heat: sc.heat.is_some(),
             balsara: sc.viscosity.is_some_and(|v| v.balsara),
+            reconstruction: sc.viscosity.is_some_and(|v| v.reconstruction),
             artificial_stress: sc.artificial_stress,
             kernel_correction: sc.kernel_gradient == KernelGradient::Corrected,
             xsph: sc.xsph,
@@ -192,6 +195,9 @@ impl Plan {
             }
             if self.fields.viscosity_switch {
                 t.push(("shock switch on Pi_ij, (m_i + m_j)/2", "Morris & Monaghan 1997"));
+            }
+            if self.reconstruction {
+                t.push(("Pi_ij of the van Leer-limited midpoint jump", "Frontiere, Raskin & Owen 2017"));
             }
         }
         if self.heat {

@@ -328,6 +328,24 @@ pub struct ViscosityFile {
     #[serde(default)]
     #[schemars(extend("x-default" = "none"))]
     pub switch: Option<ViscositySwitchFile>,
+    /// The velocity jump that `Pi_ij` sees: `"none"` (the default) takes `v_i - v_j`;
+    /// `"van_leer"` takes the jump at the pair's midpoint, each velocity extrapolated there along
+    /// its own gradient of the previous evaluation with a van Leer limiter (docs/physics.md#limited-reconstruction;
+    /// Frontiere, Raskin & Owen 2017), so that a smooth flow is not damped and a front is.
+    #[serde(default)]
+    #[schemars(extend("x-default" = "none"))]
+    pub reconstruction: Option<ReconstructionKind>,
+}
+
+/// `[sph.viscosity] reconstruction`.
+#[derive(Clone, Copy, Debug, Default, Deserialize, JsonSchema, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum ReconstructionKind {
+    /// The particles' own velocities.
+    #[default]
+    None,
+    /// Linear reconstruction to the midpoint, limited by van Leer's limiter.
+    VanLeer,
 }
 
 /// `[sph.viscosity.switch]`, tagged by `type`.

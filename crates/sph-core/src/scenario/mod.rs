@@ -49,12 +49,15 @@ pub struct Viscosity {
     pub balsara: bool,
     /// Morris & Monaghan (1997) shock switch, when on.
     pub switch: Option<ViscositySwitch>,
+    /// `Pi_ij` from the limited linear reconstruction of the velocities at the pair's midpoint
+    /// (`reconstruction = "van_leer"`; Frontiere, Raskin & Owen 2017).
+    pub reconstruction: bool,
 }
 
 impl Viscosity {
     /// Alpha and beta with neither limiter nor switch.
     pub const fn plain(alpha: Real, beta: Real) -> Viscosity {
-        Viscosity { alpha, beta, balsara: false, switch: None }
+        Viscosity { alpha, beta, balsara: false, switch: None, reconstruction: false }
     }
 }
 

@@ -30,8 +30,9 @@ pub use rows::CheckpointRows;
 /// the continuity rate (only its logarithmic form is used) and stores `divv` and `balsara` only
 /// for scenes with artificial heat and the Balsara switch (empty otherwise). Format 3 added the
 /// velocity probes (their particle sets and records). Format 4 added the smoothing tensors of
-/// anisotropic smoothing (a column of the particles, empty otherwise) and their rate.
-pub const CHECKPOINT_FORMAT: u32 = 4;
+/// anisotropic smoothing (a column of the particles, empty otherwise) and their rate. Format 5
+/// added the lagged velocity gradient of the viscosity's limited reconstruction (empty otherwise).
+pub const CHECKPOINT_FORMAT: u32 = 5;
 
 /// The serialisable state of a run.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -61,6 +62,7 @@ pub struct Checkpoint {
     divv: Vec<Real>,
     balsara: Vec<Real>,
     tensor_rate: Vec<Mat3>,
+    grad_v: Vec<Mat3>,
     volume0_number0: Vec<Real>,
     viscous_power: Real,
     wall_power: Real,
@@ -139,6 +141,7 @@ impl Solver {
             divv: col(&r.divv),
             balsara: col(&r.balsara),
             tensor_rate: cut(&r.tensor_rate, rows, n, tail),
+            grad_v: cut(&r.grad_v, rows, n, tail),
             volume0_number0: col(&self.consts.volume0_number0),
             viscous_power: self.power.viscous,
             wall_power: self.power.wall,
@@ -210,6 +213,8 @@ impl Solver {
             balsara: ck.balsara,
             balsara_next: Vec::new(),
             tensor_rate: ck.tensor_rate,
+            grad_v: ck.grad_v,
+            grad_v_next: Vec::new(),
         };
         let records =
             Records { initial_taylor: ck.initial_taylor, impact_frame: ck.impact_frame, next_record: ck.next_record };
@@ -283,6 +288,7 @@ mod tests {
             divv: r.divv.clone(),
             balsara: r.balsara.clone(),
             tensor_rate: r.tensor_rate.clone(),
+            grad_v: r.grad_v.clone(),
             volume0_number0: c.volume0_number0.clone(),
             ..s.checkpoint()
         }

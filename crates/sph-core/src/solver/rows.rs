@@ -178,8 +178,10 @@ impl Solver {
                 cols.push(Column::Sym3(col));
             }
         }
-        if r.tensor_rate.len() >= n && n > 0 {
-            cols.push(Column::Mat3(&mut r.tensor_rate));
+        for col in [&mut r.tensor_rate, &mut r.grad_v] {
+            if col.len() >= n && n > 0 {
+                cols.push(Column::Mat3(col));
+            }
         }
         if let Some(d) = self.damage.as_mut() {
             cols.push(Column::Real(&mut d.p_raw));

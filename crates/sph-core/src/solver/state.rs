@@ -32,6 +32,11 @@ pub(crate) struct Rates {
     pub(crate) balsara: Vec<Real>,
     /// The Balsara factors being evaluated (the pass reads the previous ones).
     pub(crate) balsara_next: Vec<Real>,
+    /// Velocity gradient `L_i` of each real particle from the previous evaluation, for the
+    /// limited reconstruction of `Pi_ij` (`reconstruction = "van_leer"` only; zero before the first).
+    pub(crate) grad_v: Vec<Mat3>,
+    /// The velocity gradients being evaluated (the pass reads the previous ones).
+    pub(crate) grad_v_next: Vec<Mat3>,
     /// The velocity gradient `L_i` that drives the smoothing tensor, `dA/dt = L A + A L^T`, of the
     /// last evaluation (anisotropic smoothing only).
     pub(crate) tensor_rate: Vec<Mat3>,
@@ -50,6 +55,8 @@ impl Rates {
             divv: if plan.heat { vec![0.0; n] } else { Vec::new() },
             balsara: if plan.balsara { vec![1.0; n] } else { Vec::new() },
             balsara_next: Vec::new(),
+            grad_v: if plan.reconstruction { vec![Mat3::zeros(); n] } else { Vec::new() },
+            grad_v_next: Vec::new(),
             tensor_rate: Vec::new(),
         }
     }

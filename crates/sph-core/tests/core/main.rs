@@ -7,6 +7,7 @@ mod fragmentation;
 mod fragmentation_bar;
 mod fuzz_regressions;
 mod kernel_correction;
+mod reconstruction;
 mod restart;
 mod scenario_errors;
 mod schema;

@@ -41,6 +41,8 @@ fn resume_gives_the_same_bits_as_an_uninterrupted_run() {
         common::bar_on_wall("kernel_gradient = \"corrected\""),
         // XSPH (a transient of each step, recomputed on the resume), with mirror ghosts.
         common::bar_on_wall("xsph = 0.5"),
+        // The limited reconstruction's lagged velocity gradients are state, mirrored on the ghosts.
+        common::bar_on_wall("viscosity = { alpha = 1.0, beta = 1.0, reconstruction = \"van_leer\" }"),
         // The Morris-Monaghan multipliers are state: they go through the checkpoint.
         common::collision(
             "viscosity = { alpha = 1.0, beta = 1.0, switch = { type = \"morris_monaghan\", min = 0.05, decay = 0.15 } }",

@@ -19,6 +19,7 @@ fn linear_momentum_is_conserved_without_a_wall() {
         "density = \"summation\"\nsmoothing = { scheme = \"monaghan_lattanzio\", factor = 1.3 }",
         "kernel = \"wendland_c2\"\nsmoothing = { scheme = \"benz\", factor = 1.5 }\nheat = { g1 = 0.1, g2 = 1.0 }\nviscosity = { alpha = 2.5, beta = 2.5, balsara = true }",
         "artificial_stress = { epsilon = 0.3, exponent = 4 }",
+        RECONSTRUCTED_VISCOSITY,
     ] {
         let mut s = solver(&common::collision(extra));
         let p0 = s.momentum();
@@ -65,6 +66,7 @@ fn one_and_two_threads_give_identical_bits() {
         common::bar_on_wall("artificial_stress = { epsilon = 0.3, exponent = 4 }"),
         common::collision("form = \"colagrossi_landrini\""),
         common::collision(SWITCHED_VISCOSITY),
+        common::bar_on_wall(RECONSTRUCTED_VISCOSITY),
         pulled_bar(DAMAGE_MODELS[2], 100.0, 1e-6),
         pulled_bar(DAMAGE_MODELS[3], 100.0, 1e-6),
     ] {
@@ -697,6 +699,9 @@ fn a_user_damage_law_runs_in_the_damage_stage() {
     assert!(d[1..s.n_particles()].iter().all(|&d| d == 0.0));
     assert_eq!(s.particles.s.as_ref().unwrap()[0], sph_core::math::Sym3::ZERO, "failed material keeps shear");
 }
+
+/// The viscosity of the jump at the pairs' midpoints, van Leer-limited.
+pub const RECONSTRUCTED_VISCOSITY: &str = "viscosity = { alpha = 1.0, beta = 1.0, reconstruction = \"van_leer\" }";
 
 /// The Balsara-limited viscosity with the Morris-Monaghan switch (floor 0.1).
 const SWITCHED_VISCOSITY: &str =

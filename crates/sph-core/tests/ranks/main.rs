@@ -53,7 +53,9 @@ fn bar_and_coarse_impact() -> [String; 2] {
 }
 
 /// The iron Taylor bar (case 7, 30 steps) with each sum over the lists besides the pass: the
-/// summation density, the kernel-gradient correction with XSPH, anisotropic smoothing.
+/// summation density, the kernel-gradient correction with XSPH, anisotropic smoothing; and with
+/// the viscosity's limited reconstruction, whose lagged velocity gradients move with the rows and
+/// come with the halo rows' pass outputs.
 fn list_sum_variants() -> Vec<(&'static str, Scenario)> {
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/taylor/case07_iron.toml"))
         .expect("scenario");
@@ -66,7 +68,9 @@ fn list_sum_variants() -> Vec<(&'static str, Scenario)> {
             text.replace("[sph]\n", "[sph]\nkernel_gradient = \"corrected\"\nxsph = 0.5\n"),
         ),
         ("anisotropic smoothing", text.replace(smoothing, "smoothing = { scheme = \"anisotropic\", factor = 1.25 }")),
+        ("limited reconstruction", text.replace("balsara = true,", "balsara = true, reconstruction = \"van_leer\",")),
     ];
+    assert!(variants[3].1.contains("reconstruction"));
     let scene = |(what, text): (&'static str, String)| {
         let mut sc = parse_scenario(&text, "taylor.toml").unwrap_or_else(|e| panic!("{what}: {e}"));
         sc.max_steps = Some(30);

@@ -3,7 +3,8 @@
 use super::{Ctx, R};
 use crate::math::Real;
 use crate::scenario::file::{
-    ArtificialStressFile, CflFile, MorrisMonaghanFile, SmoothingFile, SphFile, TimeStepFile, ViscositySwitchFile,
+    ArtificialStressFile, CflFile, MorrisMonaghanFile, ReconstructionKind, SmoothingFile, SphFile, TimeStepFile,
+    ViscositySwitchFile,
 };
 use crate::scenario::locate::KeyPath;
 use crate::scenario::{ArtificialStress, Heat, Smoothing, SmoothingScheme, TimeStep, Viscosity, ViscositySwitch};
@@ -76,7 +77,8 @@ impl Ctx<'_> {
                     Some(ViscositySwitchFile::MorrisMonaghan(mm)) => Some(self.morris_monaghan(&p.key("switch"), mm)?),
                 };
                 let balsara = v.balsara.unwrap_or(false);
-                (alpha > 0.0 || beta > 0.0).then_some(Viscosity { alpha, beta, balsara, switch })
+                let reconstruction = v.reconstruction.unwrap_or_default() == ReconstructionKind::VanLeer;
+                (alpha > 0.0 || beta > 0.0).then_some(Viscosity { alpha, beta, balsara, switch, reconstruction })
             }
         })
     }

@@ -59,6 +59,7 @@ macro_rules! row_columns {
         $m!(divv);
         $m!(balsara);
         $m!(tensor_rate);
+        $m!(grad_v);
         $m!(volume0_number0);
     };
 }

@@ -24,7 +24,7 @@
 use super::cols::Cols;
 use super::pass::{PassInput, RowSums};
 use crate::kernel::Kernel;
-use crate::lanes::{lanes, F64s, Mask, Sym3s, Vec3s, MAX_LANES};
+use crate::lanes::{lanes, F64s, Mask, Mat3s, Sym3s, Vec3s, MAX_LANES};
 use crate::math::{Real, Sym3, Vec3};
 use crate::neighbors::NeighbourList;
 use pulp::{Simd, WithSimd};
@@ -50,6 +50,7 @@ struct Own<S: Simd> {
     q: F64s<S>,
     bal: F64s<S>,
     si: Sym3s<S>,
+    lv: Mat3s<S>,
 }
 
 /// A `Vec3` as an array.
@@ -76,7 +77,9 @@ impl<S: Simd> Own<S> {
     ) -> Own<S> {
         let nb = Nbr::gather::<STRENGTH, HEAT, BALSARA>(simd, cols, rows);
         let si = sym3s(simd, si);
-        Own { x: nb.x, v: nb.v, h: nb.h, rho: nb.rho, c: nb.c, pr: nb.pr, sr: nb.sr, e: nb.e, q: nb.q, bal: nb.bal, si }
+        let (x, v, h, rho, c, pr, sr, e, q, bal, lv) =
+            (nb.x, nb.v, nb.h, nb.rho, nb.c, nb.pr, nb.sr, nb.e, nb.q, nb.bal, nb.lv);
+        Own { x, v, h, rho, c, pr, sr, e, q, bal, si, lv }
     }
 }
 
@@ -94,6 +97,8 @@ struct Nbr<S: Simd> {
     sr: Sym3s<S>,
     q: F64s<S>,
     e: F64s<S>,
+    /// The lagged velocity gradients (zero when the reconstruction is off).
+    lv: Mat3s<S>,
 }
 
 impl<S: Simd> Nbr<S> {
@@ -133,6 +138,15 @@ impl<S: Simd> Nbr<S> {
             sr,
             q: if HEAT { g(cols.q) } else { zero },
             e: if HEAT { g(cols.e) } else { zero },
+            lv: Mat3s {
+                m: std::array::from_fn(|rc| {
+                    if cols.grad_v.is_empty() {
+                        zero
+                    } else {
+                        F64s::from_fn(simd, |k| cols.grad_v[idx[k]][(rc / 3, rc % 3)])
+                    }
+                }),
+            },
         }
     }
 }
@@ -340,7 +354,20 @@ fn viscosity<S: Simd, const BALSARA: bool>(
     eta2: F64s<S>,
     hij: F64s<S>,
 ) -> F64s<S> {
-    let vx = dv.dot(dx);
+    let vx0 = dv.dot(dx);
+    let vx = if inp.grad_v.is_empty() {
+        vx0
+    } else {
+        // artificial_viscosity::{van_leer, reconstructed_jump}
+        let (di, dj) = (me.lv.mul_vec(dx), nb.lv.mul_vec(dx));
+        let (gi, gj) = (dx.dot(di), dx.dot(dj));
+        let (prod, sum) = (gi * gj, gi + gj);
+        let zero = prod.with(0.0);
+        let phi = prod.gt(zero).select(4.0 * prod / (sum * sum), zero);
+        let half_phi = 0.5 * phi;
+        // Only where the pair approaches too (`pair_sum`'s guard).
+        vx0.lt(zero).select((dv - (di + dj).scale(half_phi)).dot(dx), vx0)
+    };
     let phi = hij * vx / (r2 + eta2);
     let mut pi = (-inp.alpha * 0.5 * (me.c + nb.c) * phi + inp.beta * phi * phi) / (0.5 * (me.rho + nb.rho));
     if BALSARA {

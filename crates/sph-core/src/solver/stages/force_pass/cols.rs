@@ -2,7 +2,7 @@
 //! from, each cut to the same length.
 
 use super::pass::PassInput;
-use crate::math::{Real, Sym3, Vec3};
+use crate::math::{Mat3, Real, Sym3, Vec3};
 
 /// The columns the steps gather from, each cut to the rows' count `n` (ghost rows included):
 /// with every column of the same length, the compiler can let the first bounds check of a
@@ -20,6 +20,8 @@ pub(super) struct Cols<'a> {
     pub(super) q: &'a [Real],
     pub(super) e: &'a [Real],
     pub(super) bal: &'a [Real],
+    /// The lagged velocity gradients of the limited reconstruction (empty when off).
+    pub(super) grad_v: &'a [Mat3],
 }
 
 impl<'a> Cols<'a> {
@@ -41,6 +43,7 @@ impl<'a> Cols<'a> {
             q: cut(HEAT, inp.q),
             e: cut(HEAT, inp.e),
             bal: cut(BALSARA, inp.balsara),
+            grad_v: if inp.grad_v.is_empty() { &[] } else { &inp.grad_v[..n] },
         }
     }
 }

@@ -4,14 +4,16 @@
 //! sends the outputs of its rows that other ranks hold, and the totals are merged exactly.
 
 use super::pass::{self, PassOut, PassTotals};
-use crate::math::{Sym3, Vec3};
+use crate::math::{Mat3, Sym3, Vec3};
 use crate::ranks::{merge_sums, Ranks};
 use crate::solver::Solver;
 
 impl Solver {
     /// Values of one row's pass outputs.
     fn output_width(&self) -> usize {
-        5 + if self.particles.s.is_some() { 13 } else { 0 } + usize::from(self.plan.balsara)
+        5 + if self.particles.s.is_some() { 13 } else { 0 }
+            + usize::from(self.plan.balsara)
+            + if self.plan.reconstruction { 9 } else { 0 }
     }
 
     /// Append row `i`'s pass outputs.
@@ -25,6 +27,9 @@ impl Solver {
         }
         if self.plan.balsara {
             out.push(r.balsara_next[i]);
+        }
+        if self.plan.reconstruction {
+            out.extend_from_slice(r.grad_v_next[i].as_slice());
         }
     }
 
@@ -41,6 +46,10 @@ impl Solver {
         }
         if self.plan.balsara {
             r.balsara_next[i] = v[at];
+            at += 1;
+        }
+        if self.plan.reconstruction {
+            r.grad_v_next[i] = Mat3::from_column_slice(&v[at..at + 9]);
         }
     }
 

@@ -15,7 +15,7 @@ mod totals;
 use super::StepCtx;
 use crate::boundary;
 use crate::kernel::{CubicSpline, Kernel, KernelKind, WendlandC2};
-use crate::math::{Real, Sym3, Vec3};
+use crate::math::{Mat3, Real, Sym3, Vec3};
 use crate::neighbors::NeighbourList;
 use crate::par::GRAIN;
 use crate::scenario::FormKind;
@@ -30,6 +30,7 @@ struct Quotients {
     sigma_rho2: Vec<Sym3>,
     q: Vec<Real>,
     balsara: Vec<Real>,
+    grad_v: Vec<Mat3>,
     ghost_normal: Vec<Vec3>,
 }
 
@@ -47,6 +48,9 @@ impl Solver {
         }
         if self.plan.balsara {
             std::mem::swap(&mut self.rates.balsara, &mut self.rates.balsara_next);
+        }
+        if self.plan.reconstruction && ctx.end != RowEnd::SumsOnly {
+            std::mem::swap(&mut self.rates.grad_v, &mut self.rates.grad_v_next);
         }
         self.counters.pair_interactions += totals.pairs;
         self.power.viscous = totals.viscous_power;
@@ -110,9 +114,10 @@ impl Solver {
             None => Vec::new(),
         };
         // The per-row weight of `Pi_ij`, `(w_i + w_j)/2`: the Balsara factor times the
-        // Morris-Monaghan multiplier, each when on.
+        // Morris-Monaghan multiplier, each when on (ones for the reconstruction alone, whose
+        // pass is the weighted one for its velocity gradient).
         let multiplier = p.viscosity_multiplier.as_deref();
-        let balsara = if self.plan.balsara || multiplier.is_some() {
+        let balsara = if self.plan.balsara || multiplier.is_some() || self.plan.reconstruction {
             let f = |i: usize| if self.plan.balsara { self.rates.balsara[i] } else { 1.0 };
             let m = |i: usize| multiplier.map_or(1.0, |m| m[i]);
             (0..n_all).into_par_iter().map(|k| self.parent(k)).map(|i| f(i) * m(i)).collect()
@@ -123,7 +128,18 @@ impl Solver {
         // a pair (symmetry plane).
         let frames = boundary::ghost_frames(&self.walls);
         let ghost_normal = p.ghost_of.iter().map(|&(_, f)| frames[f as usize].unilateral_normal).collect();
-        Quotients { p_rho2, sigma_rho2, q, balsara, ghost_normal }
+        // The lagged velocity gradient, a ghost's `R L R^T` of its parent's (the mirrored field's).
+        let grad_v = if self.plan.reconstruction {
+            let g = &self.rates.grad_v;
+            let ghosts = p.ghost_of.iter().map(|&(i, f)| {
+                let r = &frames[f as usize].linear;
+                r * g[i as usize] * r.transpose()
+            });
+            g[..p.n_real].iter().copied().chain(ghosts).collect()
+        } else {
+            Vec::new()
+        };
+        Quotients { p_rho2, sigma_rho2, q, balsara, grad_v, ghost_normal }
     }
 
     /// The fused pair pass over the current state, the end of each row as `end` says
@@ -156,12 +172,13 @@ impl Solver {
             damage: &row_damage,
             correction: if self.plan.kernel_correction { &self.half_step.correction } else { &[] },
             asph: asph.as_deref().unwrap_or(&[]),
+            grad_v: &qt.grad_v,
             n_real: p.n_real,
             alpha: visc.alpha,
             beta: visc.beta,
         };
         let pl = &self.plan;
-        let weighted = pl.balsara || pl.fields.viscosity_switch;
+        let weighted = pl.balsara || pl.fields.viscosity_switch || pl.reconstruction;
         let flags = (pl.strength, pl.viscosity, pl.heat, weighted, pl.artificial_stress.is_some());
         let n = p.n_real;
         let r = &mut self.rates;
@@ -178,6 +195,13 @@ impl Solver {
         } else {
             None
         };
+        let grad_v = if pl.reconstruction {
+            r.grad_v_next.resize(n, Mat3::zeros());
+            Some(&mut r.grad_v_next[..n])
+        } else {
+            None
+        };
+        let lagged = pass::Lagged { balsara, grad_v };
         // On several ranks, this rank's rows only, their terms kept for the gather.
         let mut ranks = self.ranks.take();
         let own = match ranks.as_mut() {
@@ -188,7 +212,7 @@ impl Solver {
             None => 0..n,
         };
         let kept = ranks.as_mut().map(|rk| &mut rk.terms);
-        let (rows, nl, out) = ((strength, balsara, end, own, kept), &self.neighbours.nl, &mut self.half_step.new_rates);
+        let (rows, nl, out) = ((strength, lagged, end, own, kept), &self.neighbours.nl, &mut self.half_step.new_rates);
         let totals = match self.scenario.kernel {
             KernelKind::CubicSpline => run_pass::<CubicSpline>(flags, &inp, nl, out, rows),
             KernelKind::WendlandC2 => run_pass::<WendlandC2>(flags, &inp, nl, out, rows),
@@ -205,13 +229,8 @@ impl Solver {
 
 /// What the pass writes besides the rates: the deviatoric rows, the new Balsara factors, what the
 /// end of a row does, which rows are evaluated and where their totals' terms are kept.
-type PassRows<'a> = (
-    Option<StrengthRows<'a>>,
-    Option<&'a mut [Real]>,
-    RowEnd,
-    std::ops::Range<usize>,
-    Option<&'a mut Vec<pass::RowTerms>>,
-);
+type PassRows<'a> =
+    (Option<StrengthRows<'a>>, pass::Lagged<'a>, RowEnd, std::ops::Range<usize>, Option<&'a mut Vec<pass::RowTerms>>);
 
 /// Pick the monomorphised pass for the plan's flags
 /// `(strength, viscosity, heat, balsara, artificial stress)`; `rows` are the rows' deviatoric

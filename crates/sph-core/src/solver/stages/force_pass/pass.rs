@@ -14,7 +14,7 @@ use super::batch;
 pub use super::totals::{PassSums, PassTotals, RowTerms};
 use crate::kernel::anisotropic::{self, Ellipsoid};
 use crate::kernel::Kernel;
-use crate::math::{Mat3, Real, Sym3, Vec3};
+use crate::math::{mat_vec, Mat3, Real, Sym3, Vec3};
 use crate::neighbors::NeighbourList;
 use crate::solver::stages::stress_rate;
 use crate::solver::terms::{
@@ -73,6 +73,10 @@ pub struct PassInput<'a> {
     /// else empty): the pair geometry takes the mean of the two ellipsoidal kernels' gradients and
     /// the pair's smoothing length along `x_ij` ([`anisotropic::pair`]).
     pub asph: &'a [Ellipsoid],
+    /// Velocity gradient `L` of every row from the previous evaluation (ghost rows `R L R^T` of
+    /// their parent's; `[sph.viscosity] reconstruction = "van_leer"` only, else empty): `Pi_ij`
+    /// takes the limited reconstructed jump ([`artificial_viscosity::reconstructed_jump`]).
+    pub grad_v: &'a [Mat3],
     /// Number of real rows; `j >= n_real` is a ghost.
     pub n_real: usize,
     /// Viscosity coefficients `(alpha, beta)`.
@@ -154,6 +158,16 @@ pub struct StrengthRows<'a> {
     pub body: &'a [u32],
 }
 
+/// What the end of each row stores for the next evaluation, each when on: the Balsara factor and
+/// the velocity gradient of the limited reconstruction.
+#[derive(Default)]
+pub struct Lagged<'a> {
+    /// The new Balsara factors.
+    pub balsara: Option<&'a mut [Real]>,
+    /// The new velocity gradients `L_i`.
+    pub grad_v: Option<&'a mut [Mat3]>,
+}
+
 /// Evaluate the pass for every real particle and finish each row's rates at the end of its row:
 /// `out[i]` gets the acceleration, the logarithmic density rate and `de/dt`; with strength the
 /// Jaumann stress rate ([`stress_rate`]) and the effective strain rate of the row are stored (and
@@ -180,7 +194,7 @@ pub fn force_pass<
     nl: &NeighbourList,
     out: &mut Vec<PassOut>,
     strength: Option<StrengthRows<'_>>,
-    balsara: Option<&mut [Real]>,
+    lagged: Lagged<'_>,
     end: RowEnd,
     rows: Range<usize>,
     mut kept: Option<&mut Vec<RowTerms>>,
@@ -190,7 +204,7 @@ pub fn force_pass<
     out.resize(n, PassOut::default());
     let (shear, body) = strength.as_ref().map_or((&[][..], &[][..]), |st| (st.shear, st.body));
     let mut strength = strength.map(|st| (st.s, st.ds, st.edot));
-    let mut balsara = balsara;
+    let Lagged { mut balsara, mut grad_v } = lagged;
     let mut totals = PassSums::default();
     // The vectorised sums (every term but the artificial stress, the kernel correction and the
     // anisotropic kernels),
@@ -207,8 +221,9 @@ pub fn force_pass<
                 .as_mut()
                 .map(|(s, ds, edot)| (&mut s[range.clone()], &mut ds[range.clone()], &mut edot[range.clone()]));
             let bal = balsara.as_mut().map(|b| &mut b[range.clone()]);
-            let rows = (&mut out[range.clone()], terms, st, bal);
-            crate::par::for_each_piece(rows, range.len(), ROW_GRAIN, &|start, (out, terms, st, bal)| {
+            let gv = grad_v.as_mut().map(|g| &mut g[range.clone()]);
+            let rows = (&mut out[range.clone()], terms, st, (bal, gv));
+            crate::par::for_each_piece(rows, range.len(), ROW_GRAIN, &|start, (out, terms, st, (bal, gv))| {
                 // The sums of the piece's rows first, then their ends: the pair loop stays compact.
                 let mut sums = [RowSums::default(); ROW_GRAIN];
                 let sums = &mut sums[..out.len()];
@@ -234,7 +249,7 @@ pub fn force_pass<
                 } else {
                     scalar_rows::<K, STRENGTH, VISC, HEAT, GRADV, BALSARA, ART>(inp, nl, lo + start, own, sums);
                 }
-                let (mut st, mut bal) = (st, bal);
+                let (mut st, mut bal, mut gv) = (st, bal, gv);
                 let store = end != RowEnd::SumsOnly;
                 for (k, o) in sums.iter().enumerate() {
                     let i = lo + start + k;
@@ -255,6 +270,10 @@ pub fn force_pass<
                     if let (Some(b), true) = (bal.as_mut(), store) {
                         // Balsara (1995), lagged by one step.
                         b[k] = artificial_viscosity::balsara_factor(&o.l, inp.c[i], inp.h[i]);
+                    }
+                    if let (Some(g), true) = (gv.as_mut(), store) {
+                        // The limited reconstruction's gradient, lagged by one step.
+                        g[k] = o.l;
                     }
                     out[k] = PassOut { a: o.a, dlnrho: o.drho / inp.rho[i], de };
                     terms[k] = RowTerms {
@@ -349,6 +368,7 @@ pub(super) fn pair_sum<
     let n_int = artificial_stress::integer_exponent(inp.art_exponent);
     let li = inp.correction.get(i);
     let ellipsoid = inp.asph.get(i);
+    let li_v = inp.grad_v.get(i);
     let mut o = RowSums::default();
     for &j in nl.row(i) {
         let j = j as usize;
@@ -384,7 +404,16 @@ pub(super) fn pair_sum<
         let eta2 = 0.01 * hij * hij;
         let mut pi_ij = 0.0;
         if VISC {
+            // An approaching pair, and with the reconstruction one whose midpoint jump approaches
+            // too (so that the viscous heating stays positive).
             let vx = dv.dot(&dx);
+            let vx = match li_v {
+                Some(li_v) if vx < 0.0 => {
+                    let (di, dj) = (mat_vec(li_v, &dx), mat_vec(&inp.grad_v[j], &dx));
+                    artificial_viscosity::reconstructed_jump(dv, dx, di, dj).dot(&dx)
+                }
+                _ => vx,
+            };
             if vx < 0.0 {
                 let (ab, c, rho) = ((inp.alpha, inp.beta), (ci, inp.c[j]), (rhoi, rhoj));
                 pi_ij = artificial_viscosity::monaghan_gingold(vx, r2, eta2, hij, ab, c, rho);

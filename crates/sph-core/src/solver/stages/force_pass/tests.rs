@@ -5,7 +5,7 @@
 use super::batch::Rows;
 use super::pass::{scalar_rows, PassInput, RowSums};
 use crate::kernel::{CubicSpline, Kernel, WendlandC2};
-use crate::math::{Real, Sym3, Vec3};
+use crate::math::{Mat3, Real, Sym3, Vec3};
 use crate::neighbors::{self, NeighbourList};
 use pulp::WithSimd;
 use std::marker::PhantomData;
@@ -47,6 +47,9 @@ struct Scene {
     e: Vec<Real>,
     q: Vec<Real>,
     balsara: Vec<Real>,
+    /// Lagged velocity gradients for the limited reconstruction (read only when `recon`).
+    grad_v: Vec<Mat3>,
+    recon: bool,
     ghost_normal: Vec<Vec3>,
     own: Vec<Sym3>,
     n_real: usize,
@@ -85,8 +88,11 @@ fn scene() -> Scene {
     let v = (0..n_all).map(|_| Vec3::new(rng.sym(), rng.sym(), rng.sym()) * 200.0).collect();
     let sigma_rho2 = (0..n_all).map(|_| rng.sym3(1e9 / (7800.0 * 7800.0))).collect();
     let own = (0..n_real).map(|_| rng.sym3(3e8)).collect();
+    // Gradients of the velocities' scale over the spacing, of both signs: every case of the limiter.
+    let grad_v = (0..n_all).map(|_| Mat3::from_fn(|_, _| 200.0 / dp * rng.sym())).collect();
     let nl = neighbors::build(&x, &h, n_real, CubicSpline::SUPPORT, 0.2 * dp);
-    Scene { x, v, m, rho, h, c, p_rho2, sigma_rho2, e, q, balsara, ghost_normal, own, n_real, nl }
+    let recon = false;
+    Scene { x, v, m, rho, h, c, p_rho2, sigma_rho2, e, q, balsara, grad_v, recon, ghost_normal, own, n_real, nl }
 }
 
 fn input(s: &Scene, colagrossi_landrini: bool) -> PassInput<'_> {
@@ -110,6 +116,7 @@ fn input(s: &Scene, colagrossi_landrini: bool) -> PassInput<'_> {
         damage: &[],
         correction: &[],
         asph: &[],
+        grad_v: if s.recon { &s.grad_v } else { &[] },
         n_real: s.n_real,
         alpha: 1.5,
         beta: 2.0,
@@ -212,5 +219,59 @@ fn vector_pass_has_the_same_bits_on_every_instruction_set() {
         if let Some(v4) = pulp::x86::V4::try_new() {
             assert_eq!(dispatched, all(&vector(&inp, &s, |r: R<'_>| Simd::vectorize(v4, r))), "AVX-512");
         }
+    }
+}
+
+/// With the viscosity's limited reconstruction the vectorised sums still have the scalar loop's
+/// bits, and the reconstruction changes the viscosity (so that the comparison covers its arithmetic).
+#[test]
+fn vector_pass_with_the_limited_reconstruction_matches_scalar() {
+    let s = Scene { recon: true, ..scene() };
+    for cl in [false, true] {
+        check::<CubicSpline, true, true, true, true, true>(&s, cl);
+        check::<CubicSpline, false, true, false, true, true>(&s, cl);
+        check::<WendlandC2, true, true, false, true, true>(&s, cl);
+    }
+    let visc = |s: &Scene| {
+        let mut sums = vec![RowSums::default(); s.n_real];
+        scalar_rows::<CubicSpline, true, true, true, true, true, false>(&input(s, false), &s.nl, 0, &s.own, &mut sums);
+        sums.iter().map(|o| o.de_visc).collect::<Vec<_>>()
+    };
+    let (on, off) = (visc(&s), visc(&scene()));
+    assert!(on.iter().zip(&off).filter(|(a, b)| a != b).count() > s.n_real / 2, "the reconstruction did not act");
+}
+
+/// In a linear velocity field `v = L x` with every row's lagged gradient `L`, the reconstructed
+/// jump at every pair's midpoint vanishes (limiter 1): no viscous heating anywhere, where the
+/// plain viscosity heats every row of the converging field (Frontiere, Raskin & Owen 2017: no
+/// dissipation in smooth flow).
+#[test]
+fn the_limited_reconstruction_leaves_a_linear_compression_undamped() {
+    let mut s = scene();
+    let l = Mat3::new(-3e5, 1e4, 0.0, 2e4, -2e5, 0.0, 0.0, 5e3, -4e5);
+    s.v = s.x.iter().map(|x| l * x).collect();
+    s.ghost_normal = vec![Vec3::zeros(); s.ghost_normal.len()];
+    s.grad_v = vec![l; s.x.len()];
+    let heating = |s: &Scene| {
+        let mut sums = vec![RowSums::default(); s.n_real];
+        scalar_rows::<CubicSpline, false, true, false, true, false, false>(
+            &input(s, false),
+            &s.nl,
+            0,
+            &s.own,
+            &mut sums,
+        );
+        sums.iter().map(|o| o.de_visc).collect::<Vec<_>>()
+    };
+    let plain = heating(&s);
+    assert!(plain.iter().filter(|&&q| q > 0.0).count() > s.n_real * 9 / 10, "the plain viscosity heats");
+    s.recon = true;
+    let limited = heating(&s);
+    // The ghosts mirror positions but not the field: only rows whose pairs are all real can be exact.
+    let interior: Vec<usize> =
+        (0..s.n_real).filter(|&i| s.nl.row(i).iter().all(|&j| (j as usize) < s.n_real)).collect();
+    assert!(interior.len() > 100, "{} interior rows", interior.len());
+    for &i in &interior {
+        assert!(limited[i].abs() <= 1e-9 * plain[i].abs(), "row {i}: {} against {}", limited[i], plain[i]);
     }
 }
