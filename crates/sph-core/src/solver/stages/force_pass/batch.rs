@@ -69,13 +69,13 @@ fn sym3s<S: Simd>(simd: S, t: &[Sym3; MAX_LANES]) -> Sym3s<S> {
 impl<S: Simd> Own<S> {
     /// The rows `rows` (one per lane), with their (damaged) deviatoric stresses `si`.
     #[inline(always)]
-    fn gather<const STRENGTH: bool, const HEAT: bool, const BALSARA: bool>(
+    fn gather<const STRENGTH: bool, const HEAT: bool, const BALSARA: bool, const RV: bool>(
         simd: S,
         cols: &Cols<'_>,
         rows: &[usize; MAX_LANES],
         si: &[Sym3; MAX_LANES],
     ) -> Own<S> {
-        let nb = Nbr::gather::<STRENGTH, HEAT, BALSARA>(simd, cols, rows);
+        let nb = Nbr::gather::<STRENGTH, HEAT, BALSARA, RV>(simd, cols, rows);
         let si = sym3s(simd, si);
         let (x, v, h, rho, c, pr, sr, e, q, bal, lv) =
             (nb.x, nb.v, nb.h, nb.rho, nb.c, nb.pr, nb.sr, nb.e, nb.q, nb.bal, nb.lv);
@@ -103,7 +103,7 @@ struct Nbr<S: Simd> {
 
 impl<S: Simd> Nbr<S> {
     #[inline(always)]
-    fn gather<const STRENGTH: bool, const HEAT: bool, const BALSARA: bool>(
+    fn gather<const STRENGTH: bool, const HEAT: bool, const BALSARA: bool, const RV: bool>(
         simd: S,
         cols: &Cols<'_>,
         idx: &[usize; MAX_LANES],
@@ -139,13 +139,11 @@ impl<S: Simd> Nbr<S> {
             q: if HEAT { g(cols.q) } else { zero },
             e: if HEAT { g(cols.e) } else { zero },
             lv: Mat3s {
-                m: std::array::from_fn(|rc| {
-                    if cols.grad_v.is_empty() {
-                        zero
-                    } else {
-                        F64s::from_fn(simd, |k| cols.grad_v[idx[k]][(rc / 3, rc % 3)])
-                    }
-                }),
+                m: if !RV {
+                    [zero; 9]
+                } else {
+                    std::array::from_fn(|rc| F64s::from_fn(simd, |k| cols.grad_v[idx[k]][(rc / 3, rc % 3)]))
+                },
             },
         }
     }
@@ -165,6 +163,7 @@ pub(super) fn group_sums<
     const GRADV: bool,
     const BALSARA: bool,
     const CL: bool,
+    const RV: bool,
 >(
     simd: S,
     inp: &PassInput<'_>,
@@ -181,19 +180,19 @@ pub(super) fn group_sums<
     for (k, list) in inside.iter_mut().enumerate().take(n) {
         support_filter::<K>(inp, nl.row(lane_row[k]), lane_row[k], list);
     }
-    let me = Own::gather::<STRENGTH, HEAT, BALSARA>(simd, cols, &lane_row, &si);
+    let me = Own::gather::<STRENGTH, HEAT, BALSARA, RV>(simd, cols, &lane_row, &si);
     let steps = inside[..n].iter().map(|l| l.len()).max().unwrap_or(0);
     let mut acc = [me.h.with(0.0); NQ];
     for m in 0..steps {
         let idx: [usize; MAX_LANES] = std::array::from_fn(|k| inside[k].get(m).map_or(lane_row[k], |&j| j as usize));
-        let nb = Nbr::gather::<STRENGTH, HEAT, BALSARA>(simd, cols, &idx);
+        let nb = Nbr::gather::<STRENGTH, HEAT, BALSARA, RV>(simd, cols, &idx);
         // Rows are sorted with the ghosts after the real rows: most steps have no ghost lane.
         let terms = if idx[..n].iter().any(|&j| j >= inp.n_real) {
             let wall = ghost_normals(simd, inp, &idx);
-            pair_terms::<S, K, STRENGTH, VISC, HEAT, GRADV, BALSARA, CL, true>(inp, &me, &nb, wall)
+            pair_terms::<S, K, STRENGTH, VISC, HEAT, GRADV, BALSARA, CL, RV, true>(inp, &me, &nb, wall)
         } else {
             let wall = (Vec3s::splat(simd, [0.0; 3]), Mask::from_array(simd, [false; MAX_LANES]));
-            pair_terms::<S, K, STRENGTH, VISC, HEAT, GRADV, BALSARA, CL, false>(inp, &me, &nb, wall)
+            pair_terms::<S, K, STRENGTH, VISC, HEAT, GRADV, BALSARA, CL, RV, false>(inp, &me, &nb, wall)
         };
         let (sums, subtracted) = acc.split_at_mut(L0);
         for (s, t) in sums.iter_mut().zip(&terms[..L0]) {
@@ -265,6 +264,7 @@ fn pair_terms<
     const GRADV: bool,
     const BALSARA: bool,
     const CL: bool,
+    const RV: bool,
     const GHOSTS: bool,
 >(
     inp: &PassInput<'_>,
@@ -285,7 +285,7 @@ fn pair_terms<
     let vdotg = dv.dot(gw);
     let mj = nb.m;
     let eta2 = 0.01 * hij * hij;
-    let pi_ij = if VISC { viscosity::<S, BALSARA>(inp, me, nb, dv, dx, r2, eta2, hij) } else { zero };
+    let pi_ij = if VISC { viscosity::<S, BALSARA, RV>(inp, me, nb, dv, dx, r2, eta2, hij) } else { zero };
     // colagrossi_landrini::weights
     let (wi, wj) = if CL { (me.rho / nb.rho, nb.rho / me.rho) } else { (zero.with(1.0), zero.with(1.0)) };
     let stress = Sym3s::weighted_sum(me.sr, wi, nb.sr, wj);
@@ -344,7 +344,7 @@ fn pair_terms<
 /// (artificial_viscosity::{monaghan_gingold, balsara_weight}).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn viscosity<S: Simd, const BALSARA: bool>(
+fn viscosity<S: Simd, const BALSARA: bool, const RV: bool>(
     inp: &PassInput<'_>,
     me: &Own<S>,
     nb: &Nbr<S>,
@@ -355,7 +355,7 @@ fn viscosity<S: Simd, const BALSARA: bool>(
     hij: F64s<S>,
 ) -> F64s<S> {
     let vx0 = dv.dot(dx);
-    let vx = if inp.grad_v.is_empty() {
+    let vx = if !RV {
         vx0
     } else {
         // artificial_viscosity::{van_leer, reconstructed_jump}
@@ -417,29 +417,27 @@ impl<K: Kernel, const STRENGTH: bool, const VISC: bool, const HEAT: bool, const 
             let first = self.first + g * n;
             let rows: [usize; MAX_LANES] = std::array::from_fn(|k| first + k);
             let rows = &rows[..out.len()];
-            // The form picks one of two loops per group, as the scalar pass does per row.
-            if inp.colagrossi_landrini {
-                group_sums::<S, K, STRENGTH, VISC, HEAT, GRADV, BALSARA, true>(
-                    simd,
-                    inp,
-                    &cols,
-                    nl,
-                    rows,
-                    own,
-                    out,
-                    &mut inside,
-                );
-            } else {
-                group_sums::<S, K, STRENGTH, VISC, HEAT, GRADV, BALSARA, false>(
-                    simd,
-                    inp,
-                    &cols,
-                    nl,
-                    rows,
-                    own,
-                    out,
-                    &mut inside,
-                );
+            // The form and the reconstruction pick one of four loops per group, as the scalar
+            // pass picks its form per row: the default loops carry nothing of the reconstruction.
+            macro_rules! sums {
+                ($cl:literal, $rv:literal) => {
+                    group_sums::<S, K, STRENGTH, VISC, HEAT, GRADV, BALSARA, $cl, $rv>(
+                        simd,
+                        inp,
+                        &cols,
+                        nl,
+                        rows,
+                        own,
+                        out,
+                        &mut inside,
+                    )
+                };
+            }
+            match (inp.colagrossi_landrini, !inp.grad_v.is_empty()) {
+                (true, true) => sums!(true, true),
+                (true, false) => sums!(true, false),
+                (false, true) => sums!(false, true),
+                (false, false) => sums!(false, false),
             }
         }
     }

@@ -87,7 +87,7 @@ pub struct PassInput<'a> {
 
 /// The sums of one row over its neighbours. They live only until the end of their row, which
 /// turns them into the row's rates ([`force_pass`]): the velocity gradient of every particle is
-/// never stored.
+/// stored only for the viscosity's limited reconstruction ([`Lagged`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(super) struct RowSums {
     /// Acceleration (m/s^2).
