@@ -8,6 +8,7 @@ mod batch;
 mod cols;
 mod exchange;
 pub mod pass;
+mod row_end;
 #[cfg(test)]
 mod tests;
 mod totals;
